@@ -1,0 +1,56 @@
+# Helpers so every target gets the same flags and the tests register the same way.
+set(ROCKEX_WARNINGS -Wall -Wextra -Wpedantic)
+if(ROCKEX_WERROR)
+  list(APPEND ROCKEX_WARNINGS -Werror)
+endif()
+
+# rockex_library(NAME rockex_gp SOURCES a.cc b.cc DEPS Eigen3::Eigen ...)
+function(rockex_library)
+  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_library(${A_NAME} STATIC ${A_SOURCES})
+  target_include_directories(${A_NAME} PUBLIC ${CMAKE_SOURCE_DIR}/common ${CMAKE_SOURCE_DIR})
+  target_compile_options(${A_NAME} PRIVATE ${ROCKEX_WARNINGS})
+  target_link_libraries(${A_NAME} PUBLIC ${A_DEPS})
+  set_target_properties(${A_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+# rockex_executable(NAME rockex-model_server SOURCES main.cc DEPS ...)
+function(rockex_executable)
+  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${A_NAME} ${A_SOURCES})
+  target_include_directories(${A_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/common ${CMAKE_SOURCE_DIR})
+  target_compile_options(${A_NAME} PRIVATE ${ROCKEX_WARNINGS})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS})
+endfunction()
+
+# rockex_test(NAME gp_kernel_test SOURCES kernel_test.cc DEPS rockex_gp [LABELS unit] [TIMEOUT s])
+# One GoogleTest binary per unit, registered with ctest as one test.
+function(rockex_test)
+  cmake_parse_arguments(A "" "NAME;TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${A_NAME} ${A_SOURCES})
+  target_include_directories(${A_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/common ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_compile_options(${A_NAME} PRIVATE ${ROCKEX_WARNINGS})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} GTest::gtest GTest::gtest_main GTest::gmock Threads::Threads)
+  set_target_properties(${A_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME ${A_NAME} COMMAND ${A_NAME} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  if(NOT A_LABELS)
+    set(A_LABELS unit)
+  endif()
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 120)
+  endif()
+  set_tests_properties(${A_NAME} PROPERTIES LABELS "${A_LABELS}" TIMEOUT ${A_TIMEOUT}
+    ENVIRONMENT "ROCKEX_BIN=${CMAKE_BINARY_DIR}/bin;ROCKEX_SOURCE=${CMAKE_SOURCE_DIR}")
+endfunction()
+
+# rockex_bench(NAME gp_bench SOURCES gp_bench.cc DEPS rockex_gp): a Google
+# Benchmark binary in build/bench; not a ctest test (benchmarks are run by hand
+# or by deploy/bench.sh).
+function(rockex_bench)
+  cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
+  add_executable(${A_NAME} ${A_SOURCES})
+  target_include_directories(${A_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/common ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
+  target_compile_options(${A_NAME} PRIVATE ${ROCKEX_WARNINGS})
+  target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} benchmark::benchmark Threads::Threads)
+  set_target_properties(${A_NAME} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+endfunction()

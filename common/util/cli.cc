@@ -1,0 +1,56 @@
+#include "util/cli.h"
+
+#include <cstdlib>
+#include <iostream>
+
+namespace rockex::util {
+namespace {
+std::string EnvOr(const char* name, const std::string& fallback) {
+  const char* v = std::getenv(name);
+  return (v != nullptr && *v != '\0') ? std::string(v) : fallback;
+}
+}  // namespace
+
+void AddCommonOptions(CLI::App& app, CommonOptions& options) {
+  options.rig = EnvOr("ROCKEX_RIG", options.rig);
+  options.log_level = EnvOr("ROCKEX_LOG_LEVEL", options.log_level);
+  options.dds_config = EnvOr("CYCLONEDDS_URI", options.dds_config);
+  const std::string domain = EnvOr("ROCKEX_DOMAIN", "");
+  if (!domain.empty()) {
+    char* end = nullptr;
+    const long d = std::strtol(domain.c_str(), &end, 10);
+    if (end != nullptr && *end == '\0' && d >= 0 && d <= 232) options.domain = static_cast<int>(d);
+  }
+  app.add_option("--domain", options.domain, "DDS domain id (env ROCKEX_DOMAIN)")
+      ->check(CLI::Range(0, 232))
+      ->capture_default_str();
+  app.add_option("--rig", options.rig, "rig id; its topics live in partition rig/<id> (env ROCKEX_RIG)")
+      ->capture_default_str();
+  app.add_option("--log-level", options.log_level, "trace|debug|info|warn|error|off (env ROCKEX_LOG_LEVEL)")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
+      ->capture_default_str();
+  app.add_option("--dds-config", options.dds_config,
+                 "Cyclone DDS configuration: file URI or inline XML (env CYCLONEDDS_URI)");
+}
+
+std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string what = e.what();
+    for (char& c : what) {
+      if (c == '\n') c = ' ';
+    }
+    std::cerr << app.get_name() << ": error: " << what << " (see --help)\n";
+    return kUsageError;
+  }
+  return std::nullopt;
+}
+
+}  // namespace rockex::util

@@ -1,0 +1,28 @@
+// Command-line conventions shared by every rockex binary: --domain, --rig,
+// --log-level, --dds-config and --help, and one-line errors with exit code 2.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <optional>
+#include <string>
+
+namespace rockex::util {
+
+struct CommonOptions {
+  int domain = 0;              // DDS domain id; env ROCKEX_DOMAIN
+  std::string rig = "rig1";    // rig id; partition "rig/<rig>"; env ROCKEX_RIG
+  std::string log_level = "info";  // trace|debug|info|warn|error|off; env ROCKEX_LOG_LEVEL
+  std::string dds_config;      // Cyclone config (file URI or XML); env CYCLONEDDS_URI
+};
+
+// Adds the common flags to `app` (defaults from the environment).
+void AddCommonOptions(CLI::App& app, CommonOptions& options);
+
+// Parses; on --help prints help and returns 0, on a bad flag prints one line
+// ("<app>: error: ...") to stderr and returns 2; returns nullopt to go on.
+std::optional<int> Parse(CLI::App& app, int argc, char** argv);
+
+// Exit code for a usage/configuration error detected after parsing.
+inline constexpr int kUsageError = 2;
+
+}  // namespace rockex::util

@@ -1,0 +1,81 @@
+#!/usr/bin/env bash
+# One-command setup: installs the Debian packages rockex needs (only those
+# missing), then configures and builds into build/. Idempotent; quiet when
+# there is nothing to do.
+#   deploy/setup.sh [--no-build] [--build-type T] [--sanitize]
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build_type=RelWithDebInfo
+sanitize=OFF
+do_build=1
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --no-build) do_build=0 ;;
+    --build-type) build_type=$2; shift ;;
+    --sanitize) sanitize=ON ;;
+    -h|--help) sed -n 2,5p "$0"; exit 0 ;;
+    *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
+  esac
+  shift
+done
+
+# Build and runtime dependencies, and what tests, benchmarks and plots need.
+packages=(
+  build-essential cmake pkg-config git
+  cyclonedds-dev cyclonedds-tools
+  libeigen3-dev libnlopt-cxx-dev
+  libprotobuf-dev protobuf-compiler
+  libspdlog-dev libbox2d-dev
+  libcli11-dev nlohmann-json3-dev
+  libgtest-dev libgmock-dev libbenchmark-dev
+  libpng-dev zlib1g-dev
+  python3 python3-numpy python3-matplotlib
+  iproute2 procps psmisc
+  nodejs npm
+  docker-compose
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    # A tool already on PATH from elsewhere (node, npm on this image) is fine.
+    case "$p" in
+      nodejs) command -v node >/dev/null 2>&1 && continue ;;
+      npm) command -v npm >/dev/null 2>&1 && continue ;;
+    esac
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo_cmd=()
+  [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+  export DEBIAN_FRONTEND=noninteractive
+  "${sudo_cmd[@]}" apt-get update -qq >/dev/null
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+# npm packages for the MCAP reference-reader test, installed into tests/js.
+if [ -f "$here/tests/js/package.json" ] && [ ! -d "$here/tests/js/node_modules" ]; then
+  echo "setup: installing npm packages for tests/js"
+  (cd "$here/tests/js" && npm ci --silent --no-audit --no-fund >/dev/null 2>&1 || npm install --silent --no-audit --no-fund >/dev/null)
+fi
+
+[ "$do_build" -eq 1 ] || exit 0
+
+build_dir="$here/build"
+jobs=$(nproc)
+if [ ! -f "$build_dir/CMakeCache.txt" ]; then
+  cmake -S "$here" -B "$build_dir" -DCMAKE_BUILD_TYPE="$build_type" -DROCKEX_SANITIZE="$sanitize" >"$build_dir.configure.log" 2>&1 \
+    || { cat "$build_dir.configure.log" >&2; exit 1; }
+  rm -f "$build_dir.configure.log"
+fi
+# Quiet on success; the full log on failure.
+log=$(mktemp)
+if ! cmake --build "$build_dir" -j "$jobs" >"$log" 2>&1; then
+  grep -E "error|Error" -A3 "$log" | head -80 >&2
+  echo "setup: build failed; full log: $log" >&2
+  exit 1
+fi
+rm -f "$log"
