@@ -4,12 +4,18 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <string>
+#include <string_view>
 
 namespace rockex::gp {
 
 inline constexpr int kInputDim = 8;   // xi = [x_rb, z_rb, theta_r, theta_b, lambda_r, phi, dL_b, dtheta_b]
 inline constexpr int kOutputDim = 3;  // y = [dx_rb, dz_rb, dtheta_r]
+// The names used in dataset CSV headers, model files and tool output.
+inline constexpr std::array<std::string_view, kInputDim> kInputNames = {
+    "x_rb", "z_rb", "theta_r", "theta_b", "lambda_r", "phi", "dL_b", "dtheta_b"};
+inline constexpr std::array<std::string_view, kOutputDim> kOutputNames = {"dx_rb", "dz_rb", "dtheta_r"};
 
 // Row i of every matrix belongs to input row i.
 struct BatchPrediction {

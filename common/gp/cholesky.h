@@ -1,0 +1,23 @@
+// Cholesky factorisation of a GP covariance K + sigma_n^2 I with jitter
+// escalation: numerical failure is a returned status, never an abort.
+#pragma once
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <string>
+
+namespace rockex::gp {
+
+struct CholeskyStatus {
+  bool ok = false;
+  double jitter = 0.0;  // what was added to the diagonal (output units^2); 0 when none was needed
+  std::string error;    // when !ok
+};
+
+// Factorises `covariance` (symmetric, n x n, only its lower triangle is read)
+// into `llt`. When it is not numerically positive definite, retries with
+// jitter = 1e-12, 1e-11, ... up to 1e-6 times the mean diagonal added to the
+// diagonal; fails (ok = false) after that or on a non-finite matrix.
+CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Eigen::MatrixXd>& llt);
+
+}  // namespace rockex::gp

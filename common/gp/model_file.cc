@@ -1,0 +1,178 @@
+// Model file save/load (see model_file.h).
+#include "gp/model_file.h"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "gp/fnv1a.h"
+#include "model_file.pb.h"
+
+namespace rockex::gp {
+namespace {
+
+constexpr const char* kMagic = "rockex-gp-model";
+constexpr const char* kKernelName = "ard_squared_exponential";
+
+void Require(bool condition, const std::string& what) {
+  if (!condition) throw ModelFileError(what);
+}
+
+bool AllFinite(const google::protobuf::RepeatedField<double>& v) {
+  for (const double x : v) {
+    if (!std::isfinite(x)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::string SerializeModel(const RockMotionModel& model, const ModelProvenance& provenance) {
+  rockex::model::ModelBody body;
+  const Eigen::Index n = model.training_size();
+  body.set_input_dim(kInputDim);
+  body.set_training_size(static_cast<std::uint32_t>(n));
+  const Eigen::MatrixXd& x = model.training_inputs();
+  body.mutable_training_inputs()->Reserve(static_cast<int>(n * kInputDim));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (int d = 0; d < kInputDim; ++d) body.add_training_inputs(x(i, d));
+  }
+  for (int j = 0; j < kOutputDim; ++j) {
+    const GpHyperparameters& h = model.hyperparameters(j);
+    auto* out = body.add_outputs();
+    out->set_name(std::string(kOutputNames[static_cast<std::size_t>(j)]));
+    out->set_signal_variance(h.signal_variance);
+    out->set_noise_variance(h.noise_variance);
+    for (int d = 0; d < kInputDim; ++d) out->add_length_scales(h.length_scales[d]);
+    out->set_prior_mean(h.prior_mean);
+    out->set_nll(provenance.nll[static_cast<std::size_t>(j)]);
+    for (Eigen::Index i = 0; i < n; ++i) out->add_training_outputs(model.training_outputs()(i, j));
+  }
+  const Eigen::VectorXd lo = model.input_min(), hi = model.input_max();
+  for (int d = 0; d < kInputDim; ++d) {
+    auto* r = body.add_input_ranges();
+    r->set_name(std::string(kInputNames[static_cast<std::size_t>(d)]));
+    r->set_min(lo[d]);
+    r->set_max(hi[d]);
+  }
+  body.set_dataset_hash(provenance.dataset_hash);
+  body.set_created_unix_s(provenance.created_unix_s);
+  body.set_tool_version(provenance.tool_version);
+  body.set_kernel(kKernelName);
+
+  rockex::model::ModelFile file;
+  file.set_magic(kMagic);
+  file.set_format_version(kModelFormatVersion);
+  std::string body_bytes;
+  if (!body.SerializeToString(&body_bytes)) throw ModelFileError("cannot serialise the model");
+  file.set_body_fnv1a64(Fnv1a64(body_bytes));
+  file.set_body(std::move(body_bytes));
+  std::string bytes;
+  if (!file.SerializeToString(&bytes)) throw ModelFileError("cannot serialise the model");
+  return bytes;
+}
+
+void SaveModelFile(const std::string& path, const RockMotionModel& model, const ModelProvenance& provenance) {
+  const std::string bytes = SerializeModel(model, provenance);
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
+    if (!f) throw ModelFileError("cannot write model file " + tmp);
+    f.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    f.close();
+    if (!f) throw ModelFileError("cannot write model file " + tmp);
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw ModelFileError("cannot write model file " + path);
+  }
+}
+
+LoadedModel ParseModel(std::string_view bytes) {
+  rockex::model::ModelFile file;
+  Require(!bytes.empty(), "model file is empty");
+  Require(file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())),
+          "model file is not a rockex model (protobuf parse failed: truncated or corrupt)");
+  Require(file.magic() == kMagic, "model file is not a rockex model (bad magic)");
+  Require(file.format_version() == kModelFormatVersion,
+          "model file format version " + std::to_string(file.format_version()) + " is not supported (expected " +
+              std::to_string(kModelFormatVersion) + ")");
+  Require(Fnv1a64(file.body()) == file.body_fnv1a64(), "model file is corrupt (checksum mismatch)");
+  rockex::model::ModelBody body;
+  Require(body.ParseFromString(file.body()), "model file is corrupt (body does not parse)");
+
+  Require(body.kernel() == kKernelName, "model file kernel '" + body.kernel() + "' is not supported");
+  Require(body.input_dim() == kInputDim, "model file has input_dim " + std::to_string(body.input_dim()) + ", expected 8");
+  const auto n = static_cast<Eigen::Index>(body.training_size());
+  Require(n >= 1, "model file has no training data");
+  Require(body.training_inputs_size() == n * kInputDim, "model file training inputs have the wrong size");
+  Require(AllFinite(body.training_inputs()), "model file training inputs are not finite");
+  Require(body.outputs_size() == kOutputDim, "model file must have 3 outputs");
+  Require(body.input_ranges_size() == kInputDim, "model file must have 8 input ranges");
+
+  Eigen::MatrixXd x(n, kInputDim);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    for (int d = 0; d < kInputDim; ++d) x(i, d) = body.training_inputs(static_cast<int>(i * kInputDim + d));
+  }
+  Eigen::MatrixXd y(n, kOutputDim);
+  OutputHyperparameters hyp;
+  LoadedModel loaded;
+  for (int j = 0; j < kOutputDim; ++j) {
+    const auto& o = body.outputs(j);
+    const std::string name(kOutputNames[static_cast<std::size_t>(j)]);
+    Require(o.name() == name, "model file output " + std::to_string(j) + " is '" + o.name() + "', expected " + name);
+    Require(o.training_outputs_size() == n, "model file output " + name + " has the wrong number of training outputs");
+    Require(AllFinite(o.training_outputs()), "model file output " + name + " has non-finite training outputs");
+    Require(o.length_scales_size() == kInputDim, "model file output " + name + " must have 8 length scales");
+    auto& h = hyp[static_cast<std::size_t>(j)];
+    h.signal_variance = o.signal_variance();
+    h.noise_variance = o.noise_variance();
+    h.prior_mean = o.prior_mean();
+    h.length_scales.resize(kInputDim);
+    for (int d = 0; d < kInputDim; ++d) h.length_scales[d] = o.length_scales(d);
+    try {
+      ValidateHyperparameters(h, kInputDim);
+    } catch (const std::invalid_argument& e) {
+      throw ModelFileError("model file output " + name + ": " + e.what());
+    }
+    for (Eigen::Index i = 0; i < n; ++i) y(i, j) = o.training_outputs(static_cast<int>(i));
+    loaded.provenance.nll[static_cast<std::size_t>(j)] = o.nll();
+  }
+  loaded.input_min.resize(kInputDim);
+  loaded.input_max.resize(kInputDim);
+  for (int d = 0; d < kInputDim; ++d) {
+    const auto& r = body.input_ranges(d);
+    Require(std::isfinite(r.min()) && std::isfinite(r.max()) && r.min() <= r.max(),
+            "model file input range " + std::to_string(d) + " is invalid");
+    loaded.input_min[d] = r.min();
+    loaded.input_max[d] = r.max();
+  }
+  std::string error;
+  loaded.model = RockMotionModel::Create(x, y, hyp, &error);
+  Require(loaded.model != nullptr, "model file covariance does not factorise: " + error);
+  loaded.provenance.dataset_hash = body.dataset_hash();
+  loaded.provenance.created_unix_s = body.created_unix_s();
+  loaded.provenance.tool_version = body.tool_version();
+  loaded.format_version = file.format_version();
+  loaded.file_hash = Fnv1a64Hex(bytes);
+  return loaded;
+}
+
+LoadedModel LoadModelFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) throw ModelFileError("cannot open model file " + path);
+  std::ostringstream ss;
+  ss << f.rdbuf();
+  if (f.bad()) throw ModelFileError("cannot read model file " + path);
+  try {
+    return ParseModel(ss.str());
+  } catch (const ModelFileError& e) {
+    throw ModelFileError(path + ": " + e.what());
+  }
+}
+
+}  // namespace rockex::gp

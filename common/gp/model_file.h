@@ -1,0 +1,55 @@
+// The model artifact: save a RockMotionModel with its provenance to a
+// Protocol Buffers file (idl/model_file.proto) and load it back. Loading
+// re-factorises the covariances and checks everything; it never trusts the
+// file.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+#include "gp/predictor.h"
+#include "gp/rock_motion_model.h"
+
+namespace rockex::gp {
+
+inline constexpr std::uint32_t kModelFormatVersion = 1;
+
+// Any reason a model file cannot be written or used: unreadable, truncated,
+// corrupt (checksum), wrong magic or version, inconsistent sizes, non-finite
+// or invalid numbers, a covariance that does not factorise.
+class ModelFileError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct ModelProvenance {
+  std::string dataset_hash;                   // e.g. rig::Dataset::content_hash
+  std::int64_t created_unix_s = 0;
+  std::string tool_version;
+  std::array<double, kOutputDim> nll{};       // NLL per output at the fit (nats)
+};
+
+struct LoadedModel {
+  std::unique_ptr<RockMotionModel> model;     // never null
+  ModelProvenance provenance;
+  Eigen::VectorXd input_min, input_max;       // 8 each, training range
+  std::uint32_t format_version = 0;
+  std::string file_hash;                      // "fnv1a64:<hex>" of the file bytes: a model id
+};
+
+// The file bytes for `model`.
+std::string SerializeModel(const RockMotionModel& model, const ModelProvenance& provenance);
+// Writes SerializeModel to `path` (via a temporary file and rename, so a
+// reader never sees half a file). Throws ModelFileError on I/O failure.
+void SaveModelFile(const std::string& path, const RockMotionModel& model, const ModelProvenance& provenance);
+
+// Parses and checks file bytes; throws ModelFileError saying why not.
+LoadedModel ParseModel(std::string_view bytes);
+// Reads `path` and ParseModel; throws ModelFileError (message names the path).
+LoadedModel LoadModelFile(const std::string& path);
+
+}  // namespace rockex::gp

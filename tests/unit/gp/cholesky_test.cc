@@ -1,0 +1,42 @@
+// Jittered Cholesky: success, escalation on a singular matrix, failure as a status.
+#include "gp/cholesky.h"
+
+#include <gtest/gtest.h>
+
+namespace rockex::gp {
+namespace {
+
+TEST(CholeskyTest, PositiveDefiniteNeedsNoJitter) {
+  Eigen::Matrix2d k;
+  k << 4.0, 2.0, 2.0, 3.0;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  const CholeskyStatus s = FactorWithJitter(k, llt);
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(s.jitter, 0.0);
+  EXPECT_NEAR(Eigen::MatrixXd(llt.matrixL())(0, 0), 2.0, 1e-15);
+}
+
+TEST(CholeskyTest, SingularMatrixGetsJitter) {
+  // Rank 1: ones(3, 3); Eigen's LLT refuses the zero pivots.
+  const Eigen::MatrixXd k = Eigen::MatrixXd::Ones(3, 3);
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  const CholeskyStatus s = FactorWithJitter(k, llt);
+  ASSERT_TRUE(s.ok) << s.error;
+  EXPECT_GT(s.jitter, 0.0);
+  EXPECT_LE(s.jitter, 1e-6);
+}
+
+TEST(CholeskyTest, IndefiniteMatrixIsAStatusNotACrash) {
+  Eigen::Matrix2d k;
+  k << 1.0, 0.0, 0.0, -1.0;
+  Eigen::LLT<Eigen::MatrixXd> llt;
+  const CholeskyStatus s = FactorWithJitter(k, llt);
+  EXPECT_FALSE(s.ok);
+  EXPECT_FALSE(s.error.empty());
+  Eigen::Matrix2d bad = Eigen::Matrix2d::Identity();
+  bad(1, 0) = std::nan("");
+  EXPECT_FALSE(FactorWithJitter(bad, llt).ok);
+}
+
+}  // namespace
+}  // namespace rockex::gp

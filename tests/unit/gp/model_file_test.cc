@@ -1,0 +1,140 @@
+// Model file: round trip gives identical predictions; truncated, corrupt,
+// wrong-version and missing files are ModelFileError, never a crash.
+#include "gp/model_file.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "gp/fnv1a.h"
+#include "model_file.pb.h"
+#include "unit/gp/synthetic_data.h"
+
+namespace rockex::gp {
+namespace {
+
+std::unique_ptr<RockMotionModel> MakeModel() {
+  const auto data = testing::MakeSyntheticData(50);
+  OutputHyperparameters hs;
+  for (int j = 0; j < 3; ++j) {
+    hs[j].signal_variance = 1e-4 * (j + 1);
+    hs[j].noise_variance = 1e-6 * (j + 1);
+    hs[j].prior_mean = 0.001 * j;
+    hs[j].length_scales = Eigen::VectorXd::Constant(8, 0.5);
+    hs[j].length_scales[0] = 0.07;
+  }
+  std::string error;
+  return RockMotionModel::Create(data.inputs, data.outputs, hs, &error);
+}
+
+ModelProvenance Provenance() {
+  ModelProvenance p;
+  p.dataset_hash = "fnv1a64:0123456789abcdef";
+  p.created_unix_s = 1700000000;
+  p.tool_version = "0.1.0";
+  p.nll = {-100.5, -200.25, -50.0};
+  return p;
+}
+
+void ExpectError(const std::string& bytes, const std::string& what_part) {
+  try {
+    ParseModel(bytes);
+    ADD_FAILURE() << "no error for: " << what_part;
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find(what_part), std::string::npos) << e.what();
+  }
+}
+
+TEST(ModelFileTest, RoundTripGivesIdenticalPredictions) {
+  const auto model = MakeModel();
+  ASSERT_TRUE(model);
+  const auto path = (std::filesystem::temp_directory_path() / "rockex_model_file_test.pb").string();
+  SaveModelFile(path, *model, Provenance());
+  const LoadedModel loaded = LoadModelFile(path);
+  std::filesystem::remove(path);
+  ASSERT_TRUE(loaded.model);
+  EXPECT_EQ(loaded.format_version, kModelFormatVersion);
+  EXPECT_EQ(loaded.provenance.dataset_hash, "fnv1a64:0123456789abcdef");
+  EXPECT_EQ(loaded.provenance.created_unix_s, 1700000000);
+  EXPECT_EQ(loaded.provenance.tool_version, "0.1.0");
+  EXPECT_EQ(loaded.provenance.nll[1], -200.25);
+  EXPECT_EQ(loaded.input_min, model->input_min());
+  EXPECT_EQ(loaded.input_max, model->input_max());
+  EXPECT_EQ(loaded.file_hash.rfind("fnv1a64:", 0), 0u);
+  const auto query = testing::MakeSyntheticData(9, 42);
+  BatchPrediction a, b;
+  ASSERT_TRUE(model->Predict(query.inputs, true, a).ok);
+  ASSERT_TRUE(loaded.model->Predict(query.inputs, true, b).ok);
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.variance, b.variance);
+  EXPECT_EQ(a.mean_gradient, b.mean_gradient);
+  EXPECT_EQ(a.variance_gradient, b.variance_gradient);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(loaded.model->hyperparameters(j).length_scales, model->hyperparameters(j).length_scales);
+    EXPECT_EQ(loaded.model->hyperparameters(j).noise_variance, model->hyperparameters(j).noise_variance);
+  }
+}
+
+TEST(ModelFileTest, TruncatedFileIsAnError) {
+  const std::string bytes = SerializeModel(*MakeModel(), Provenance());
+  for (std::size_t len : {std::size_t{0}, std::size_t{1}, std::size_t{10}, bytes.size() / 2, bytes.size() - 1}) {
+    EXPECT_THROW(ParseModel(bytes.substr(0, len)), ModelFileError) << "length " << len;
+  }
+}
+
+TEST(ModelFileTest, FlippedBytesAreAnError) {
+  const std::string bytes = SerializeModel(*MakeModel(), Provenance());
+  // Every 97th byte position, one at a time, each bit pattern flipped.
+  for (std::size_t pos = 0; pos < bytes.size(); pos += 97) {
+    std::string bad = bytes;
+    bad[pos] = static_cast<char>(bad[pos] ^ 0x5a);
+    EXPECT_THROW(ParseModel(bad), ModelFileError) << "byte " << pos;
+  }
+  std::string bad = bytes;
+  bad[bytes.size() - 100] = static_cast<char>(bad[bytes.size() - 100] ^ 0x01);
+  ExpectError(bad, "checksum");
+}
+
+TEST(ModelFileTest, WrongVersionAndMagicAreErrors) {
+  rockex::model::ModelFile file;
+  ASSERT_TRUE(file.ParseFromString(SerializeModel(*MakeModel(), Provenance())));
+  file.set_format_version(kModelFormatVersion + 1);
+  ExpectError(file.SerializeAsString(), "format version 2 is not supported");
+  file.set_format_version(kModelFormatVersion);
+  file.set_magic("something else");
+  ExpectError(file.SerializeAsString(), "bad magic");
+  ExpectError("this is not a model file at all", "not a rockex model");
+}
+
+TEST(ModelFileTest, InconsistentBodyIsAnError) {
+  rockex::model::ModelFile file;
+  ASSERT_TRUE(file.ParseFromString(SerializeModel(*MakeModel(), Provenance())));
+  rockex::model::ModelBody body;
+  ASSERT_TRUE(body.ParseFromString(file.body()));
+  auto reseal = [&](const rockex::model::ModelBody& b) {
+    rockex::model::ModelFile f = file;
+    f.set_body(b.SerializeAsString());
+    f.set_body_fnv1a64(Fnv1a64(f.body()));
+    return f.SerializeAsString();
+  };
+  rockex::model::ModelBody b = body;
+  b.set_training_size(51);
+  ExpectError(reseal(b), "training inputs have the wrong size");
+  b = body;
+  b.mutable_outputs(1)->set_noise_variance(-1.0);
+  ExpectError(reseal(b), "noise variance");
+  b = body;
+  b.set_training_inputs(3, std::numeric_limits<double>::infinity());
+  ExpectError(reseal(b), "not finite");
+  b = body;
+  b.mutable_outputs(2)->mutable_length_scales()->RemoveLast();
+  ExpectError(reseal(b), "8 length scales");
+}
+
+TEST(ModelFileTest, MissingFileIsAnError) {
+  EXPECT_THROW(LoadModelFile("/nonexistent/dir/model.pb"), ModelFileError);
+}
+
+}  // namespace
+}  // namespace rockex::gp

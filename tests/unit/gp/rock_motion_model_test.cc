@@ -1,0 +1,130 @@
+// Batched prediction (eq. 8-9): equals a dense-inverse computation, input
+// gradients equal finite differences, bad input is a status.
+#include "gp/rock_motion_model.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+
+#include "unit/gp/synthetic_data.h"
+
+namespace rockex::gp {
+namespace {
+
+OutputHyperparameters Hyps() {
+  OutputHyperparameters hs;
+  const double sf2[3] = {1e-4, 8e-5, 2e-3};
+  const double sn2[3] = {3e-7, 2e-7, 3e-5};
+  const double mean[3] = {0.005, 0.001, -0.002};
+  for (int j = 0; j < 3; ++j) {
+    hs[j].signal_variance = sf2[j];
+    hs[j].noise_variance = sn2[j];
+    hs[j].prior_mean = mean[j];
+    hs[j].length_scales.resize(8);
+    hs[j].length_scales << 0.08 + 0.01 * j, 0.05, 0.6, 1.2, 0.04, 1.3 - 0.2 * j, 0.01, 0.2;
+  }
+  return hs;
+}
+
+struct Fixture {
+  testing::SyntheticData train = testing::MakeSyntheticData(80, 3);
+  testing::SyntheticData query = testing::MakeSyntheticData(7, 11);
+  std::unique_ptr<RockMotionModel> model;
+  Fixture() {
+    std::string error;
+    model = RockMotionModel::Create(train.inputs, train.outputs, Hyps(), &error);
+  }
+};
+
+TEST(RockMotionModelTest, BatchEqualsDenseInverse) {
+  Fixture f;
+  ASSERT_TRUE(f.model);
+  BatchPrediction p;
+  ASSERT_TRUE(f.model->Predict(f.query.inputs, false, p).ok);
+  ASSERT_EQ(p.mean.rows(), 7);
+  ASSERT_EQ(p.variance.cols(), 3);
+  EXPECT_EQ(p.mean_gradient.size(), 0);
+  for (int j = 0; j < 3; ++j) {
+    const GpHyperparameters h = Hyps()[j];
+    Eigen::MatrixXd k = KernelMatrix(f.train.inputs, f.train.inputs, h);
+    k.diagonal().array() += h.noise_variance;
+    const Eigen::MatrixXd kinv = k.inverse();
+    for (int i = 0; i < 7; ++i) {
+      Eigen::VectorXd ks(80);
+      for (int t = 0; t < 80; ++t) ks[t] = Kernel(f.query.inputs.row(i).transpose(), f.train.inputs.row(t).transpose(), h);
+      const double mean = h.prior_mean + ks.dot(kinv * (f.train.outputs.col(j).array() - h.prior_mean).matrix());
+      const double var = h.signal_variance - ks.dot(kinv * ks) + h.noise_variance;
+      EXPECT_NEAR(p.mean(i, j), mean, 1e-9 * std::max(1.0, std::abs(mean))) << i << "," << j;
+      EXPECT_NEAR(p.variance(i, j), var, 1e-9 * std::max(1.0, var)) << i << "," << j;
+      // Relative check too: these outputs are small numbers.
+      EXPECT_NEAR(p.mean(i, j), mean, 1e-6 * std::sqrt(h.signal_variance));
+      EXPECT_NEAR(p.variance(i, j), var, 1e-6 * h.signal_variance);
+    }
+  }
+}
+
+TEST(RockMotionModelTest, InputGradientsMatchFiniteDifferences) {
+  Fixture f;
+  ASSERT_TRUE(f.model);
+  BatchPrediction p;
+  ASSERT_TRUE(f.model->Predict(f.query.inputs, true, p).ok);
+  ASSERT_EQ(p.mean_gradient.cols(), 24);
+  ASSERT_EQ(p.variance_gradient.rows(), 7);
+  const Eigen::VectorXd half_width = (f.train.inputs.colwise().maxCoeff() - f.train.inputs.colwise().minCoeff()).transpose();
+  for (int d = 0; d < 8; ++d) {
+    const double step = 1e-5 * half_width[d];
+    Eigen::MatrixXd xp = f.query.inputs, xm = f.query.inputs;
+    xp.col(d).array() += step;
+    xm.col(d).array() -= step;
+    BatchPrediction pp, pm;
+    ASSERT_TRUE(f.model->Predict(xp, false, pp).ok);
+    ASSERT_TRUE(f.model->Predict(xm, false, pm).ok);
+    for (int j = 0; j < 3; ++j) {
+      const double sf2 = Hyps()[j].signal_variance;
+      const double len = Hyps()[j].length_scales[d];
+      for (int i = 0; i < 7; ++i) {
+        const double fd_mean = (pp.mean(i, j) - pm.mean(i, j)) / (2 * step);
+        const double fd_var = (pp.variance(i, j) - pm.variance(i, j)) / (2 * step);
+        // Scale: a derivative of order sqrt(sf2)/l (mean) or sf2/l (variance).
+        EXPECT_NEAR(p.mean_gradient(i, j * 8 + d), fd_mean, 1e-5 * std::sqrt(sf2) / len) << i << "," << j << "," << d;
+        EXPECT_NEAR(p.variance_gradient(i, j * 8 + d), fd_var, 1e-5 * sf2 / len) << i << "," << j << "," << d;
+      }
+    }
+  }
+}
+
+TEST(RockMotionModelTest, VarianceAtATrainingPointIsAboutTheNoise) {
+  Fixture f;
+  BatchPrediction p;
+  ASSERT_TRUE(f.model->Predict(f.train.inputs.topRows(3), false, p).ok);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_GE(p.variance(0, j), Hyps()[j].noise_variance);
+    EXPECT_LT(p.variance(0, j), Hyps()[j].noise_variance + 0.5 * Hyps()[j].signal_variance);
+  }
+}
+
+TEST(RockMotionModelTest, BadInputIsAStatus) {
+  Fixture f;
+  BatchPrediction p;
+  EXPECT_FALSE(f.model->Predict(Eigen::MatrixXd::Zero(2, 7), false, p).ok);
+  EXPECT_FALSE(f.model->Predict(Eigen::MatrixXd::Zero(0, 8), false, p).ok);
+  Eigen::MatrixXd x = f.query.inputs;
+  x(1, 2) = std::nan("");
+  const PredictStatus s = f.model->Predict(x, false, p);
+  EXPECT_FALSE(s.ok);
+  EXPECT_FALSE(s.error.empty());
+}
+
+TEST(RockMotionModelTest, CreateRejectsWrongShapes) {
+  std::string error;
+  EXPECT_THROW(RockMotionModel::Create(Eigen::MatrixXd::Zero(5, 8), Eigen::MatrixXd::Zero(4, 3), Hyps(), &error),
+               std::invalid_argument);
+  OutputHyperparameters bad = Hyps();
+  bad[1].noise_variance = 0.0;
+  EXPECT_THROW(RockMotionModel::Create(Eigen::MatrixXd::Zero(5, 8), Eigen::MatrixXd::Zero(5, 3), bad, &error),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockex::gp
