@@ -1,0 +1,105 @@
+// Dataset CSV: parse, round trip, and every rejection with its line number.
+#include "rig/dataset.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+namespace rockex::rig {
+namespace {
+
+const std::string kHeader = "x_rb,z_rb,theta_r,theta_b,lambda_r,phi,dL_b,dtheta_b,dx_rb,dz_rb,dtheta_r";
+const std::string kRow = "-0.1,0.02,0.1,0.5,0.08,0.3,0.015,-0.05,0.004,0.001,0.02";
+
+int ErrorLine(const std::string& text, std::string* reason = nullptr, Eigen::Index min_rows = 1) {
+  try {
+    ParseDataset(text, "d.csv", min_rows);
+  } catch (const DatasetError& e) {
+    if (reason != nullptr) *reason = e.what();
+    return e.line();
+  }
+  return -1;
+}
+
+TEST(DatasetTest, ParsesRowsAndOptionalColumns) {
+  const Dataset d = ParseDataset(kHeader + "\n" + kRow + "\r\n\n" + kRow + "\n");
+  ASSERT_EQ(d.size(), 2);
+  EXPECT_FALSE(d.has_episodes());
+  EXPECT_DOUBLE_EQ(d.inputs(0, 0), -0.1);
+  EXPECT_DOUBLE_EQ(d.inputs(1, 7), -0.05);
+  EXPECT_DOUBLE_EQ(d.outputs(0, 2), 0.02);
+  EXPECT_EQ(d.content_hash.rfind("fnv1a64:", 0), 0u);
+
+  const Dataset e = ParseDataset(kHeader + ",episode,rock_id\n" + kRow + ",3,rock_A\n" + kRow + ",4,big rock\n");
+  ASSERT_TRUE(e.has_episodes());
+  EXPECT_EQ(e.episode[1], 4);
+  EXPECT_EQ(e.rock_id[0], "rock_A");
+  EXPECT_EQ(e.rock_id[1], "big rock");
+}
+
+TEST(DatasetTest, RoundTripIsExact) {
+  Dataset d;
+  d.inputs = Eigen::MatrixXd::Random(5, 8) * 0.1;
+  d.outputs = Eigen::MatrixXd::Random(5, 3) * 1e-3;
+  d.episode = {0, 0, 1, 1, 2};
+  d.rock_id = {"a", "a", "b", "b", "c"};
+  const auto path = (std::filesystem::temp_directory_path() / "rockex_dataset_test.csv").string();
+  WriteDataset(d, path);
+  const Dataset back = ReadDataset(path);
+  std::filesystem::remove(path);
+  EXPECT_EQ(back.inputs, d.inputs);
+  EXPECT_EQ(back.outputs, d.outputs);
+  EXPECT_EQ(back.episode, d.episode);
+  EXPECT_EQ(back.rock_id, d.rock_id);
+}
+
+TEST(DatasetTest, RejectionsNameTheLine) {
+  std::string why;
+  EXPECT_EQ(ErrorLine("x_rb,z_rb\n" + kRow + "\n", &why), 1);
+  EXPECT_NE(why.find("wrong header"), std::string::npos) << why;
+  EXPECT_NE(why.find("d.csv:1"), std::string::npos) << why;
+
+  EXPECT_EQ(ErrorLine(kHeader + "\n" + kRow + "\n" + kRow + ",7\n", &why), 3);
+  EXPECT_NE(why.find("12 cells, expected 11"), std::string::npos) << why;
+
+  EXPECT_EQ(ErrorLine(kHeader + "\n" + kRow + "\n\n-0.1,abc,0.1,0.5,0.08,0.3,0.015,-0.05,0.004,0.001,0.02\n", &why), 4);
+  EXPECT_NE(why.find("column z_rb: 'abc' is not a number"), std::string::npos) << why;
+
+  EXPECT_EQ(ErrorLine(kHeader + "\n-0.1,0.02,nan,0.5,0.08,0.3,0.015,-0.05,0.004,0.001,0.02\n", &why), 2);
+  EXPECT_NE(why.find("theta_r"), std::string::npos) << why;
+  EXPECT_EQ(ErrorLine(kHeader + "\n-0.1,0.02,0.1,inf,0.08,0.3,0.015,-0.05,0.004,0.001,0.02\n"), 2);
+  EXPECT_EQ(ErrorLine(kHeader + "\n-0.1,0.02,0.1,1e999,0.08,0.3,0.015,-0.05,0.004,0.001,0.02\n"), 2);
+  EXPECT_EQ(ErrorLine(kHeader + "\n-0.1,,0.1,0.5,0.08,0.3,0.015,-0.05,0.004,0.001,0.02\n", &why), 2);
+  EXPECT_NE(why.find("empty cell"), std::string::npos) << why;
+  EXPECT_EQ(ErrorLine(kHeader + "\n0.1x,0.02,0.1,0.5,0.08,0.3,0.015,-0.05,0.004,0.001,0.02\n"), 2);
+
+  EXPECT_EQ(ErrorLine(kHeader + ",episode,rock_id\n" + kRow + ",1.5,r\n", &why), 2);
+  EXPECT_NE(why.find("episode"), std::string::npos) << why;
+
+  EXPECT_EQ(ErrorLine(kHeader + "\n" + kRow + "\n", &why, 5), 0);
+  EXPECT_NE(why.find("too few rows: 1, need at least 5"), std::string::npos) << why;
+  EXPECT_EQ(ErrorLine("", &why), 1);
+}
+
+TEST(DatasetTest, MissingFileIsADatasetError) {
+  try {
+    ReadDataset("/nonexistent/data.csv");
+    FAIL();
+  } catch (const DatasetError& e) {
+    EXPECT_EQ(e.line(), 0);
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/data.csv"), std::string::npos);
+  }
+}
+
+TEST(DatasetTest, InputFiles) {
+  const Eigen::MatrixXd x = ParseInputs(InputsHeader() + "\n1,2,3,4,5,6,7,8\n");
+  ASSERT_EQ(x.rows(), 1);
+  EXPECT_EQ(x(0, 7), 8.0);
+  EXPECT_EQ(InputsHeader(), "x_rb,z_rb,theta_r,theta_b,lambda_r,phi,dL_b,dtheta_b");
+  EXPECT_EQ(DatasetHeader(false), kHeader);
+  EXPECT_THROW(ParseInputs(kHeader + "\n" + kRow + "\n"), DatasetError);
+  EXPECT_THROW(ParseInputs(InputsHeader() + "\n1,2,3,4,5,6,7\n"), DatasetError);
+}
+
+}  // namespace
+}  // namespace rockex::rig
