@@ -1,0 +1,62 @@
+// The GP-UKF transition (paper eq. 16-17) as a batched UKF transition model:
+// all 2n+1 sigma points go to the rock-motion model in ONE Predict call.
+//
+//   xi_i = [x_i(0..4), phi, dL_b, dtheta_b]                          (eq. 19)
+//   f(x_i, u) = x_i + [GP_mu(xi_i); dtheta_b; 0]                     (eq. 16)
+//   Q = diag(v_x, v_z, v_theta, sigma_theta^2, sigma_lambda^2)       (eq. 17)
+// where v = GP predictive variance (latent + noise), chosen by
+// ProcessNoiseMode:
+//   kAtMeanPoint  v = GP_Sigma(xi_0), the variance at the mean sigma point
+//                 (literally eq. 17: GP_Sigma(xi_{k-1}) at the estimate);
+//   kWeightedMean v = max(sum_i Wm_i GP_Sigma(xi_i), min_i GP_Sigma(xi_i)),
+//                 the unscented estimate of E[GP_Sigma] (the expected-variance
+//                 term of the law of total variance); the floor guards against
+//                 negative Wm_0 making it non-positive.
+// lambda_r in the GP input is clamped to [min_length_m, max_length_m]: a
+// sigma point may spread below zero, and the GP is only meaningful on its
+// training range. The propagated lambda_r itself is unchanged (eq. 16).
+#pragma once
+
+#include "gp/predictor.h"
+#include "ukf/models.h"
+#include "ukf/rock_state.h"
+
+namespace rockex::ukf {
+
+enum class ProcessNoiseMode { kAtMeanPoint, kWeightedMean };
+
+struct GpTransitionConfig {
+  ProcessNoiseMode noise_mode = ProcessNoiseMode::kAtMeanPoint;
+  double bucket_angle_variance = 1e-6;  // sigma_theta^2 (rad^2): bucket angle tracking error per step
+  double length_variance = 0.0;         // sigma_lambda^2 (m^2): 0 in the paper (constant rock)
+  double min_length_m = 0.01;           // lambda_r clamp for GP inputs, > 0
+  double max_length_m = 1.0;
+};
+
+class GpTransition final : public TransitionModel {
+ public:
+  // Keeps a reference to `predictor` (must outlive this). Throws
+  // std::invalid_argument on negative variances or 0 < min_length_m < max_length_m violated.
+  GpTransition(gp::BatchPredictor& predictor, GpTransitionConfig config);
+
+  // control = u (3). Returns kModelFailed with the predictor's error when
+  // Predict returns !ok or a reply of the wrong shape.
+  FilterStatus Propagate(const Eigen::MatrixXd& sigma_points, const Eigen::VectorXd& control,
+                         const Eigen::VectorXd& mean_weights, Eigen::MatrixXd& propagated,
+                         Eigen::MatrixXd& process_noise) override;
+
+  // Number of Predict calls made so far (1 per Propagate).
+  long predict_calls() const { return predict_calls_; }
+  // The model reply of the last successful Propagate (row 0 = mean sigma point).
+  const gp::BatchPrediction& last_prediction() const { return prediction_; }
+  const GpTransitionConfig& config() const { return config_; }
+
+ private:
+  gp::BatchPredictor& predictor_;
+  GpTransitionConfig config_;
+  Eigen::MatrixXd inputs_;
+  gp::BatchPrediction prediction_;
+  long predict_calls_ = 0;
+};
+
+}  // namespace rockex::ukf
