@@ -1,0 +1,6 @@
+# Unit tests of rockex_recording, and the reference check against the npm MCAP libraries.
+rockex_test(NAME recording_crc32_test SOURCES crc32_test.cc DEPS rockex_recording)
+rockex_test(NAME recording_path_test SOURCES recording_path_test.cc DEPS rockex_recording)
+rockex_test(NAME recording_mcap_writer_test SOURCES mcap_writer_test.cc DEPS rockex_recording)
+rockex_test(NAME recording_mcap_validate_test SOURCES mcap_validate_test.cc DEPS rockex_recording)
+rockex_test(NAME recording_mcap_recover_test SOURCES mcap_recover_test.cc DEPS rockex_recording)
