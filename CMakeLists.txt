@@ -41,11 +41,18 @@ enable_testing()
 add_subdirectory(idl)
 
 # Packages are discovered, so a new package is one folder with its own
-# CMakeLists.txt and no edit here.
+# CMakeLists.txt and no edit here. ROCKEX_PACKAGES restricts the build to some
+# of them (e.g. "common/util;common/dds;tests/integration/dds") while others
+# are half-written.
+set(ROCKEX_PACKAGES "" CACHE STRING "Only these package folders; empty: all")
 foreach(area common services tests/unit tests/integration tests/system tests/bench)
   file(GLOB _pkgs LIST_DIRECTORIES true CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${area}/*)
   list(SORT _pkgs)
   foreach(_pkg ${_pkgs})
+    file(RELATIVE_PATH _rel ${CMAKE_SOURCE_DIR} ${_pkg})
+    if(ROCKEX_PACKAGES AND NOT _rel IN_LIST ROCKEX_PACKAGES)
+      continue()
+    endif()
     if(IS_DIRECTORY ${_pkg} AND EXISTS ${_pkg}/CMakeLists.txt)
       add_subdirectory(${_pkg})
     endif()

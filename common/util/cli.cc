@@ -33,6 +33,10 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
                  "Cyclone DDS configuration: file URI or inline XML (env CYCLONEDDS_URI)");
 }
 
+int ExitCodeFor(const std::exception& e) {
+  return dynamic_cast<const UsageErrorTag*>(&e) != nullptr ? kUsageError : 1;
+}
+
 std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);

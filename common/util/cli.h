@@ -3,6 +3,7 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <exception>
 #include <optional>
 #include <string>
 
@@ -24,5 +25,14 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv);
 
 // Exit code for a usage/configuration error detected after parsing.
 inline constexpr int kUsageError = 2;
+
+// Mixed into exceptions that mean "the user's flags or configuration are
+// wrong" (a malformed Cyclone config, say): binaries exit with kUsageError.
+struct UsageErrorTag {
+  virtual ~UsageErrorTag() = default;
+};
+
+// Exit code for an exception escaping a command: 2 for usage errors, else 1.
+int ExitCodeFor(const std::exception& e);
 
 }  // namespace rockex::util

@@ -1,8 +1,28 @@
 # The rockex CLI: main.cc plus every cmd_*.cc (each registers a subcommand).
-file(GLOB _cmds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+# A command file may declare the libraries it needs with a line
+#   // rockex-cli-requires: rockex_sim rockex_gp
+# and is left out when one of them is not part of this build (ROCKEX_PACKAGES).
+file(GLOB _all_cmds CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cc)
+set(_cmds)
+foreach(_cmd ${_all_cmds})
+  file(STRINGS ${_cmd} _req REGEX "^// rockex-cli-requires:" LIMIT_COUNT 1)
+  set(_ok TRUE)
+  if(_req)
+    string(REGEX REPLACE "^// rockex-cli-requires:[ ]*" "" _req "${_req}")
+    string(REPLACE " " ";" _req "${_req}")
+    foreach(_t ${_req})
+      if(NOT TARGET ${_t})
+        set(_ok FALSE)
+      endif()
+    endforeach()
+  endif()
+  if(_ok)
+    list(APPEND _cmds ${_cmd})
+  endif()
+endforeach()
 set(_libs rockex_util)
-foreach(_lib rockex_dds rockex_rpc rockex_gp rockex_rig rockex_ukf rockex_control rockex_natnet
-             rockex_recording rockex_sim rockex_proto rockex_model_client rockex_services)
+foreach(_lib rockex_dds rockex_gp rockex_rig rockex_ukf rockex_control rockex_natnet
+             rockex_recording rockex_sim rockex_proto rockex_services)
   if(TARGET ${_lib})
     list(APPEND _libs ${_lib})
   endif()

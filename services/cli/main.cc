@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
         return run();
       } catch (const std::exception& e) {
         std::cerr << "rockex " << sub->get_name() << ": error: " << e.what() << "\n";
-        return 1;
+        return util::ExitCodeFor(e);
       }
     }
   }
