@@ -34,6 +34,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 
 #include "natnet/frame.h"
 #include "natnet/version.h"
