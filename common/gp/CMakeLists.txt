@@ -2,5 +2,5 @@
 # fitting, batched prediction) and its model file.
 rockex_library(NAME rockex_gp
   SOURCES kernel.cc cholesky.cc marginal_likelihood.cc gaussian_process.cc training.cc
-          rock_motion_model.cc model_file.cc
+          rock_motion_model.cc model_file.cc metrics.cc
   DEPS Eigen3::Eigen NLopt::nlopt rockex_proto)

@@ -1,0 +1,164 @@
+// GP benchmarks: NLL+gradient evaluation and training time per output vs N,
+// batched prediction (mean + variance, 3 outputs) vs batch size, with the
+// point-by-point prediction as the in-run baseline.
+//   gp_bench [benchmark flags]
+//   gp_bench --write_data=DIR   writes the synthetic datasets (synthetic_<N>.csv,
+//                               query_11.csv) for sklearn_baseline.py and exits
+#include <benchmark/benchmark.h>
+
+#include <cstring>
+#include <iostream>
+#include <map>
+#include <string>
+
+#include "gp/marginal_likelihood.h"
+#include "gp/rock_motion_model.h"
+#include "gp/training.h"
+#include "rig/dataset.h"
+#include "unit/gp/synthetic_data.h"
+
+namespace {
+
+using namespace rockex::gp;
+
+const testing::SyntheticData& Data(int n) {
+  static std::map<int, testing::SyntheticData> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) it = cache.emplace(n, testing::MakeSyntheticData(n, 7)).first;
+  return it->second;
+}
+
+const testing::SyntheticData& Queries(int n) {
+  static std::map<int, testing::SyntheticData> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) it = cache.emplace(n, testing::MakeSyntheticData(n, 1234)).first;
+  return it->second;
+}
+
+// Hyperparameters of the order the fit finds on this data (raw units).
+OutputHyperparameters TypicalHyperparameters() {
+  OutputHyperparameters hs;
+  const double sf2[3] = {1e-4, 5e-5, 1e-3};
+  const double sn2[3] = {2.5e-7, 2.5e-7, 2.5e-5};
+  for (int j = 0; j < 3; ++j) {
+    hs[j].signal_variance = sf2[j];
+    hs[j].noise_variance = sn2[j];
+    hs[j].length_scales.resize(8);
+    hs[j].length_scales << 0.1, 0.06, 0.8, 2.0, 0.07, 1.5, 0.02, 0.2;
+  }
+  return hs;
+}
+
+const RockMotionModel& Model(int n) {
+  static std::map<int, std::unique_ptr<RockMotionModel>> cache;
+  auto it = cache.find(n);
+  if (it == cache.end()) {
+    std::string error;
+    it = cache.emplace(n, RockMotionModel::Create(Data(n).inputs, Data(n).outputs, TypicalHyperparameters(), &error))
+             .first;
+  }
+  return *it->second;
+}
+
+void BM_NllWithGradient(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto& d = Data(n);
+  const Eigen::VectorXd y = d.outputs.col(0);
+  for (auto _ : state) {
+    const NllResult r = NegativeLogMarginalLikelihood(d.inputs, y, TypicalHyperparameters()[0], true);
+    benchmark::DoNotOptimize(r.value);
+  }
+}
+BENCHMARK(BM_NllWithGradient)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+// One output (dx_rb), 1 restart (the deterministic start), <= 100 evaluations.
+void BM_TrainOneOutput(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto& d = Data(n);
+  const Eigen::VectorXd y = d.outputs.col(0);
+  FitOptions o;
+  o.restarts = 1;
+  o.max_evaluations = 100;
+  GpFitResult r;
+  for (auto _ : state) {
+    r = FitGaussianProcess(d.inputs, y, o);
+    benchmark::DoNotOptimize(r.nll);
+  }
+  state.counters["nll"] = r.nll;
+  state.counters["nll_per_point"] = r.nll / n;
+  state.counters["evaluations"] = r.evaluations;
+}
+BENCHMARK(BM_TrainOneOutput)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Iterations(1)->Unit(benchmark::kMillisecond);
+
+void BM_PredictBatch(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int batch = static_cast<int>(state.range(1));
+  const RockMotionModel& model = Model(n);
+  const Eigen::MatrixXd& q = Queries(batch).inputs;
+  BatchPrediction p;
+  for (auto _ : state) {
+    const PredictStatus s = model.PredictBatch(q, false, p);
+    benchmark::DoNotOptimize(p.variance.data());
+    if (!s.ok) state.SkipWithError(s.error.c_str());
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+BENCHMARK(BM_PredictBatch)
+    ->ArgsProduct({{250, 500, 1000, 2000}, {1, 11, 64, 1024}})
+    ->Unit(benchmark::kMicrosecond);
+
+// Baseline: the same 11 points predicted one call at a time.
+void BM_PredictPointwise11(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const RockMotionModel& model = Model(n);
+  const Eigen::MatrixXd& q = Queries(11).inputs;
+  BatchPrediction p;
+  for (auto _ : state) {
+    for (int i = 0; i < 11; ++i) {
+      model.PredictBatch(q.row(i), false, p);
+      benchmark::DoNotOptimize(p.variance.data());
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * 11);
+}
+BENCHMARK(BM_PredictPointwise11)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMicrosecond);
+
+void BM_PredictBatchWithGradient(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const RockMotionModel& model = Model(n);
+  const Eigen::MatrixXd& q = Queries(11).inputs;
+  BatchPrediction p;
+  for (auto _ : state) {
+    model.PredictBatch(q, true, p);
+    benchmark::DoNotOptimize(p.variance_gradient.data());
+  }
+}
+BENCHMARK(BM_PredictBatchWithGradient)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+int WriteData(const std::string& dir) {
+  for (int n : {250, 500, 1000, 2000, 5000}) {
+    rockex::rig::Dataset d;
+    d.inputs = Data(n).inputs;
+    d.outputs = Data(n).outputs;
+    rockex::rig::WriteDataset(d, dir + "/synthetic_" + std::to_string(n) + ".csv");
+  }
+  rockex::rig::Dataset q;
+  q.inputs = Queries(11).inputs;
+  q.outputs = Queries(11).outputs;
+  rockex::rig::WriteDataset(q, dir + "/query_11.csv");
+  std::cout << "wrote synthetic_{250,500,1000,2000,5000}.csv and query_11.csv to " << dir << "\n";
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i) {
+    if (std::strncmp(argv[i], "--write_data=", 13) == 0) return WriteData(argv[i] + 13);
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
