@@ -1,4 +1,4 @@
-#include "process.h"
+#include "util/process.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -15,7 +15,7 @@
 
 extern char** environ;
 
-namespace rockex::test {
+namespace rockex::util {
 
 Process::Process(std::vector<std::string> argv, std::vector<std::string> env, const std::string& stderr_path) {
   int pipefd[2];
@@ -127,21 +127,12 @@ std::optional<int> Process::Wait(std::chrono::milliseconds timeout) {
   }
 }
 
+void Process::CloseStdout() {
+  if (out_fd_ >= 0) close(out_fd_);
+  out_fd_ = -1;
+  eof_ = true;
+}
+
 bool Process::Running() { return pid_ > 0 && !Wait(std::chrono::milliseconds(0)); }
 
-std::string BinPath(const std::string& name) {
-  const char* bin = std::getenv("ROCKEX_BIN");
-  if (bin != nullptr) return std::string(bin) + "/" + name;
-  return (std::filesystem::current_path() / "bin" / name).string();
-}
-
-std::string TestBinPath(const std::string& name) {
-  return (std::filesystem::canonical("/proc/self/exe").parent_path() / name).string();
-}
-
-int TestDomain() {
-  // Domains 1..200, from the pid: parallel ctest runs do not hear each other.
-  return 1 + static_cast<int>(getpid() % 200);
-}
-
-}  // namespace rockex::test
+}  // namespace rockex::util

@@ -1,6 +1,6 @@
-// Child processes for integration tests: spawn a real binary, read its
-// stdout line by line, send it signals, wait with a timeout. The destructor
-// kills what is still running, so a failing test leaves nothing behind.
+// Child processes: spawn a real binary, read its stdout line by line, send
+// it signals, wait with a timeout. The destructor kills what is still
+// running, so a failing test or an aborted campaign leaves nothing behind.
 #pragma once
 
 #include <sys/types.h>
@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace rockex::test {
+namespace rockex::util {
 
 class Process {
  public:
@@ -33,6 +33,8 @@ class Process {
   // Exit code (128+signal when killed), or nullopt if still running at timeout.
   std::optional<int> Wait(std::chrono::milliseconds timeout);
   bool Running();
+  // Closes our end of the child's stdout (a child that keeps writing gets SIGPIPE).
+  void CloseStdout();
 
  private:
   pid_t pid_ = -1;
@@ -42,11 +44,4 @@ class Process {
   std::optional<int> exit_code_;
 };
 
-// Path of a built binary: $ROCKEX_BIN/<name> (set by ctest), else build/bin.
-std::string BinPath(const std::string& name);
-// Path of a test helper binary next to the running test.
-std::string TestBinPath(const std::string& name);
-// A DDS domain id private to this test process (tests run in parallel).
-int TestDomain();
-
-}  // namespace rockex::test
+}  // namespace rockex::util
