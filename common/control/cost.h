@@ -1,0 +1,39 @@
+// The capture cost of the paper's controller (eq. 21-22) and its gradient
+// with respect to the command, from one GP prediction.
+//
+//   xi(x^, u) = [x^_rb, z^_rb, theta^_r, theta^_b, lambda^_r, phi, dL_b, dtheta_b]   (eq. 19)
+//   J(u | x^) = E[(x_rb + dx_rb)^2 + (z_rb + dz_rb)^2]                               (eq. 21)
+//             = Var[dx_rb] + Var[dz_rb] + (x_rb + E[dx_rb])^2 + (z_rb + E[dz_rb])^2  (eq. 22)
+// in m^2; x_rb = x_rock - x_bucket_ref, so x_rb + dx_rb is the next relative position.
+//   dJ/du_k = dVar_x/du_k + dVar_z/du_k + 2 (x_rb + E dx) dE dx/du_k + 2 (z_rb + E dz) dE dz/du_k,
+// where d/du_k is the GP input-gradient column 5 + k (d xi / d u picks columns 5, 6, 7).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "gp/predictor.h"
+#include "ukf/rock_state.h"
+
+namespace rockex::control {
+
+using ukf::Command;
+using ukf::RockState;
+using GpInput = Eigen::Matrix<double, 1, gp::kInputDim>;
+
+GpInput BuildGpInput(const RockState& x_hat, const Command& u);
+
+// mean, variance: one prediction row [dx_rb, dz_rb, dtheta_r] (m, m, rad; m^2, m^2, rad^2).
+double CaptureCost(double x_rb_m, double z_rb_m, const Eigen::Vector3d& mean, const Eigen::Vector3d& variance);
+
+// mean_gradient, variance_gradient: one row (1 x 24) of BatchPrediction's
+// gradient matrices (column j*8 + d = d output_j / d xi_d). Returns dJ/du.
+Eigen::Vector3d CaptureCostGradient(double x_rb_m, double z_rb_m, const Eigen::Vector3d& mean,
+                                    const Eigen::Ref<const Eigen::RowVectorXd>& mean_gradient,
+                                    const Eigen::Ref<const Eigen::RowVectorXd>& variance_gradient);
+
+// The residual r = [x_rb + E dx_rb, z_rb + E dz_rb] and its Jacobian dr/du (2 x 3),
+// for Gauss-Newton models of J.
+Eigen::Matrix<double, 2, 3> ResidualJacobian(const Eigen::Ref<const Eigen::RowVectorXd>& mean_gradient);
+Eigen::RowVector3d VarianceSumGradient(const Eigen::Ref<const Eigen::RowVectorXd>& variance_gradient);
+
+}  // namespace rockex::control

@@ -1,0 +1,56 @@
+// Model-based ENGAGE policy (argmin J each step).
+#include "control/model_engage.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace rockex::control {
+
+ModelEngagePolicy::ModelEngagePolicy(CaptureOptimizer& optimizer, ModelEngageConfig config)
+    : optimizer_(optimizer), config_(config) {
+  if (!(config_.capture_radius_m > 0.0) || !(config_.lost_radius_m > config_.capture_radius_m) ||
+      !(config_.step_duration_s > 0.0)) {
+    throw std::invalid_argument("ModelEngagePolicy: need 0 < capture_radius < lost_radius and duration > 0");
+  }
+}
+
+EngageOutcome ModelEngagePolicy::Step(const ControllerInputs& in, int) {
+  EngageOutcome out;
+  const double r_r = std::hypot(in.estimate(ukf::kXrb), in.estimate(ukf::kZrb));
+  char buf[96];
+  if (r_r < config_.capture_radius_m) {
+    std::snprintf(buf, sizeof buf, "captured: r_R %.4f m < r_S %.4f m", r_r, config_.capture_radius_m);
+    out.kind = EngageOutcome::Kind::kCaptured;
+    out.reason = buf;
+    return out;
+  }
+  if (r_r > config_.lost_radius_m) {
+    std::snprintf(buf, sizeof buf, "rock too far: r_R %.4f m > %.4f m", r_r, config_.lost_radius_m);
+    out.kind = EngageOutcome::Kind::kFailed;
+    out.reason = buf;
+    return out;
+  }
+  OptimizeResult opt = optimizer_.Optimize(in.estimate);
+  if (!opt.ok) {
+    out.kind = EngageOutcome::Kind::kStop;
+    out.reason = "optimizer: " + opt.error;
+    out.optimization = std::move(opt);
+    return out;
+  }
+  const double phi = opt.u(ukf::kPhi), dl = opt.u(ukf::kDlB);
+  out.kind = EngageOutcome::Kind::kMove;
+  out.move = {MoveKind::kRelative, dl * std::cos(phi), dl * std::sin(phi), opt.u(ukf::kDthetaB),
+              config_.step_duration_s};
+  std::snprintf(buf, sizeof buf, "engage: argmin J = %.3g m^2", opt.cost);
+  out.reason = buf;
+  out.optimization = std::move(opt);
+  return out;
+}
+
+std::unique_ptr<StageMachine> MakeModelController(CaptureOptimizer& optimizer, StageMachineConfig config,
+                                                  ModelEngageConfig engage) {
+  return std::make_unique<StageMachine>(std::move(config), std::make_unique<ModelEngagePolicy>(optimizer, engage));
+}
+
+}  // namespace rockex::control

@@ -1,0 +1,248 @@
+// Batched multi-start Gauss-Newton trust-region minimisation of the capture cost.
+#include "control/optimizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <iterator>
+#include <limits>
+#include <nlopt.hpp>
+#include <stdexcept>
+#include <vector>
+
+namespace rockex::control {
+
+namespace {
+
+double Halton(int index, int base) {
+  double f = 1.0, r = 0.0;
+  for (int i = index; i > 0; i /= base) {
+    f /= base;
+    r += f * (i % base);
+  }
+  return r;
+}
+
+// One evaluated point, with what the local model needs.
+struct Point {
+  Command u = Command::Zero();
+  double cost = std::numeric_limits<double>::infinity();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();  // dJ/du
+  Eigen::Matrix3d gauss_newton = Eigen::Matrix3d::Zero();  // 2 (g_s^T g_s + A^T A)
+};
+
+struct Start {
+  Point at;
+  double radius = 0.0;  // trust radius, box-normalised
+  bool active = true;
+  Eigen::Matrix3d correction = Eigen::Matrix3d::Zero();  // SR1 secant correction of the GN Hessian
+  int first_trial = 0;  // row of its first trial in the round's batch
+};
+
+// Quadratic model q(d) = g d + 1/2 d^T H d, for NLopt.
+struct Quadratic {
+  Eigen::Vector3d g;
+  Eigen::Matrix3d h;
+  static double Eval(unsigned, const double* d, double* grad, void* data) {
+    const Quadratic* q = static_cast<const Quadratic*>(data);
+    const Eigen::Map<const Eigen::Vector3d> dv(d);
+    const Eigen::Vector3d hd = q->h * dv;
+    if (grad != nullptr) {
+      for (int i = 0; i < 3; ++i) grad[i] = q->g(i) + hd(i);
+    }
+    return q->g.dot(dv) + 0.5 * dv.dot(hd);
+  }
+};
+
+// Trust radii tried per start and round, as multiples of its current radius:
+// one batched call evaluates them all (a batched backtracking / expansion).
+constexpr double kRadiusFactors[] = {2.0, 1.0, 0.5, 0.25, 0.125, 0.0625};
+constexpr int kTrialsPerStart = static_cast<int>(std::size(kRadiusFactors));
+
+}  // namespace
+
+CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfig config)
+    : predictor_(predictor), config_(config) {
+  const CommandBounds& b = config_.bounds;
+  if (!(b.phi_max_rad > b.phi_min_rad) || !(b.dl_max_m > 0.0) || !(b.dtheta_max_rad >= b.dtheta_min_rad) ||
+      !std::isfinite(b.phi_min_rad) || !std::isfinite(b.phi_max_rad) || !std::isfinite(b.dl_max_m) ||
+      !std::isfinite(b.dtheta_min_rad) || !std::isfinite(b.dtheta_max_rad)) {
+    throw std::invalid_argument("CaptureOptimizer: invalid command bounds");
+  }
+  if (config_.candidate_count < 17 || config_.refine_starts < 0 || config_.max_predict_calls < 1 ||
+      !(config_.initial_trust_radius > 0.0) || !(config_.min_trust_radius > 0.0) ||
+      !(config_.start_separation >= 0.0)) {
+    throw std::invalid_argument("CaptureOptimizer: invalid optimizer settings");
+  }
+  lower_ << b.phi_min_rad, 0.0, b.dtheta_min_rad;
+  upper_ << b.phi_max_rad, b.dl_max_m, b.dtheta_max_rad;
+  const Eigen::Vector3d span = upper_ - lower_;
+  candidates_.resize(config_.candidate_count, 3);
+  const double dtheta_mid = std::clamp(0.0, b.dtheta_min_rad, b.dtheta_max_rad);
+  constexpr int kDirections = 16;
+  for (int i = 0; i < kDirections; ++i) {
+    candidates_.row(i) << lower_(0) + span(0) * (i + 0.5) / kDirections, b.dl_max_m, dtheta_mid;
+  }
+  candidates_.row(kDirections) << std::clamp(0.0, lower_(0), upper_(0)), 0.0, dtheta_mid;
+  for (int i = kDirections + 1; i < config_.candidate_count; ++i) {
+    const int h = i - kDirections;  // Halton index >= 1
+    candidates_.row(i) << lower_(0) + span(0) * Halton(h, 2), span(1) * Halton(h, 3),
+        lower_(2) + span(2) * Halton(h, 5);
+  }
+}
+
+OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
+  if (!x_hat.allFinite()) throw std::invalid_argument("CaptureOptimizer::Optimize: non-finite estimate");
+  OptimizeResult result;
+  const double x_rb = x_hat(ukf::kXrb), z_rb = x_hat(ukf::kZrb);
+  const Eigen::Vector3d span = (upper_ - lower_).cwiseMax(1e-12);
+
+  Eigen::MatrixXd inputs;
+  gp::BatchPrediction pred;
+  // Evaluates the commands in `us` (rows) in one batched call.
+  auto evaluate = [&](const Eigen::MatrixXd& us, std::vector<Point>& out) -> bool {
+    inputs.resize(us.rows(), gp::kInputDim);
+    for (Eigen::Index i = 0; i < us.rows(); ++i) inputs.row(i) << x_hat.transpose(), us.row(i);
+    ++result.predict_calls;
+    ++total_predict_calls_;
+    result.evaluations += static_cast<int>(us.rows());
+    const gp::PredictStatus st = predictor_.Predict(inputs, /*want_gradient=*/true, pred);
+    if (!st.ok) {
+      result.error = "predict failed: " + st.error;
+      return false;
+    }
+    const Eigen::Index n = us.rows();
+    const int g = gp::kOutputDim * gp::kInputDim;
+    if (pred.mean.rows() != n || pred.mean.cols() != 3 || pred.variance.rows() != n || pred.variance.cols() != 3 ||
+        pred.mean_gradient.rows() != n || pred.mean_gradient.cols() != g || pred.variance_gradient.rows() != n ||
+        pred.variance_gradient.cols() != g) {
+      result.error = "predict returned a reply of the wrong shape (gradients requested)";
+      return false;
+    }
+    if (!pred.mean.allFinite() || !pred.variance.allFinite() || !pred.mean_gradient.allFinite() ||
+        !pred.variance_gradient.allFinite()) {
+      result.error = "predict returned non-finite values";
+      return false;
+    }
+    out.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) {
+      Point& p = out[i];
+      p.u = us.row(i).transpose();
+      p.mean = pred.mean.row(i).transpose();
+      p.variance = pred.variance.row(i).transpose();
+      p.cost = CaptureCost(x_rb, z_rb, p.mean, p.variance);
+      // J = s^2 + |r|^2 with s = sqrt(Var dx + Var dz): Gauss-Newton Hessian of
+      // the sum of squares, so the variance term has curvature too.
+      const Eigen::Vector2d r(x_rb + p.mean(0), z_rb + p.mean(1));
+      const Eigen::Matrix<double, 2, 3> a = ResidualJacobian(pred.mean_gradient.row(i));
+      const Eigen::RowVector3d gv = VarianceSumGradient(pred.variance_gradient.row(i));
+      const double sv = std::sqrt(std::max(p.variance(0) + p.variance(1), 1e-300));
+      const Eigen::RowVector3d gs = gv / (2.0 * sv);
+      p.gradient = (gv + 2.0 * r.transpose() * a).transpose();
+      p.gauss_newton = 2.0 * (gs.transpose() * gs + a.transpose() * a);
+    }
+    return true;
+  };
+
+  std::vector<Point> evaluated;
+  if (!evaluate(candidates_, evaluated)) return result;
+  std::vector<int> order(evaluated.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return evaluated[a].cost < evaluated[b].cost; });
+  Point best = evaluated[order[0]];
+  result.best_candidate_cost = best.cost;
+
+  // Distinct starts: best candidates at least start_separation apart.
+  std::vector<Start> starts;
+  for (int idx : order) {
+    if (static_cast<int>(starts.size()) >= config_.refine_starts) break;
+    const Eigen::Vector3d un = evaluated[idx].u.cwiseQuotient(span);
+    bool far = true;
+    for (const Start& s : starts) far = far && (s.at.u.cwiseQuotient(span) - un).norm() >= config_.start_separation;
+    if (!far) continue;
+    Start s;
+    s.at = evaluated[idx];
+    s.radius = config_.initial_trust_radius;
+    starts.push_back(s);
+  }
+
+  nlopt::opt sub(nlopt::LD_SLSQP, 3);
+  sub.set_xtol_abs(1e-14);
+  sub.set_maxeval(100);
+  std::vector<Point> trials;
+  Eigen::MatrixXd us(static_cast<Eigen::Index>(starts.size()) * kTrialsPerStart, 3);
+  std::vector<double> lo(3), hi(3), d(3);
+  while (result.predict_calls < config_.max_predict_calls) {
+    Eigen::Index rows = 0;
+    for (Start& s : starts) {
+      if (!s.active) continue;
+      Quadratic q{s.at.gradient, s.at.gauss_newton + s.correction};
+      sub.set_min_objective(&Quadratic::Eval, &q);
+      s.first_trial = static_cast<int>(rows);
+      for (double factor : kRadiusFactors) {
+        const double radius = std::min(factor * s.radius, 1.0);
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(std::max(lower_(k) - s.at.u(k), -radius * span(k)), 0.0);
+          hi[k] = std::max(std::min(upper_(k) - s.at.u(k), radius * span(k)), 0.0);
+          d[k] = 0.0;
+        }
+        sub.set_lower_bounds(lo);
+        sub.set_upper_bounds(hi);
+        double q_min = 0.0;
+        try {
+          sub.optimize(d, q_min);
+        } catch (const std::exception&) {
+          // NLopt gave up (roundoff on a flat model): d holds its last iterate.
+        }
+        const Eigen::Vector3d step(d[0], d[1], d[2]);
+        us.row(rows++) = (s.at.u + step).cwiseMax(lower_).cwiseMin(upper_).transpose();
+      }
+      const Eigen::Vector3d full = us.row(s.first_trial).transpose() - s.at.u;
+      if (full.cwiseQuotient(span).cwiseAbs().maxCoeff() < 1e-12) {
+        s.active = false;  // stationary for its model (e.g. a bound-constrained minimum)
+        rows = s.first_trial;
+      }
+    }
+    if (rows == 0) break;
+    if (!evaluate(us.topRows(rows), trials)) {
+      result.ok = false;
+      return result;
+    }
+    for (Start& s : starts) {
+      if (!s.active) continue;
+      int winner = -1;
+      for (int t = 0; t < kTrialsPerStart; ++t) {
+        const Point& p = trials[s.first_trial + t];
+        if (p.cost < best.cost) best = p;
+        if (p.cost < s.at.cost && (winner < 0 || p.cost < trials[s.first_trial + winner].cost)) winner = t;
+      }
+      if (winner < 0) {
+        s.radius *= kRadiusFactors[kTrialsPerStart - 1] * 0.5;
+      } else {
+        const Point& p = trials[s.first_trial + winner];
+        const Eigen::Vector3d step = p.u - s.at.u;
+        const double step_norm = step.cwiseQuotient(span).cwiseAbs().maxCoeff();
+        s.radius = std::max(std::min(kRadiusFactors[winner] * s.radius, 1.0), 2.0 * step_norm);
+        // SR1 secant correction so that (H_GN + M) step = change of gradient.
+        const Eigen::Vector3d v = p.gradient - s.at.gradient - (p.gauss_newton + s.correction) * step;
+        const double vd = v.dot(step);
+        if (std::abs(vd) > 1e-8 * v.norm() * step.norm()) {
+          s.correction += v * v.transpose() / vd;
+        }
+        s.at = p;
+      }
+      if (s.radius < config_.min_trust_radius) s.active = false;
+    }
+  }
+
+  result.ok = true;
+  result.error.clear();
+  result.u = best.u;
+  result.cost = best.cost;
+  result.predicted_mean = best.mean;
+  result.predicted_variance = best.variance;
+  return result;
+}
+
+}  // namespace rockex::control

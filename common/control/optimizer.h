@@ -1,0 +1,89 @@
+// The per-step optimal command of the capture controller (eq. 20):
+//   u* = argmin_u J(u | x^)  s.t.  phi_min <= phi <= phi_max,
+//        0 <= dL_b <= dL_max,  dtheta_min <= dtheta_b <= dtheta_max,
+// with J from cost.h. Designed for few model round trips (each Predict may be
+// a DDS request to model_server):
+//   1. ONE batched Predict (with input gradients) over a fixed candidate set:
+//      16 directions at dL_max (the Fig. 7 observation: the optimum is mostly
+//      at dL_max) plus a Halton (bases 2, 3, 5) set filling the box; the zero
+//      move is always included.
+//   2. The `refine_starts` best candidates, at least `start_separation` apart
+//      (box-normalised units) so they come from different basins, are refined
+//      together by a bound-constrained trust-region method. Each start's
+//      model is q(d) = g d + 1/2 d^T (H_GN + M) d with g = dJ/du (exact, from
+//      the GP input gradients), H_GN = 2 (g_s^T g_s + A^T A) the Gauss-Newton
+//      Hessian of J written as a sum of squares (s = sqrt(Var dx + Var dz),
+//      A = d[x_rb + E dx, z_rb + E dz]/du), and M an SR1 secant correction for
+//      the curvature GN misses (large residuals). NLopt LD_SLSQP minimises q
+//      within the bounds and a box trust region at 6 radii (2, 1, 1/2 ... 1/16
+//      times the current one): no model calls. All starts' trial points go to
+//      the model in ONE batched Predict per round (4 starts x 6 = 24 rows); each
+//      start moves to its best trial if it lowers J, and its radius follows.
+//   3. The result is the best point ever evaluated, so it is never worse than
+//      the best candidate.
+// Predict calls per Optimize <= max_predict_calls (default 5: 1 + 4 rounds).
+#pragma once
+
+#include <Eigen/Core>
+#include <numbers>
+#include <string>
+
+#include "control/cost.h"
+#include "gp/predictor.h"
+
+namespace rockex::control {
+
+struct CommandBounds {
+  double phi_min_rad = -std::numbers::pi;  // direction of motion, atan2(dz_b, dx_b)
+  double phi_max_rad = std::numbers::pi;
+  double dl_max_m = 0.02;                  // 0 <= dL_b <= dl_max_m (paper: 0.02 m)
+  double dtheta_min_rad = -0.05;           // bucket rotation per step
+  double dtheta_max_rad = 0.05;
+};
+
+struct OptimizerConfig {
+  CommandBounds bounds;
+  int candidate_count = 128;     // >= 17 (16 directions + zero move), points in the batched first call
+  int refine_starts = 4;         // >= 0; 0 = candidates only
+  int max_predict_calls = 5;     // >= 1, per Optimize
+  double start_separation = 0.15;     // min distance between starts, in box-normalised units
+  double initial_trust_radius = 0.25;  // box-normalised units
+  double min_trust_radius = 1e-6;      // a start stops below this
+};
+
+struct OptimizeResult {
+  bool ok = false;
+  std::string error;          // when !ok: the predictor's reason
+  Command u = Command::Zero();  // [phi (rad), dL_b (m), dtheta_b (rad)]
+  double cost = 0.0;          // J(u) (m^2)
+  Eigen::Vector3d predicted_mean = Eigen::Vector3d::Zero();      // E[dx_rb, dz_rb, dtheta_r] at u
+  Eigen::Vector3d predicted_variance = Eigen::Vector3d::Zero();
+  double best_candidate_cost = 0.0;  // J of the best candidate of step 1 (before refinement)
+  int predict_calls = 0;      // BatchPredictor::Predict calls made by this Optimize
+  int evaluations = 0;        // model points evaluated (rows over all calls)
+};
+
+class CaptureOptimizer {
+ public:
+  // Keeps a reference to `predictor`. Throws std::invalid_argument on an
+  // invalid config (empty or inverted bounds, dl_max_m <= 0, counts out of range).
+  CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfig config);
+
+  // Throws std::invalid_argument on a non-finite x_hat. A failed Predict is
+  // returned as ok = false with the reason (no command).
+  OptimizeResult Optimize(const RockState& x_hat);
+
+  // Candidate commands of step 1 (candidate_count x 3, one u per row).
+  const Eigen::MatrixXd& candidates() const { return candidates_; }
+  const OptimizerConfig& config() const { return config_; }
+  long total_predict_calls() const { return total_predict_calls_; }
+
+ private:
+  gp::BatchPredictor& predictor_;
+  OptimizerConfig config_;
+  Eigen::Vector3d lower_, upper_;
+  Eigen::MatrixXd candidates_;
+  long total_predict_calls_ = 0;
+};
+
+}  // namespace rockex::control

@@ -1,0 +1,92 @@
+// The 3-stage capture sequence of Fig. 3 as a pure state machine:
+//   IDLE -> APPROACH (scripted: absolute move of the capture point to the
+//           configured offset behind the rock, repeated until reached)
+//        -> ENGAGE   (an EngagePolicy: argmin J each step for the paper's
+//           controller, or a fixed push for the baseline)
+//        -> SCOOP    (scripted relative moves: rotate the bucket / lift)
+//        -> DONE;
+//   any stage -> FAILED on: step limit, bucket fault, rock lost (tracking
+//   lost for more than max_lost_steps consecutive steps), estimate or bucket
+//   state stale for more than max_stale_steps consecutive steps, approach not
+//   reached within approach.max_steps, or the policy's failure (rock too far).
+// It never produces a motion from a stale estimate or stale bucket state: it
+// returns a STOP decision with the reason. SCOOP does not need the estimate
+// (the rock is usually occluded by the bucket then), only a fresh bucket state.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "control/controller_types.h"
+
+namespace rockex::control {
+
+struct ApproachConfig {
+  double offset_x_m = 0.08;   // target x_rb: capture point this far behind the rock (> 0: behind)
+  double offset_z_m = 0.0;    // target z_rb
+  double theta_b_rad = 0.0;   // bucket angle for the approach
+  double tolerance_m = 0.01;  // reached when |x_rb - offset_x| and |z_rb - offset_z| are below this
+  double duration_s = 4.0;    // per absolute move
+  int max_steps = 4;          // absolute moves before FAILED
+};
+
+struct StageMachineConfig {
+  ApproachConfig approach;
+  // SCOOP: executed in order, one per step (relative moves).
+  std::vector<BucketMove> scoop_moves = {
+      {MoveKind::kRelative, 0.02, 0.00, 0.35, 2.0},
+      {MoveKind::kRelative, 0.00, 0.05, 0.35, 2.0},
+      {MoveKind::kRelative, 0.00, 0.10, 0.20, 2.0},
+  };
+  int max_steps = 80;        // all stages together, before FAILED
+  int max_lost_steps = 5;    // consecutive steps on a predict-only estimate
+  int max_stale_steps = 3;   // consecutive STOPs for stale inputs / failed optimisation
+};
+
+// One ENGAGE step of a policy.
+struct EngageOutcome {
+  enum class Kind { kMove, kCaptured, kStop, kFailed };
+  Kind kind = Kind::kStop;
+  BucketMove move;     // for kMove
+  std::string reason;
+  std::optional<OptimizeResult> optimization;
+};
+
+class EngagePolicy {
+ public:
+  virtual ~EngagePolicy() = default;
+  // Whether ENGAGE needs a fresh estimate (the baseline does not).
+  virtual bool NeedsEstimate() const = 0;
+  // engage_step counts ENGAGE steps from 0. The estimate in inputs is fresh
+  // when NeedsEstimate().
+  virtual EngageOutcome Step(const ControllerInputs& inputs, int engage_step) = 0;
+};
+
+class StageMachine final : public CaptureController {
+ public:
+  // Throws std::invalid_argument on a null policy or invalid config
+  // (non-positive limits or durations, empty scoop, non-relative scoop moves).
+  StageMachine(StageMachineConfig config, std::unique_ptr<EngagePolicy> policy);
+
+  Decision Next(const ControllerInputs& inputs) override;
+  void Reset() override;
+  Stage stage() const override { return stage_; }
+  const StageMachineConfig& config() const { return config_; }
+
+ private:
+  Decision Make(Stage stage, BucketMove move, std::string reason, double r_r_m);
+  Decision Fail(std::string reason, double r_r_m);
+  Decision Stop(std::string reason, double r_r_m);
+
+  StageMachineConfig config_;
+  std::unique_ptr<EngagePolicy> policy_;
+  Stage stage_ = Stage::kIdle;
+  int steps_ = 0;
+  int approach_moves_ = 0;
+  int engage_steps_ = 0;
+  size_t scoop_index_ = 0;
+  int lost_steps_ = 0;
+  int stale_steps_ = 0;
+};
+
+}  // namespace rockex::control

@@ -1,0 +1,149 @@
+// Tests for the batched capture optimizer (eq. 20) on analytic models whose
+// optimum is known.
+#include "control/optimizer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlopt.hpp>
+#include <numbers>
+
+#include "unit/control/analytic_predictors.h"
+
+namespace rockex::control {
+namespace {
+
+using testing::DoubleWellPredictor;
+using testing::StillRockPredictor;
+
+// Fig. 7: when moving reduces the distance, the optimum is dL = dL_max toward the rock.
+TEST(CaptureOptimizer, OptimumAtMaxStepTowardTheRock) {
+  StillRockPredictor model(1e-6);
+  CaptureOptimizer opt(model, {});
+  for (const auto& [x, z] : {std::pair{0.1, 0.05}, std::pair{0.06, -0.04}, std::pair{-0.05, 0.08}}) {
+    const OptimizeResult r = opt.Optimize(RockState(x, z, 0.0, 0.0, 0.15));
+    ASSERT_TRUE(r.ok) << r.error;
+    const double dist = std::hypot(x, z);
+    EXPECT_NEAR(r.u(1), 0.02, 1e-6);
+    EXPECT_NEAR(r.u(0), std::atan2(z, x), 1e-4);
+    EXPECT_NEAR(r.cost, (dist - 0.02) * (dist - 0.02) + 2e-6, 1e-10);
+    EXPECT_LE(r.predict_calls, 5);
+    EXPECT_LE(r.cost, r.best_candidate_cost);
+  }
+}
+
+// Rock closer than dL_max: the optimum is interior, dL = r_R, J = 2 Var.
+TEST(CaptureOptimizer, InteriorOptimumWhenCloserThanMaxStep) {
+  StillRockPredictor model(1e-6);
+  CaptureOptimizer opt(model, {});
+  const OptimizeResult r = opt.Optimize(RockState(0.008, -0.006, 0.0, 0.0, 0.15));
+  ASSERT_TRUE(r.ok);
+  EXPECT_NEAR(r.u(1), 0.01, 1e-5);
+  EXPECT_NEAR(r.u(0), std::atan2(-0.006, 0.008), 2e-3);
+  EXPECT_NEAR(r.cost, 2e-6, 1e-10);
+  EXPECT_LE(r.predict_calls, 5);
+  EXPECT_EQ(model.calls, r.predict_calls);
+}
+
+double DoubleWellCost(const std::vector<double>& u, std::vector<double>& grad, void* data) {
+  auto* model = static_cast<DoubleWellPredictor*>(data);
+  Eigen::Matrix<double, 1, 8> xi;
+  xi << 0.1, 0.05, 0.0, 0.0, 0.15, u[0], u[1], u[2];
+  gp::BatchPrediction p;
+  model->Predict(xi, true, p);
+  if (!grad.empty()) {
+    for (int k = 0; k < 3; ++k) grad[k] = p.variance_gradient(0, 5 + k) + p.variance_gradient(0, 8 + 5 + k);
+  }
+  return 0.1 * 0.1 + 0.05 * 0.05 + p.variance(0, 0) + p.variance(0, 1);
+}
+
+// Multi-modal cost: a local method from the default start (phi = 0, dL = dL_max / 2, dtheta = 0)
+// ends in the local well near phi ~ 0.1; the optimizer finds the global one at (-2, 0.015, 0.03).
+TEST(CaptureOptimizer, FindsGlobalOptimumOfMultiModalCost) {
+  DoubleWellPredictor model;
+  // Reference: pure local SLSQP on the true cost (one model call per evaluation).
+  nlopt::opt local(nlopt::LD_SLSQP, 3);
+  local.set_lower_bounds({-std::numbers::pi, 0.0, -0.05});
+  local.set_upper_bounds({std::numbers::pi, 0.02, 0.05});
+  local.set_min_objective(DoubleWellCost, &model);
+  local.set_xtol_rel(1e-10);
+  local.set_maxeval(500);
+  std::vector<double> u0 = {0.0, 0.01, 0.0};
+  double local_cost = 0.0;
+  local.optimize(u0, local_cost);
+  const double global_cost = 0.1 * 0.1 + 0.05 * 0.05 + 2 * DoubleWellPredictor::kV0;
+  ASSERT_GT(u0[0], -0.5) << "the reference local method should stay in the local well";
+  ASSERT_GT(local_cost - global_cost, 1e-4);
+  model.calls = 0;
+
+  CaptureOptimizer opt(model, {});
+  const OptimizeResult r = opt.Optimize(RockState(0.1, 0.05, 0.0, 0.0, 0.15));
+  ASSERT_TRUE(r.ok);
+  EXPECT_NEAR(r.u(0), DoubleWellPredictor::kPg, 0.01);
+  EXPECT_NEAR(r.u(1), DoubleWellPredictor::kDlStar, 5e-4);
+  EXPECT_NEAR(r.u(2), DoubleWellPredictor::kDthStar, 3e-3);
+  EXPECT_LT(r.cost - global_cost, 1e-3 * (local_cost - global_cost));
+  EXPECT_LE(r.predict_calls, 5);
+  EXPECT_EQ(model.calls, r.predict_calls);
+}
+
+// Never more Predict calls than configured, every call batched and with gradients.
+TEST(CaptureOptimizer, RespectsCallBudget) {
+  DoubleWellPredictor model;
+  OptimizerConfig cfg;
+  cfg.max_predict_calls = 2;
+  cfg.candidate_count = 64;
+  CaptureOptimizer opt(model, cfg);
+  const OptimizeResult r = opt.Optimize(RockState(0.1, 0.05, 0.0, 0.0, 0.15));
+  ASSERT_TRUE(r.ok);
+  EXPECT_LE(r.predict_calls, 2);
+  EXPECT_EQ(model.calls, r.predict_calls);
+  EXPECT_EQ(r.evaluations, model.rows);
+  EXPECT_GE(r.evaluations, 64);
+  EXPECT_EQ(opt.total_predict_calls(), r.predict_calls);
+}
+
+TEST(CaptureOptimizer, CandidatesAreInsideBounds) {
+  StillRockPredictor model;
+  OptimizerConfig cfg;
+  cfg.bounds.dtheta_min_rad = -0.1;
+  cfg.bounds.dtheta_max_rad = 0.02;
+  CaptureOptimizer opt(model, cfg);
+  const Eigen::MatrixXd& c = opt.candidates();
+  ASSERT_EQ(c.rows(), 128);
+  EXPECT_GE(c.col(0).minCoeff(), -std::numbers::pi);
+  EXPECT_LE(c.col(0).maxCoeff(), std::numbers::pi);
+  EXPECT_GE(c.col(1).minCoeff(), 0.0);
+  EXPECT_LE(c.col(1).maxCoeff(), 0.02);
+  EXPECT_GE(c.col(2).minCoeff(), -0.1);
+  EXPECT_LE(c.col(2).maxCoeff(), 0.02);
+  EXPECT_EQ((c.col(1).array() == 0.02).count(), 16);
+}
+
+TEST(CaptureOptimizer, PredictFailureIsReported) {
+  StillRockPredictor model;
+  model.fail = true;
+  CaptureOptimizer opt(model, {});
+  const OptimizeResult r = opt.Optimize(RockState(0.1, 0.0, 0.0, 0.0, 0.15));
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("injected failure"), std::string::npos);
+  EXPECT_EQ(r.predict_calls, 1);
+}
+
+TEST(CaptureOptimizer, BadConfigThrows) {
+  StillRockPredictor model;
+  OptimizerConfig cfg;
+  cfg.bounds.dl_max_m = 0.0;
+  EXPECT_THROW(CaptureOptimizer(model, cfg), std::invalid_argument);
+  cfg = {};
+  cfg.candidate_count = 4;
+  EXPECT_THROW(CaptureOptimizer(model, cfg), std::invalid_argument);
+  cfg = {};
+  cfg.bounds.dtheta_min_rad = 1.0;
+  EXPECT_THROW(CaptureOptimizer(model, cfg), std::invalid_argument);
+  CaptureOptimizer opt(model, {});
+  EXPECT_THROW(opt.Optimize(RockState::Constant(std::nan(""))), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockex::control

@@ -1,0 +1,206 @@
+// Tests for the Fig. 3 stage machine with the model-based ENGAGE policy: the
+// stage sequence, the commands it issues, and every STOP / FAILED path.
+#include "control/stage_machine.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/model_engage.h"
+#include "unit/control/analytic_predictors.h"
+
+namespace rockex::control {
+namespace {
+
+ControllerInputs Inputs(double x_rb, double z_rb, double bucket_x = 1.0, double bucket_z = 0.2) {
+  ControllerInputs in;
+  in.has_estimate = true;
+  in.estimate = RockState(x_rb, z_rb, 0.0, 0.0, 0.15);
+  in.has_bucket = true;
+  in.bucket = {bucket_x, bucket_z, 0.0};
+  return in;
+}
+
+class StageMachineTest : public ::testing::Test {
+ protected:
+  testing::StillRockPredictor model_{1e-8};
+  CaptureOptimizer optimizer_{model_, {}};
+  StageMachineConfig config_;
+  std::unique_ptr<StageMachine> Make() { return MakeModelController(optimizer_, config_); }
+};
+
+// Full episode: APPROACH to the offset, ENGAGE toward the rock with dL_max steps, SCOOP moves, DONE.
+TEST_F(StageMachineTest, RunsTheThreeStages) {
+  auto sm = Make();
+  EXPECT_EQ(sm->stage(), Stage::kIdle);
+  // Rock 0.25 m ahead, 0.03 m above the capture point: target capture point = rock - (0.08, 0).
+  Decision d = sm->Next(Inputs(0.25, 0.03, 1.0, 0.2));
+  EXPECT_EQ(d.stage, Stage::kApproach);
+  ASSERT_EQ(d.command.kind, MoveKind::kAbsolute);
+  EXPECT_NEAR(d.command.dx_m, 1.0 + 0.25 - 0.08, 1e-12);
+  EXPECT_NEAR(d.command.dz_m, 0.2 + 0.03, 1e-12);
+  EXPECT_NEAR(d.command.duration_s, 4.0, 0.0);
+  // Reached: x_rb = 0.085 (within 0.01 of 0.08): engage at once, moving dL_max toward the rock.
+  d = sm->Next(Inputs(0.085, 0.004));
+  EXPECT_EQ(d.stage, Stage::kEngage);
+  ASSERT_EQ(d.command.kind, MoveKind::kRelative);
+  ASSERT_TRUE(d.optimization.has_value());
+  EXPECT_NEAR(std::hypot(d.command.dx_m, d.command.dz_m), 0.02, 1e-6);
+  EXPECT_NEAR(std::atan2(d.command.dz_m, d.command.dx_m), std::atan2(0.004, 0.085), 1e-4);
+  EXPECT_NEAR(d.command.duration_s, 1.0, 0.0);
+  EXPECT_LE(d.optimization->predict_calls, 5);
+  EXPECT_NEAR(d.r_r_m, std::hypot(0.085, 0.004), 1e-12);
+  // Simulate the still rock: each step takes 0.02 m off the distance until r_R < r_S = 0.03.
+  double x = 0.085 - d.command.dx_m, z = 0.004 - d.command.dz_m;
+  int engage_steps = 1;
+  while (std::hypot(x, z) >= 0.03) {
+    d = sm->Next(Inputs(x, z));
+    ASSERT_EQ(d.stage, Stage::kEngage);
+    x -= d.command.dx_m;
+    z -= d.command.dz_m;
+    ++engage_steps;
+    ASSERT_LT(engage_steps, 10);
+  }
+  EXPECT_EQ(engage_steps, 3);  // 0.0851 -> 0.0651 -> 0.0451 -> 0.0251
+  for (size_t i = 0; i < config_.scoop_moves.size(); ++i) {
+    d = sm->Next(Inputs(x, z));
+    EXPECT_EQ(d.stage, Stage::kScoop);
+    EXPECT_EQ(d.command.kind, MoveKind::kRelative);
+    EXPECT_NEAR(d.command.dtheta_rad, config_.scoop_moves[i].dtheta_rad, 0.0);
+  }
+  d = sm->Next(Inputs(x, z));
+  EXPECT_EQ(d.stage, Stage::kDone);
+  EXPECT_EQ(d.command.kind, MoveKind::kNone);
+  EXPECT_EQ(sm->Next(Inputs(x, z)).stage, Stage::kDone);
+  sm->Reset();
+  EXPECT_EQ(sm->stage(), Stage::kIdle);
+}
+
+// A stale estimate gives STOP (never a motion), and FAILED after max_stale_steps.
+TEST_F(StageMachineTest, StaleEstimateStopsThenFails) {
+  auto sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  ControllerInputs in = Inputs(0.08, 0.0);
+  in.estimate_stale = true;
+  for (int i = 0; i < config_.max_stale_steps; ++i) {
+    const Decision d = sm->Next(in);
+    EXPECT_EQ(d.command.kind, MoveKind::kStop);
+    EXPECT_EQ(d.stage, Stage::kApproach);
+    EXPECT_NE(d.reason.find("estimate stale"), std::string::npos);
+  }
+  const Decision d = sm->Next(in);
+  EXPECT_EQ(d.stage, Stage::kFailed);
+  EXPECT_EQ(d.command.kind, MoveKind::kStop);
+  EXPECT_EQ(model_.calls, 0);
+}
+
+// A stale or missing bucket state gives STOP; a fresh one afterwards resumes.
+TEST_F(StageMachineTest, StaleBucketStops) {
+  auto sm = Make();
+  ControllerInputs in = Inputs(0.25, 0.0);
+  in.bucket_stale = true;
+  Decision d = sm->Next(in);
+  EXPECT_EQ(d.command.kind, MoveKind::kStop);
+  EXPECT_NE(d.reason.find("bucket state stale"), std::string::npos);
+  in.bucket_stale = false;
+  in.has_bucket = false;
+  EXPECT_EQ(sm->Next(in).command.kind, MoveKind::kStop);
+  d = sm->Next(Inputs(0.25, 0.0));
+  EXPECT_EQ(d.command.kind, MoveKind::kAbsolute);
+}
+
+// Tracking lost: engage continues on the coasting estimate, then FAILED ("rock lost").
+TEST_F(StageMachineTest, TrackingLostTooLongFails) {
+  auto sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  sm->Next(Inputs(0.08, 0.0));
+  ControllerInputs in = Inputs(0.2, 0.0);
+  in.estimate_updated = false;
+  for (int i = 0; i < config_.max_lost_steps; ++i) EXPECT_EQ(sm->Next(in).command.kind, MoveKind::kRelative);
+  const Decision d = sm->Next(in);
+  EXPECT_EQ(d.stage, Stage::kFailed);
+  EXPECT_NE(d.reason.find("rock lost"), std::string::npos);
+}
+
+TEST_F(StageMachineTest, RockTooFarFails) {
+  auto sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  sm->Next(Inputs(0.08, 0.0));
+  const Decision d = sm->Next(Inputs(0.4, 0.0));
+  EXPECT_EQ(d.stage, Stage::kFailed);
+  EXPECT_NE(d.reason.find("too far"), std::string::npos);
+}
+
+TEST_F(StageMachineTest, StepLimitAndFaultFail) {
+  config_.max_steps = 4;
+  auto sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  sm->Next(Inputs(0.08, 0.0));
+  sm->Next(Inputs(0.2, 0.0));
+  sm->Next(Inputs(0.2, 0.0));
+  Decision d = sm->Next(Inputs(0.2, 0.0));
+  EXPECT_EQ(d.stage, Stage::kFailed);
+  EXPECT_NE(d.reason.find("step limit"), std::string::npos);
+
+  auto sm2 = Make();
+  ControllerInputs in = Inputs(0.25, 0.0);
+  in.bucket_fault = true;
+  d = sm2->Next(in);
+  EXPECT_EQ(d.stage, Stage::kFailed);
+  EXPECT_EQ(d.reason, "bucket fault");
+}
+
+// Approach that never reaches the offset fails after approach.max_steps moves.
+TEST_F(StageMachineTest, ApproachNotReachedFails) {
+  auto sm = Make();
+  for (int i = 0; i < config_.approach.max_steps; ++i) EXPECT_EQ(sm->Next(Inputs(0.25, 0.0)).command.kind, MoveKind::kAbsolute);
+  EXPECT_EQ(sm->Next(Inputs(0.25, 0.0)).stage, Stage::kFailed);
+}
+
+// Model unreachable during ENGAGE: STOP with the optimizer's reason, no motion.
+TEST_F(StageMachineTest, OptimizerFailureStops) {
+  auto sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  model_.fail = true;
+  const Decision d = sm->Next(Inputs(0.08, 0.0));
+  EXPECT_EQ(d.stage, Stage::kEngage);
+  EXPECT_EQ(d.command.kind, MoveKind::kStop);
+  EXPECT_NE(d.reason.find("injected failure"), std::string::npos);
+  model_.fail = false;
+  EXPECT_EQ(sm->Next(Inputs(0.08, 0.0)).command.kind, MoveKind::kRelative);
+}
+
+// SCOOP does not need the estimate (the rock is inside the bucket, often occluded).
+TEST_F(StageMachineTest, ScoopIgnoresStaleEstimate) {
+  auto sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  Decision d = sm->Next(Inputs(0.02, 0.0));  // reached? |0.02 - 0.08| > tol -> re-approach
+  EXPECT_EQ(d.stage, Stage::kApproach);
+  config_.approach.offset_x_m = 0.02;
+  sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  d = sm->Next(Inputs(0.02, 0.0));  // reached and already inside r_S: scoop at once
+  EXPECT_EQ(d.stage, Stage::kScoop);
+  ControllerInputs in = Inputs(0.02, 0.0);
+  in.estimate_stale = true;
+  d = sm->Next(in);
+  EXPECT_EQ(d.stage, Stage::kScoop);
+  EXPECT_EQ(d.command.kind, MoveKind::kRelative);
+}
+
+TEST(StageMachineConfigTest, InvalidConfigThrows) {
+  testing::StillRockPredictor model;
+  CaptureOptimizer opt(model, {});
+  StageMachineConfig cfg;
+  cfg.scoop_moves.clear();
+  EXPECT_THROW(MakeModelController(opt, cfg), std::invalid_argument);
+  cfg = {};
+  cfg.approach.tolerance_m = 0.0;
+  EXPECT_THROW(MakeModelController(opt, cfg), std::invalid_argument);
+  EXPECT_THROW(MakeModelController(opt, {}, ModelEngageConfig{0.5, 0.3, 1.0}), std::invalid_argument);
+  EXPECT_THROW(StageMachine({}, nullptr), std::invalid_argument);
+  EXPECT_STREQ(ToString(Stage::kEngage), "ENGAGE");
+}
+
+}  // namespace
+}  // namespace rockex::control
