@@ -1,6 +1,7 @@
 // Maximum-likelihood fitting (see training.h).
 #include "gp/training.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <nlopt.hpp>
@@ -44,9 +45,13 @@ double Evaluate(const std::vector<double>& x, std::vector<double>& grad, void* d
   return r.value;
 }
 
-double StdDev(const Eigen::VectorXd& v) {
-  const double s = std::sqrt((v.array() - v.mean()).square().mean());
-  return s > 0.0 && std::isfinite(s) ? s : 1.0;
+// Standard deviation used for scaling; 1 for a (numerically) constant
+// column, whose spread is only rounding and must not become a length unit.
+double ScaleOf(const Eigen::VectorXd& v) {
+  const double mean = v.mean();
+  const double s = std::sqrt((v.array() - mean).square().mean());
+  const double floor = 1e-9 * std::max(std::abs(mean), std::numeric_limits<double>::min());
+  return s > floor && std::isfinite(s) ? s : 1.0;
 }
 
 }  // namespace
@@ -65,13 +70,13 @@ GpFitResult FitGaussianProcess(const Eigen::MatrixXd& inputs, const Eigen::Vecto
     throw std::invalid_argument("FitGaussianProcess: restarts and max_evaluations must be >= 1");
   }
 
-  // Standardise.
+  // Standardise (a constant column keeps scale 1).
   Eigen::VectorXd x_std(dim);
-  for (Eigen::Index d = 0; d < dim; ++d) x_std[d] = StdDev(inputs.col(d));
+  for (Eigen::Index d = 0; d < dim; ++d) x_std[d] = ScaleOf(inputs.col(d));
   const Eigen::RowVectorXd x_mean = inputs.colwise().mean();
   const Eigen::MatrixXd xs = ((inputs.rowwise() - x_mean).array().rowwise() / x_std.transpose().array()).matrix();
   const double y_mean = outputs.mean();
-  const double y_std = StdDev(outputs);
+  const double y_std = ScaleOf(outputs);
   const Eigen::VectorXd ys = (outputs.array() - y_mean) / y_std;
   const double nll_offset = static_cast<double>(n) * std::log(y_std);  // NLL_raw = NLL_std + N log(y_std)
 

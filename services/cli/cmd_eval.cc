@@ -212,6 +212,7 @@ int RunEval(EvalArgs a) {
                 m.nlpd[1].mean(), m.nlpd[2].mean(), m.nmse[0].mean(), m.nmse[1].mean(), m.nmse[2].mean());
   }
   std::printf("wrote %s/learning_curve.csv and %s/rock_length_effect.csv\n", a.out.c_str(), a.out.c_str());
+  std::fflush(stdout);
   DrawPlots(a.out);
   return 0;
 }

@@ -115,3 +115,24 @@ TEST(TrainingTest, RejectsBadArguments) {
 
 }  // namespace
 }  // namespace rockex::gp
+
+namespace rockex::gp {
+namespace {
+
+// A constant input (eval's "mean rock length") must not get a length scale
+// made of rounding error: predictions at that same constant stay informative.
+TEST(TrainingTest, ConstantInputKeepsAUsableLengthScale) {
+  Eigen::MatrixXd x;
+  Eigen::VectorXd y;
+  MakeData(80, x, y);
+  x.col(2).setConstant(0.085);
+  FitOptions o;
+  o.restarts = 1;
+  const GpFitResult r = FitGaussianProcess(x, y, o);
+  ASSERT_TRUE(r.ok);
+  EXPECT_GT(r.hyperparameters.length_scales[2], 1e-3);
+  EXPECT_LT(r.hyperparameters.noise_variance, 0.01);
+}
+
+}  // namespace
+}  // namespace rockex::gp
