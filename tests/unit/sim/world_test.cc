@@ -1,0 +1,260 @@
+// World: determinism, kinematic setpoint tracking, pushing, no tunnelling,
+// soil cache equivalence, disturbed soil, ground truth. Uses SmallTestConfig
+// (0.6 m pit, 450 grains) so the whole file runs in a few seconds.
+#include "sim/world.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include <unistd.h>
+
+namespace rockex::sim {
+namespace {
+
+constexpr double kDt_s = 1.0 / 125.0;
+
+Scenario SmallScenario(std::uint64_t seed = 1, SoilCondition soil = SoilCondition::kFlat) {
+  Scenario s;
+  s.seed = seed;
+  s.soil = soil;
+  s.rock_id = "train_small";
+  s.rock_x_m = 0.40;  // bucket starts at x = 0.10 (x_rb = 0.30)
+  return s;
+}
+
+// Drives the bucket forward by push_m at speed_mps (optionally with a curl),
+// returning the state after every servo step.
+std::vector<GroundTruthState> Push(World& world, const Pose2& start, double push_m, double speed_mps,
+                                   double omega_radps = 0.0) {
+  std::vector<GroundTruthState> out;
+  Pose2 target = start;
+  const int steps = static_cast<int>(std::lround(push_m / (speed_mps * kDt_s)));
+  for (int k = 0; k < steps; ++k) {
+    target.x_m += speed_mps * kDt_s;
+    target.theta_rad += omega_radps * kDt_s;
+    world.Step(target, kDt_s);
+    out.push_back(world.State());
+  }
+  return out;
+}
+
+void ExpectIdentical(const std::vector<GroundTruthState>& a, const std::vector<GroundTruthState>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    ASSERT_EQ(a[k].rock.x_m, b[k].rock.x_m) << "step " << k;
+    ASSERT_EQ(a[k].rock.z_m, b[k].rock.z_m) << "step " << k;
+    ASSERT_EQ(a[k].rock.theta_rad, b[k].rock.theta_rad) << "step " << k;
+    ASSERT_EQ(a[k].bucket.x_m, b[k].bucket.x_m) << "step " << k;
+    ASSERT_EQ(a[k].rock_clearance_m, b[k].rock_clearance_m) << "step " << k;
+    ASSERT_EQ(a[k].rock_in_bucket, b[k].rock_in_bucket) << "step " << k;
+  }
+}
+
+double Roughness(const World& world, double x0, double x1) {
+  std::vector<double> h;
+  for (double x = x0; x <= x1; x += 0.02) h.push_back(world.SurfaceHeightAt(x, 0.01));
+  double mean = 0.0;
+  for (double v : h) mean += v;
+  mean /= static_cast<double>(h.size());
+  double var = 0.0;
+  for (double v : h) var += (v - mean) * (v - mean);
+  return std::sqrt(var / static_cast<double>(h.size()));
+}
+
+TEST(World, SameScenarioAndSetpointsGiveBitIdenticalTrajectories) {
+  World a(SmallTestConfig()), b(SmallTestConfig());
+  const ResetResult ra = a.Reset(SmallScenario(5)), rb = b.Reset(SmallScenario(5));
+  ASSERT_TRUE(ra.settled);
+  const auto ta = Push(a, ra.bucket_start, 0.15, 0.05, 0.05);
+  const auto tb = Push(b, rb.bucket_start, 0.15, 0.05, 0.05);
+  ExpectIdentical(ta, tb);
+  const auto ga = a.Grains(), gb = b.Grains();
+  ASSERT_EQ(ga.size(), gb.size());
+  for (std::size_t i = 0; i < ga.size(); ++i) {
+    ASSERT_EQ(ga[i].x_m, gb[i].x_m);
+    ASSERT_EQ(ga[i].z_m, gb[i].z_m);
+  }
+}
+
+TEST(World, DifferentSeedsGiveDifferentRockPaths) {
+  World a(SmallTestConfig()), b(SmallTestConfig());
+  const ResetResult ra = a.Reset(SmallScenario(1)), rb = b.Reset(SmallScenario(2));
+  const auto ta = Push(a, ra.bucket_start, 0.15, 0.05);
+  const auto tb = Push(b, rb.bucket_start, 0.15, 0.05);
+  double max_diff_m = 0.0;
+  for (std::size_t k = 0; k < ta.size(); ++k) {
+    const double da = ta[k].rock.x_m - ra.state.rock.x_m, db = tb[k].rock.x_m - rb.state.rock.x_m;
+    max_diff_m = std::max(max_diff_m, std::abs(da - db));
+  }
+  EXPECT_GT(max_diff_m, 1e-3);  // the rock displacements differ by more than 1 mm
+}
+
+TEST(World, BucketFollowsSetpointsExactly) {
+  World w(SmallTestConfig());
+  const ResetResult r = w.Reset(SmallScenario());
+  EXPECT_NEAR(r.state.bucket.x_m, r.bucket_start.x_m, 1e-6);
+  Pose2 target = r.bucket_start;
+  for (int k = 0; k < 250; ++k) {
+    target.x_m += 0.04 * kDt_s;
+    target.z_m += 0.01 * std::sin(0.05 * k) * kDt_s;
+    target.theta_rad += 0.2 * kDt_s;
+    w.Step(target, kDt_s);
+    const GroundTruthState s = w.State();
+    ASSERT_NEAR(s.bucket.x_m, target.x_m, 1e-6) << k;
+    ASSERT_NEAR(s.bucket.z_m, target.z_m, 1e-6) << k;
+    ASSERT_NEAR(s.bucket.theta_rad, target.theta_rad, 1e-6) << k;
+  }
+}
+
+TEST(World, ServoPeriodIsAccumulatedIntoWholeSubsteps) {
+  World w(SmallTestConfig());
+  const ResetResult r = w.Reset(SmallScenario());
+  for (int k = 0; k < 125; ++k) w.Step(r.bucket_start, kDt_s);  // 1 s at 125 Hz
+  EXPECT_EQ(w.SubstepCount(), 240u);
+  EXPECT_NEAR(w.State().time_s, 1.0, 1e-12);
+  w.Step(r.bucket_start, 0.001);  // shorter than a substep: no physics yet
+  EXPECT_EQ(w.SubstepCount(), 240u);
+  w.Step(r.bucket_start, 0.0032);  // 1.0042 s -> 241 substeps
+  EXPECT_EQ(w.SubstepCount(), 241u);
+}
+
+TEST(World, PushingBehindTheRockMovesItForward) {
+  World w(SmallTestConfig());
+  const ResetResult r = w.Reset(SmallScenario());
+  ASSERT_FALSE(r.state.rock_in_bucket);
+  const auto t = Push(w, r.bucket_start, 0.20, 0.05);
+  EXPECT_GT(t.back().rock.x_m - r.state.rock.x_m, 0.01);  // > 1 cm forward
+}
+
+TEST(World, NoGrainTunnelsThroughThePitOrTheBucketPlates) {
+  World w(SmallTestConfig());
+  Scenario sc = SmallScenario(3);
+  const ResetResult r = w.Reset(sc);
+  // Lower the bucket 3 cm deeper, then push fast and curl: a hard case.
+  Pose2 start = r.bucket_start;
+  Pose2 deeper = start;
+  for (int k = 1; k <= 100; ++k) {
+    deeper.z_m = start.z_m - 0.03 * k / 100.0;
+    w.Step(deeper, kDt_s);
+  }
+  Push(w, deeper, 0.25, 0.10, 0.3);
+  const double L = w.Config().pit.length_m;
+  const auto grains = w.Grains();
+  EXPECT_EQ(static_cast<int>(grains.size()), r.grain_count);
+  const auto plates = w.BucketPlates();
+  for (const GrainView& g : grains) {
+    ASSERT_GE(g.x_m - g.radius_m, -0.001);
+    ASSERT_LE(g.x_m + g.radius_m, L + 0.001);
+    ASSERT_GE(g.z_m - g.radius_m, -0.001);
+    for (const Polygon2& p : plates) ASSERT_FALSE(InsideConvex(p, {g.x_m, g.z_m})) << g.x_m << " " << g.z_m;
+  }
+  const Polygon2 rock = w.RockPolygon();
+  for (const GrainView& g : grains) ASSERT_FALSE(InsideConvex(rock, {g.x_m, g.z_m}));
+}
+
+TEST(World, CachedResetEqualsUncachedReset) {
+  World w(SmallTestConfig());
+  const ResetResult first = w.Reset(SmallScenario(4));
+  EXPECT_FALSE(first.soil_from_cache);
+  EXPECT_GT(first.soil_settle_wall_s, 0.0);
+  const auto t1 = Push(w, first.bucket_start, 0.12, 0.05);
+  const ResetResult second = w.Reset(SmallScenario(4));
+  EXPECT_TRUE(second.soil_from_cache);
+  EXPECT_EQ(second.soil_settle_wall_s, 0.0);
+  EXPECT_EQ(w.CachedSoilCount(), 1u);
+  const auto t2 = Push(w, second.bucket_start, 0.12, 0.05);
+  ExpectIdentical(t1, t2);
+}
+
+TEST(World, DiskCachedResetEqualsUncachedReset) {
+  const auto dir = std::filesystem::temp_directory_path() / ("rockex_sim_cache_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  WorldConfig config = SmallTestConfig();
+  config.cache_dir = dir.string();
+  World writer(config);
+  const ResetResult a = writer.Reset(SmallScenario(6, SoilCondition::kDisturbed));
+  EXPECT_FALSE(a.soil_from_cache);
+  const auto ta = Push(writer, a.bucket_start, 0.10, 0.05);
+  World reader(config);  // a new process would look the same: empty memory
+  const ResetResult b = reader.Reset(SmallScenario(6, SoilCondition::kDisturbed));
+  EXPECT_TRUE(b.soil_from_cache);
+  const auto tb = Push(reader, b.bucket_start, 0.10, 0.05);
+  ExpectIdentical(ta, tb);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(World, DisturbedSoilIsRougherThanFlatSoil) {
+  Scenario flat = SmallScenario(2);
+  flat.rock_x_m = 0.53;                            // rock near the front wall,
+  flat.bucket_start = Pose2{0.15, 0.25, 0.0};     // bucket above the soil
+  Scenario disturbed = flat;
+  disturbed.soil = SoilCondition::kDisturbed;
+  World wf(SmallTestConfig()), wd(SmallTestConfig());
+  wf.Reset(flat);
+  wd.Reset(disturbed);
+  const double rf = Roughness(wf, 0.02, 0.44), rd = Roughness(wd, 0.02, 0.44);
+  EXPECT_LT(rf, 0.005);      // flat: grain-scale roughness only
+  EXPECT_GT(rd, 2.0 * rf);   // disturbed: mounds and a void
+}
+
+TEST(World, PartlyBuriedRockHasNegativeClearance) {
+  World w(SmallTestConfig());
+  Scenario sc = SmallScenario(1);
+  sc.rock_buried_fraction = 0.5;
+  const ResetResult r = w.Reset(sc);
+  const Polygon2 rock = w.RockPolygon();
+  double zmin = 1e9, zmax = -1e9;
+  for (const Point2& p : rock) {
+    zmin = std::min(zmin, p[1]);
+    zmax = std::max(zmax, p[1]);
+  }
+  // About half the rock's height below the surface, within two grain sizes.
+  EXPECT_NEAR(r.state.rock_clearance_m, -0.5 * (zmax - zmin), 0.02);
+  EXPECT_LT(r.state.rock_clearance_m, 0.0);
+  EXPECT_NEAR(r.state.rock_length_m, 0.10, 1e-12);
+  EXPECT_NEAR(r.state.time_s, 0.0, 0.0);
+}
+
+TEST(World, RockCarriedInALiftedBucketIsInItAndClearOfTheSoil) {
+  // The bucket starts with its floor 5 mm under a rock lying on the surface,
+  // then lifts 0.10 m: the rock rides in it, clear of the soil.
+  World w(SmallTestConfig());
+  Scenario sc = SmallScenario(1);
+  sc.rock_buried_fraction = 0.0;
+  const double surface_z = w.Reset(sc).soil_surface_z_m;
+  sc.bucket_start = Pose2{sc.rock_x_m - 0.02, surface_z + 0.035, 0.0};
+  const ResetResult r = w.Reset(sc);
+  EXPECT_TRUE(r.state.rock_in_bucket);
+  Pose2 target = *sc.bucket_start;
+  for (int k = 0; k < 125; ++k) {
+    target.z_m += 0.10 * kDt_s;
+    w.Step(target, kDt_s);
+  }
+  const GroundTruthState s = w.State();
+  EXPECT_TRUE(s.rock_in_bucket);
+  EXPECT_NEAR(s.rock.z_m - r.state.rock.z_m, 0.10, 0.01);
+  EXPECT_GT(s.rock_clearance_m, 0.08);
+}
+
+TEST(World, BadInputThrows) {
+  WorldConfig tiny;
+  tiny.pit.length_m = 0.1;
+  EXPECT_THROW(World{tiny}, std::invalid_argument);
+  World w(SmallTestConfig());
+  EXPECT_THROW(w.Step(Pose2{}, kDt_s), std::logic_error);
+  EXPECT_THROW(w.State(), std::logic_error);
+  Scenario sc = SmallScenario();
+  sc.rock_x_m = 0.58;  // the 0.10 m rock would cross the front wall
+  EXPECT_THROW(w.Reset(sc), std::invalid_argument);
+  sc = SmallScenario();
+  sc.rock_id = "nope";
+  EXPECT_THROW(w.Reset(sc), std::invalid_argument);
+  w.Reset(SmallScenario());
+  EXPECT_THROW(w.Step(Pose2{}, 0.0), std::invalid_argument);
+  EXPECT_THROW(w.Step(Pose2{NAN, 0.0, 0.0}, kDt_s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockex::sim
