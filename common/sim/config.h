@@ -70,6 +70,12 @@ struct SolverConfig {
   double substep_s = 1.0 / 240.0;       // (0, 0.02]
   int velocity_iterations = 8;          // >= 1
   int position_iterations = 3;          // >= 1
+  // Box2D continuous collision (time of impact) of dynamic bodies against the
+  // pit and the bucket. Off by default (about 15 % faster): the plates are
+  // thick enough without it, since a grain or plate point moving at 1 m/s
+  // advances 0.42 cm per substep, less than the 0.6 cm cutting-edge tip and
+  // the 1.2 cm plates (tested at 0.1 m/s plus a curl).
+  bool continuous_collision = false;
 };
 
 struct WorldConfig {

@@ -22,7 +22,7 @@ SoilCondition ParseSoilCondition(const std::string& text) {
 }
 
 Pose2 DefaultBucketStart(double rock_x_m, double surface_z_m) {
-  return Pose2{rock_x_m - 0.30, surface_z_m + 0.03, 0.0};
+  return Pose2{rock_x_m - 0.30, surface_z_m + 0.02, 0.0};
 }
 
 }  // namespace rockex::sim

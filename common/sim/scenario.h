@@ -34,13 +34,15 @@ struct Scenario {
   double rock_theta_rad = 0.0;
   double rock_buried_fraction = 0.4;
   // Initial capture-point pose. nullopt: DefaultBucketStart, i.e. 0.30 m
-  // behind the rock (x_rb = +0.30 m), 0.03 m above the local soil surface, so
-  // that the cutting edge is about 0.02 m deep in the soil, theta_b = 0.
+  // behind the rock (x_rb = x_rock - x_bucket = +0.30 m), 0.02 m above the local soil surface
+  // (highest grain top within +-0.02 m), so that the cutting edge tip is
+  // 0.026 m and the floor's underside 0.032 m below it, theta_b = 0. Grains
+  // where the bucket plates go are removed at reset.
   std::optional<Pose2> bucket_start;
 };
 
 // Capture point behind the rock for the default start: x = rock_x - 0.30 m,
-// z = surface_z + 0.03 m, theta = 0.
+// z = surface_z + 0.02 m, theta = 0.
 Pose2 DefaultBucketStart(double rock_x_m, double surface_z_m);
 
 }  // namespace rockex::sim

@@ -39,7 +39,8 @@ std::string SoilKey(const WorldConfig& c, SoilCondition soil, std::uint64_t seed
                    c.soil.mound_height_fraction, c.material.pit_friction, c.solver.substep_s}) {
     Hex(out, v);
   }
-  out << c.solver.velocity_iterations << "," << c.solver.position_iterations;
+  out << c.solver.velocity_iterations << "," << c.solver.position_iterations << ","
+      << c.solver.continuous_collision;
   return out.str();
 }
 

@@ -127,7 +127,7 @@ struct World::Impl {
     bucket = nullptr;
     world = std::make_unique<b2World>(b2Vec2(0.0f, static_cast<float>(-kGravity_mps2 * kU)));
     world->SetAllowSleeping(true);
-    world->SetContinuousPhysics(true);
+    world->SetContinuousPhysics(config.solver.continuous_collision);
     b2BodyDef def;
     b2Body* pit = world->CreateBody(&def);
     b2FixtureDef fd;
