@@ -1,0 +1,1 @@
+rockex_bench(NAME control_bench SOURCES control_bench.cc DEPS rockex_control)
