@@ -25,7 +25,8 @@ struct PitConfig {
 // Granular soil: grain_count discs, radius uniform in [radius_min_m,
 // radius_max_m], placed on a jittered hexagonal grid (spacing 2.1 radius_max)
 // under the target surface profile, then settled under gravity.
-// With the defaults the settled soil is about 0.12-0.13 m deep.
+// With the defaults the settled soil is about 0.11 m deep (highest grain
+// tops at 0.11-0.12 m).
 struct SoilConfig {
   int grain_count = 1200;               // 10 <= grain_count <= 20000
   double radius_min_m = 0.004;          // 0.001 <= radius_min_m <= radius_max_m <= 0.03
@@ -94,8 +95,8 @@ struct WorldConfig {
 // beside it.
 void ValidateConfig(const WorldConfig& config);
 
-// A configuration for fast tests: a 0.6 m pit with 450 grains (about
-// 0.08 m of soil), everything else default.
+// A configuration for fast tests: a 0.6 m pit with 0.30 m walls and 450
+// grains (about 0.07 m of soil), everything else default.
 WorldConfig SmallTestConfig();
 
 }  // namespace rockex::sim

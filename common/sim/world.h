@@ -2,6 +2,27 @@
 // kinematically driven bucket, advanced in lock-step with servo setpoints.
 // Pure library: no logging, no DDS; the only I/O is the optional soil cache
 // directory (WorldConfig::cache_dir).
+//
+// World frame (paper Sec. II, x-z plane): x forward = the digging direction,
+// z up, origin at the pit's rear inner floor corner; theta counter-clockwise
+// from +x toward +z (pose2.h). Defaults (WorldConfig{}, Scenario{}):
+//   pit        1.00 m long (x in [0, 1]), walls 0.40 m high, 0.05 m thick
+//   soil       1200 discs, radius 4-6 mm, 1400 kg/m^3, friction 0.5; settled
+//              depth about 0.11 m (highest grain tops at z = 0.11-0.12 m);
+//              placing the rock and the bucket removes about 110 grains
+//   rock       "train_large" (0.18 m, 2500 kg/m^3, friction 0.6), centroid
+//              at x = 0.60 m, 40 % of its height below the surface
+//   bucket     DefaultBucket() (bucket.h: 0.306 m opening, capture point
+//              "bucket_ref" 0.04 m above the floor), capture point at
+//              x = 0.30 m (x_rb = +0.30 m), z = surface + 0.02 m, theta_b = 0,
+//              i.e. cutting edge 0.14 m behind the rock centroid and about
+//              0.026 m deep in the soil
+//   solver     substeps of 1/240 s, 8 velocity / 3 position iterations,
+//              Box2D units of 1 cm (config.h)
+// One World is one rig; it is not thread-safe. Memory: about 1.6 MB of heap
+// for the default scene (Box2D bodies, contacts, broad-phase), plus 28 bytes
+// per grain per cached soil (34 KB of snapshot, about 55 KB measured with
+// the map entry and allocator overhead).
 #pragma once
 
 #include <cstdint>
