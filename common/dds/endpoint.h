@@ -7,6 +7,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
@@ -90,18 +91,22 @@ class Reader {
   }
 
   // Takes up to `max` samples (valid data and instance-state changes alike).
+  // Thread-safe; the scratch buffers are reused across calls.
   std::vector<Received<T>> Take(std::size_t max = 64) {
-    std::vector<T> raw(max);
-    std::memset(static_cast<void*>(raw.data()), 0, sizeof(T) * max);
-    std::vector<void*> ptrs(max);
-    std::vector<dds_sample_info_t> infos(max);
-    for (std::size_t i = 0; i < max; ++i) ptrs[i] = &raw[i];
-    const dds_return_t n = Check(dds_take(reader_.get(), ptrs.data(), infos.data(), max,
+    std::lock_guard lock(take_mutex_);
+    if (raw_.size() < max) {
+      raw_.resize(max);
+      ptrs_.resize(max);
+      infos_.resize(max);
+    }
+    std::memset(static_cast<void*>(raw_.data()), 0, sizeof(T) * max);
+    for (std::size_t i = 0; i < max; ++i) ptrs_[i] = &raw_[i];
+    const dds_return_t n = Check(dds_take(reader_.get(), ptrs_.data(), infos_.data(), max,
                                           static_cast<uint32_t>(max)),
                                  "take");
     std::vector<Received<T>> out;
     out.reserve(static_cast<std::size_t>(n));
-    for (dds_return_t i = 0; i < n; ++i) out.push_back(Received<T>{Owned<T>(raw[i]), infos[i]});
+    for (dds_return_t i = 0; i < n; ++i) out.push_back(Received<T>{Owned<T>(raw_[i]), infos_[i]});
     return out;
   }
   // Takes valid samples only.
@@ -127,6 +132,10 @@ class Reader {
   }
   std::unique_ptr<Filter> filter_;
   Entity topic_, subscriber_, reader_, condition_;
+  std::mutex take_mutex_;
+  std::vector<T> raw_;
+  std::vector<void*> ptrs_;
+  std::vector<dds_sample_info_t> infos_;
 };
 
 namespace detail {

@@ -38,6 +38,14 @@ struct RpcOptions {
   // How long a server waits for a new client's reply reader to match before
   // answering anyway (the reply may then be lost; the client times out).
   std::chrono::milliseconds match_timeout{2000};
+  // Server side: kListener runs the handler on Cyclone's receive thread (no
+  // thread hop: lowest latency, for handlers of microseconds to a few ms);
+  // kThread runs it on the server's own thread (long handlers do not hold up
+  // the participant's other traffic).
+  enum class Dispatch { kListener, kThread };
+  Dispatch dispatch = Dispatch::kListener;
+  // Client side: how long Wait spins before sleeping (0: never spins).
+  std::chrono::microseconds spin{100};
 };
 
 enum class RpcStatus { kOk, kTimeout, kNoServer, kServerError };
@@ -170,7 +178,29 @@ class RpcClient {
       result.error = "unknown sequence number";
       return result;
     }
-    const bool got = cv_.wait_for(lock, timeout, [&] { return it->second.reply.has_value(); });
+    // A reply usually comes back within tens of microseconds: spin briefly on
+    // the arrival counter (without the lock) before sleeping on the condvar.
+    bool got = it->second.reply.has_value();
+    if (!got && options_.spin.count() > 0) {
+      const auto spin_end = std::chrono::steady_clock::now() + std::min<std::chrono::nanoseconds>(timeout, options_.spin);
+      uint64_t seen = arrivals_.load(std::memory_order_acquire);
+      lock.unlock();
+      while (std::chrono::steady_clock::now() < spin_end) {
+        const uint64_t now_seen = arrivals_.load(std::memory_order_acquire);
+        if (now_seen != seen) {
+          seen = now_seen;
+          lock.lock();
+          got = it->second.reply.has_value();
+          if (got) break;
+          lock.unlock();
+        }
+#if defined(__x86_64__) || defined(__i386__)
+        __builtin_ia32_pause();
+#endif
+      }
+      if (!lock.owns_lock()) lock.lock();
+    }
+    if (!got) got = cv_.wait_for(lock, timeout, [&] { return it->second.reply.has_value(); });
     Pending p = std::move(it->second);
     pending_.erase(it);
     lock.unlock();
@@ -226,7 +256,7 @@ class RpcClient {
 
   void Drain() {
     for (;;) {
-      auto batch = reader_->Take(64);
+      auto batch = reader_->Take(8);
       if (batch.empty()) return;
       const auto now = std::chrono::steady_clock::now();
       std::lock_guard lock(mutex_);
@@ -244,6 +274,7 @@ class RpcClient {
         it->second.received = now;
         it->second.reply.emplace(std::move(r.sample));
       }
+      arrivals_.fetch_add(1, std::memory_order_release);
       cv_.notify_all();
     }
   }
@@ -263,6 +294,7 @@ class RpcClient {
   std::string preferred_;
   std::set<std::string> suspect_;
   std::atomic<uint64_t> late_{0}, timeouts_{0}, foreign_{0};
+  std::atomic<uint64_t> arrivals_{0};
 };
 
 // Serves requests addressed to `server_id` (or to any server) on its own
@@ -289,14 +321,27 @@ class RpcServer {
     waitset_.Attach(reader_->condition(), 1);
     waitset_.Attach(stop_.get(), 2);
   }
-  ~RpcServer() { Stop(); }
+  ~RpcServer() {
+    Stop();
+    if (listener_ != nullptr) dds_delete_listener(listener_);
+  }
   RpcServer(const RpcServer&) = delete;
   RpcServer& operator=(const RpcServer&) = delete;
 
   void Start() {
+    if (options_.dispatch == RpcOptions::Dispatch::kListener) {
+      if (listener_ == nullptr) {
+        listener_ = dds_create_listener(this);
+        dds_lset_data_available(listener_, &RpcServer::OnData);
+        Check(dds_set_listener(reader_->get(), listener_), "request listener");
+        Drain();  // requests that came before the listener
+      }
+      return;
+    }
     if (!thread_.joinable()) thread_ = std::thread([this] { Loop(); });
   }
   void Stop() {
+    if (listener_ != nullptr) dds_set_listener(reader_->get(), nullptr);
     if (thread_.joinable()) {
       stopping_ = true;
       stop_.Trigger();
@@ -308,17 +353,24 @@ class RpcServer {
   uint64_t handler_errors() const { return handler_errors_.load(); }
 
  private:
+  static void OnData(dds_entity_t, void* arg) { static_cast<RpcServer*>(arg)->Drain(); }
+
+  void Drain() {
+    std::lock_guard lock(serve_mutex_);
+    for (;;) {
+      auto batch = reader_->Take(8);
+      if (batch.empty()) break;
+      for (auto& r : batch) {
+        if (r.valid()) Serve(*r);
+      }
+    }
+  }
+
   void Loop() {
     while (!stopping_) {
       waitset_.Wait(std::chrono::milliseconds(500));
       if (stopping_) break;
-      for (;;) {
-        auto batch = reader_->Take(32);
-        if (batch.empty()) break;
-        for (auto& r : batch) {
-          if (r.valid()) Serve(*r);
-        }
-      }
+      Drain();
     }
   }
 
@@ -367,6 +419,8 @@ class RpcServer {
   GuardCondition stop_;
   WaitSet waitset_;
   std::thread thread_;
+  dds_listener_t* listener_ = nullptr;
+  std::mutex serve_mutex_;
   std::atomic<bool> stopping_{false};
   std::set<std::string> known_clients_;
   std::atomic<uint64_t> served_{0}, handler_errors_{0};
