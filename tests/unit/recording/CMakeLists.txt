@@ -4,3 +4,6 @@ rockex_test(NAME recording_path_test SOURCES recording_path_test.cc DEPS rockex_
 rockex_test(NAME recording_mcap_writer_test SOURCES mcap_writer_test.cc DEPS rockex_recording)
 rockex_test(NAME recording_mcap_validate_test SOURCES mcap_validate_test.cc DEPS rockex_recording)
 rockex_test(NAME recording_mcap_recover_test SOURCES mcap_recover_test.cc DEPS rockex_recording)
+rockex_test(NAME recording_mcap_npm_reference_test SOURCES mcap_npm_reference_test.cc
+  DEPS rockex_recording rockex_idl rockex_idl_text nlohmann_json::nlohmann_json LABELS integration TIMEOUT 180)
+target_compile_definitions(recording_mcap_npm_reference_test PRIVATE ROCKEX_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
