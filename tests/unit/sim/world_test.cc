@@ -120,6 +120,19 @@ TEST(World, ServoPeriodIsAccumulatedIntoWholeSubsteps) {
   EXPECT_EQ(w.SubstepCount(), 241u);
 }
 
+TEST(World, SettledRockStaysPutWhileTheBucketIsStill) {
+  // Neither floating up nor sinking: with nothing moving the rock creeps
+  // less than 2 mm / 0.02 rad in 1 s (pushes move it by centimetres).
+  World w(SmallTestConfig());
+  const ResetResult r = w.Reset(SmallScenario(2));
+  ASSERT_TRUE(r.settled);
+  for (int k = 0; k < 125; ++k) w.Step(r.bucket_start, kDt_s);
+  const GroundTruthState s = w.State();
+  EXPECT_NEAR(s.rock.x_m, r.state.rock.x_m, 0.002);
+  EXPECT_NEAR(s.rock.z_m, r.state.rock.z_m, 0.002);
+  EXPECT_NEAR(s.rock.theta_rad, r.state.rock.theta_rad, 0.02);
+}
+
 TEST(World, PushingBehindTheRockMovesItForward) {
   World w(SmallTestConfig());
   const ResetResult r = w.Reset(SmallScenario());
