@@ -4,6 +4,58 @@
 #include <cmath>
 
 namespace rockex::gp {
+namespace {
+
+constexpr Eigen::Index kBlock = 64;  // below this, the plain dense kernels
+
+// Lower triangle of m: L on entry, L^-1 on exit. With L = [A 0; B C]:
+// L^-1 = [A^-1 0; -C^-1 B A^-1  C^-1].
+void InvertLowerInPlace(Eigen::Ref<Eigen::MatrixXd> m) {
+  const Eigen::Index n = m.rows();
+  if (n <= kBlock) {
+    Eigen::MatrixXd inv = Eigen::MatrixXd::Identity(n, n);
+    m.triangularView<Eigen::Lower>().solveInPlace(inv);
+    m.triangularView<Eigen::Lower>() = inv;
+    return;
+  }
+  const Eigen::Index h = n / 2;
+  auto a = m.topLeftCorner(h, h);
+  auto b = m.bottomLeftCorner(n - h, h);
+  auto c = m.bottomRightCorner(n - h, n - h);
+  a.triangularView<Eigen::Lower>().solveInPlace<Eigen::OnTheRight>(b);  // B A^-1
+  c.triangularView<Eigen::Lower>().solveInPlace(b);                     // C^-1 B A^-1
+  b = -b;
+  InvertLowerInPlace(a);
+  InvertLowerInPlace(c);
+}
+
+// Lower triangle of m: M on entry, M^T M on exit. With M = [A 0; B C]:
+// M^T M = [A^T A + B^T B, .; C^T B, C^T C].
+void LowerGramInPlace(Eigen::Ref<Eigen::MatrixXd> m) {
+  const Eigen::Index n = m.rows();
+  if (n <= kBlock) {
+    const Eigen::MatrixXd t = m.triangularView<Eigen::Lower>();
+    m.triangularView<Eigen::Lower>() = t.transpose() * t;
+    return;
+  }
+  const Eigen::Index h = n / 2;
+  auto a = m.topLeftCorner(h, h);
+  auto b = m.bottomLeftCorner(n - h, h);
+  auto c = m.bottomRightCorner(n - h, n - h);
+  LowerGramInPlace(a);
+  a.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
+  b = c.triangularView<Eigen::Lower>().transpose() * b;
+  LowerGramInPlace(c);
+}
+
+}  // namespace
+
+Eigen::MatrixXd InverseFromCholesky(const Eigen::MatrixXd& l) {
+  Eigen::MatrixXd m = l;
+  InvertLowerInPlace(m);
+  LowerGramInPlace(m);
+  return m;
+}
 
 CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Eigen::MatrixXd>& llt) {
   CholeskyStatus status;

@@ -20,4 +20,11 @@ struct CholeskyStatus {
 // diagonal; fails (ok = false) after that or on a non-finite matrix.
 CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Eigen::MatrixXd>& llt);
 
+// The lower triangle of K^-1 from the Cholesky factor L of K (K = L L^T):
+// L^-1 by recursive blocked inversion, then L^-T L^-1, each n^3/3 flops
+// (LAPACK potri's count; a solve against the identity costs 2 n^3). Entries
+// above the diagonal of the result are unspecified. l: n x n, lower
+// triangle used, non-singular.
+Eigen::MatrixXd InverseFromCholesky(const Eigen::MatrixXd& l);
+
 }  // namespace rockex::gp

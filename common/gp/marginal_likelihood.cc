@@ -63,8 +63,8 @@ NllResult NegativeLogMarginalLikelihood(const Eigen::MatrixXd& inputs, const Eig
   if (!want_gradient) return result;
 
   // W = alpha alpha^T - K_y^-1; only its lower triangle is used.
-  Eigen::MatrixXd w = llt.solve(Eigen::MatrixXd::Identity(n, n));
-  w = alpha * alpha.transpose() - w;
+  Eigen::MatrixXd w = InverseFromCholesky(llt.matrixLLT());
+  w.triangularView<Eigen::Lower>() = alpha * alpha.transpose() - w;
 
   // dK/dlog l_d = K_f .* (u_id - u_jd)^2, dK/dlog sf2 = K_f, dK/dlog sn2 = sn2 I.
   Eigen::VectorXd g_len = Eigen::VectorXd::Zero(dim);

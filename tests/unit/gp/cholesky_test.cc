@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
+
 namespace rockex::gp {
 namespace {
 
@@ -36,6 +38,25 @@ TEST(CholeskyTest, IndefiniteMatrixIsAStatusNotACrash) {
   Eigen::Matrix2d bad = Eigen::Matrix2d::Identity();
   bad(1, 0) = std::nan("");
   EXPECT_FALSE(FactorWithJitter(bad, llt).ok);
+}
+
+}  // namespace
+}  // namespace rockex::gp
+
+namespace rockex::gp {
+namespace {
+
+// Sizes below, at and well above the recursion's block size (64), odd splits included.
+TEST(CholeskyTest, InverseFromCholeskyEqualsTheDenseInverse) {
+  for (int n : {1, 5, 64, 65, 150, 301}) {
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
+    const Eigen::MatrixXd k = a * a.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+    const Eigen::MatrixXd l = Eigen::LLT<Eigen::MatrixXd>(k).matrixL();
+    const Eigen::MatrixXd inv = InverseFromCholesky(l);
+    const Eigen::MatrixXd expected = k.inverse();
+    Eigen::MatrixXd diff = (inv - expected).triangularView<Eigen::Lower>();
+    EXPECT_LT(diff.cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff()) << "n = " << n;
+  }
 }
 
 }  // namespace

@@ -38,7 +38,7 @@ TEST(MarginalLikelihoodTest, ValueMatchesDenseFormula) {
 }
 
 TEST(MarginalLikelihoodTest, GradientMatchesFiniteDifferences) {
-  const auto data = testing::MakeSyntheticData(60);
+  const auto data = testing::MakeSyntheticData(130);  // > 64: the blocked inverse recurses
   for (int out = 0; out < 3; ++out) {
     const Eigen::VectorXd y = data.outputs.col(out);
     GpHyperparameters h = Hyp();
