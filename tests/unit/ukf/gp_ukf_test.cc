@@ -149,6 +149,35 @@ TEST(GpUkf, PredictFollowsEquations16And17) {
   EXPECT_NEAR(p(4, 4), 1e-14, 1e-15);
 }
 
+// Rock that does not move, with Var dx_rb = 1e-6 + 1e-3 x_rb^2 (quadratic, so the
+// unscented average is exact): Q_xx is 1e-6 + 1e-3 x0^2 at the mean point, and
+// 1e-6 + 1e-3 (x0^2 + P_xx) = E[Var] for the weighted mean.
+class QuadraticVariancePredictor final : public gp::BatchPredictor {
+ public:
+  gp::PredictStatus Predict(const Eigen::MatrixXd& in, bool, gp::BatchPrediction& out) override {
+    out.mean.setZero(in.rows(), 3);
+    out.variance.setConstant(in.rows(), 3, 1e-6);
+    out.variance.col(0) = (1e-6 + 1e-3 * in.col(0).array().square()).matrix();
+    return {};
+  }
+};
+
+TEST(GpUkf, ProcessNoiseModes) {
+  QuadraticVariancePredictor model;
+  const RockState x0(0.1, 0.0, 0.0, 0.0, 0.15);
+  const RockCovariance p0 = InitialCovariance(0.03) * 100.0;  // P_xx = 1e-4
+  for (ProcessNoiseMode mode : {ProcessNoiseMode::kAtMeanPoint, ProcessNoiseMode::kWeightedMean}) {
+    GpUkfConfig cfg = TestConfig();
+    cfg.transition.noise_mode = mode;
+    GpUkf ukf(model, cfg);
+    ukf.Initialize(x0, p0);
+    ASSERT_TRUE(ukf.Predict(Command(0.0, 0.0, 0.0)).ok());
+    const double q = mode == ProcessNoiseMode::kAtMeanPoint ? 1e-6 + 1e-3 * 0.01 : 1e-6 + 1e-3 * (0.01 + 1e-4);
+    EXPECT_NEAR(ukf.covariance()(0, 0), 1e-4 + q, 1e-15);
+    EXPECT_NEAR(ukf.covariance()(1, 1), 1e-4 + 1e-6, 1e-15);
+  }
+}
+
 // With dx_rb depending on lambda_r, the estimate converges from 0.08 m to the true 0.15 m.
 TEST(GpUkf, LengthConvergesThroughCrossCovariance) {
   DragPredictor model;
