@@ -5,7 +5,6 @@ rockex_library(NAME rockex_mocap_core
   SOURCES bridge_core.cc
   DEPS rockex_natnet)
 
-# The service executable goes here (main.cc: UdpReceiver -> BridgeCore ->
-# RockPose writer, DDS via rockex_dds), e.g.
-#   rockex_executable(NAME rockex-mocap_bridge SOURCES main.cc
-#     DEPS rockex_mocap_core rockex_dds rockex_util rockex_idl CycloneDDS::ddsc)
+# The service: UdpReceiver -> BridgeCore -> RockPose writer.
+rockex_executable(NAME rockex-mocap_bridge SOURCES main.cc
+  DEPS rockex_mocap_core rockex_dds rockex_util rockex_idl CycloneDDS::ddsc spdlog::spdlog)

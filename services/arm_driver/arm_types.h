@@ -1,0 +1,95 @@
+// Plain data the arm driver core exchanges with its service and its backends:
+// poses, limits, commands, setpoints, feedback and the published state. They
+// mirror idl/rig.idl (BucketCommand, ArmSetpoint, ArmFeedback, BucketState)
+// without DDS, so the logic is tested without a network.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace rockex::arm_driver {
+
+// Bucket capture-point pose in the world x-z plane (ARCHITECTURE.md).
+struct ArmPose {
+  double x_m = 0.0;
+  double z_m = 0.0;
+  double theta_rad = 0.0;
+};
+
+struct ArmVelocity {
+  double vx_mps = 0.0;
+  double vz_mps = 0.0;
+  double omega_radps = 0.0;
+};
+
+// Per-axis limits (x and z share the linear ones). All > 0.
+struct ArmLimits {
+  double v_max_mps = 0.25;          // |vx|, |vz|
+  double omega_max_radps = 0.5;     // |omega|
+  double a_max_mps2 = 1.0;          // |ax|, |az|
+  double alpha_max_radps2 = 2.0;    // |d omega / dt|
+};
+
+// Workspace box for command targets: min < max on every axis.
+struct Workspace {
+  double x_min_m = -1.0, x_max_m = 3.0;
+  double z_min_m = -1.0, z_max_m = 2.0;
+  double theta_min_rad = -3.14159265358979323846, theta_max_rad = 3.14159265358979323846;
+  bool Contains(const ArmPose& p) const {
+    return p.x_m >= x_min_m && p.x_m <= x_max_m && p.z_m >= z_min_m && p.z_m <= z_max_m &&
+           p.theta_rad >= theta_min_rad && p.theta_rad <= theta_max_rad;
+  }
+};
+
+enum class CommandKind { kRelative, kAbsolute, kStop, kClearFault };  // = rockex_CommandKind order
+
+// BucketCommand. RELATIVE: (a, b, c) = (dx_m, dz_m, dtheta_rad); ABSOLUTE:
+// the target (x_m, z_m, theta_rad).
+struct Command {
+  uint64_t command_id = 0;     // > 0, strictly increasing per writer
+  uint64_t writer = 0;         // who sent it (DDS publication handle); ids are checked per writer
+  CommandKind kind = CommandKind::kRelative;
+  double dx_m = 0.0;
+  double dz_m = 0.0;
+  double dtheta_rad = 0.0;
+  double duration_s = 0.0;
+  int64_t issued_ns = 0;       // rig clock
+  std::string source;
+};
+
+// ArmSetpoint. seq 0 with dt_s 0 is a pose query (see arm_backend.h).
+struct Setpoint {
+  uint64_t seq = 0;
+  ArmPose pose;
+  // (pose_k - pose_{k-1}) / dt_s: the constant velocity that carries the
+  // previous setpoint onto this one over dt_s.
+  ArmVelocity velocity;
+  double dt_s = 0.0;
+};
+
+// ArmFeedback. seq 0: an unsolicited pose report (start-up, pose query, sim reset).
+struct Feedback {
+  uint64_t seq = 0;
+  int64_t stamp_ns = 0;        // rig clock
+  ArmPose pose;
+  bool fault = false;
+  std::string reason;
+};
+
+enum class Mode { kIdle, kMoving, kStopping, kHolding, kFault };  // = rockex_BucketMode order
+
+const char* ToString(Mode mode);
+
+// BucketState.
+struct DriverState {
+  int64_t stamp_ns = 0;        // rig clock of the feedback the pose comes from
+  ArmPose pose;                // measured (last feedback)
+  ArmVelocity velocity;        // of the last acknowledged setpoint; zero at rest
+  Mode mode = Mode::kIdle;
+  uint64_t active_command_id = 0;
+  uint64_t last_completed_command_id = 0;
+  uint64_t last_rejected_command_id = 0;
+  std::string reason;          // why the last command was rejected or why we stopped
+};
+
+}  // namespace rockex::arm_driver

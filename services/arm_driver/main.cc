@@ -1,0 +1,252 @@
+// rockex-arm_driver: BucketCommand (DDS) -> servo setpoints to an arm
+// backend (rig_sim over DDS, or the in-process loopback) -> BucketState.
+// The logic is ArmDriverCore; this file only wires DDS, the backend and the
+// clock to it.
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <stdexcept>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "dds/endpoint.h"
+#include "dds/sample.h"
+#include "dds/types.h"
+#include "dds/waitset.h"
+#include "services/arm_driver/arm_driver_core.h"
+#include "services/arm_driver/loopback_backend.h"
+#include "services/arm_driver/sim_backend.h"
+#include "util/cli.h"
+#include "util/logging.h"
+
+namespace {
+using namespace rockex;
+using namespace rockex::arm_driver;
+using Clock = std::chrono::steady_clock;
+
+struct Options {
+  std::string backend = "sim";
+  double servo_hz = 125.0;
+  ArmPose start;
+  bool loopback_realtime = false;
+  double idle_state_period_s = 1.0;
+  DriverConfig config;
+};
+
+Command FromDds(const rockex_BucketCommand& c, uint64_t writer) {
+  Command out;
+  out.command_id = c.command_id;
+  out.writer = writer;
+  out.kind = static_cast<CommandKind>(c.kind);
+  out.dx_m = c.dx_m;
+  out.dz_m = c.dz_m;
+  out.dtheta_rad = c.dtheta_rad;
+  out.duration_s = c.duration_s;
+  out.issued_ns = c.issued_ns;
+  out.source = c.source;
+  return out;
+}
+
+void ToDds(const DriverState& s, rockex_BucketState& b) {
+  b.stamp_ns = s.stamp_ns;
+  b.x_m = s.pose.x_m;
+  b.z_m = s.pose.z_m;
+  b.theta_rad = s.pose.theta_rad;
+  b.vx_mps = s.velocity.vx_mps;
+  b.vz_mps = s.velocity.vz_mps;
+  b.omega_radps = s.velocity.omega_radps;
+  b.mode = static_cast<rockex_BucketMode>(s.mode);
+  b.active_command_id = s.active_command_id;
+  b.last_completed_command_id = s.last_completed_command_id;
+  b.last_rejected_command_id = s.last_rejected_command_id;
+  dds::CopyString(b.reason, s.reason);
+}
+
+const char* KindName(CommandKind k) {
+  switch (k) {
+    case CommandKind::kRelative: return "RELATIVE";
+    case CommandKind::kAbsolute: return "ABSOLUTE";
+    case CommandKind::kStop: return "STOP";
+    case CommandKind::kClearFault: return "CLEAR_FAULT";
+  }
+  return "?";
+}
+
+int Run(const Options& o, const util::CommonOptions& common) {
+  const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(o.config.servo_dt_s));
+  ArmDriverCore core(o.config);  // validates the configuration (std::invalid_argument -> exit 2)
+  dds::Participant p(common.domain, common.dds_config);
+  const std::string partition = dds::RigPartition(common.rig);
+  dds::Writer<rockex_BucketState> state_writer(p, partition, dds::profile::Sensor(64));
+  dds::Reader<rockex_BucketCommand> commands(p, partition, dds::profile::Command());
+  std::unique_ptr<ArmBackend> backend;
+  if (o.backend == "sim") {
+    backend = std::make_unique<SimBackend>(p, partition);
+  } else {
+    backend = std::make_unique<LoopbackBackend>(o.start, o.loopback_realtime);
+  }
+  dds::ShutdownGuard guard(p);
+  dds::WaitSet ws(p);
+  ws.Attach(commands.condition(), 1);
+  ws.Attach(guard.get(), 2);
+  const ArmLimits& L = o.config.limits;
+  const Workspace& W = o.config.workspace;
+  spdlog::info("started: backend={} servo {:.1f} Hz, v_max {} m/s, omega_max {} rad/s, a_max {} m/s^2, "
+               "alpha_max {} rad/s^2, workspace x [{}, {}] z [{}, {}] theta [{}, {}]",
+               backend->name(), o.servo_hz, L.v_max_mps, L.omega_max_radps, L.a_max_mps2, L.alpha_max_radps2,
+               W.x_min_m, W.x_max_m, W.z_min_m, W.z_max_m, W.theta_min_rad, W.theta_max_rad);
+
+  Mode last_mode = core.state().mode;
+  auto last_publish = Clock::now();
+  auto publish = [&](const DriverState& s) {
+    dds::Owned<rockex_BucketState> b;
+    ToDds(s, *b);
+    try {
+      state_writer.Write(*b);
+    } catch (const std::exception& e) {
+      spdlog::error("BucketState write failed: {}", e.what());
+    }
+    last_publish = Clock::now();
+    if (s.mode != last_mode) {
+      const bool bad = s.mode == Mode::kHolding || s.mode == Mode::kFault;
+      spdlog::log(bad ? spdlog::level::warn : spdlog::level::info, "mode {} -> {}{}{}", ToString(last_mode),
+                  ToString(s.mode), s.reason.empty() ? "" : ": ", s.reason);
+      last_mode = s.mode;
+    }
+  };
+
+  auto last_query = Clock::time_point{};
+  bool shutting_down = false;
+  Clock::time_point shutdown_deadline;
+  uint64_t setpoints = 0;
+  const auto t_start = Clock::now();
+  while (true) {
+    const auto now = Clock::now();
+    if (dds::Shutdown::Requested()) {
+      if (!shutting_down) {
+        shutting_down = true;
+        shutdown_deadline = now + std::chrono::seconds(3);
+        core.RequestStop("shutdown");
+      }
+      if (!core.busy()) break;
+      if (now > shutdown_deadline) {
+        spdlog::warn("shutdown: arm did not come to rest within 3 s; exiting anyway");
+        break;
+      }
+    }
+    for (auto& r : commands.Take()) {
+      if (!r.valid()) continue;
+      const Command c = FromDds(*r, r.info.publication_handle);
+      const SubmitResult res = core.Submit(c);
+      if (res.outcome == SubmitOutcome::kRejected) {
+        spdlog::warn("rejected command {} ({} from '{}'): {}", c.command_id, KindName(c.kind), c.source, res.reason);
+      } else if (res.outcome == SubmitOutcome::kIgnored) {
+        spdlog::debug("ignored command {}: {}", c.command_id, res.reason);
+      } else {
+        spdlog::debug("accepted command {} ({} from '{}')", c.command_id, KindName(c.kind), c.source);
+      }
+    }
+    if (!core.ready() && now - last_query > std::chrono::seconds(1) && backend->connected()) {
+      backend->Send(Setpoint{});  // pose query: seq 0, dt_s 0
+      last_query = now;
+    }
+    if (core.WantsSetpoint()) {
+      backend->Send(core.NextSetpoint());
+      ++setpoints;
+      if (core.open_loop()) std::this_thread::sleep_for(period);
+    }
+    std::vector<Feedback> feedback;
+    if (core.awaiting_feedback() && !core.open_loop()) {
+      feedback = backend->Receive(period);  // lock-step: wait for this setpoint's feedback
+      if (feedback.empty()) core.OnMissedPeriod();
+    } else if (core.WantsSetpoint()) {
+      feedback = backend->Receive(std::chrono::nanoseconds(0));
+    } else {
+      ws.Wait(std::chrono::milliseconds(20));
+      feedback = backend->Receive(std::chrono::nanoseconds(0));
+    }
+    for (const auto& f : feedback) core.OnFeedback(f);
+    for (const auto& s : core.TakeStates()) publish(s);
+    if (!core.busy() && core.ready() &&
+        Clock::now() - last_publish > std::chrono::duration<double>(o.idle_state_period_s)) {
+      publish(core.state());  // heartbeat: late joiners learn the pose
+    }
+  }
+  const double wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
+  spdlog::info("stopped: {} setpoints in {:.1f} s, {} duplicate commands ignored", setpoints, wall_s,
+               core.ignored_commands());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dds::Shutdown::Install();
+  CLI::App app{"rockex arm driver: bucket commands -> smooth servo setpoints within limits", "rockex-arm_driver"};
+  util::CommonOptions common;
+  util::AddCommonOptions(app, common);
+  Options o;
+  DriverConfig& c = o.config;
+  app.add_option("--backend", o.backend, "sim (rig_sim over DDS) | loopback (in-process test/dry-run arm)")
+      ->check(CLI::IsMember({"sim", "loopback"}))
+      ->capture_default_str();
+  app.add_option("--servo-hz", o.servo_hz, "servo rate (Hz); setpoint period 1/servo-hz")
+      ->check(CLI::Range(1.0, 10000.0))
+      ->capture_default_str();
+  app.add_option("--v-max", c.limits.v_max_mps, "max |vx|, |vz| (m/s)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--omega-max", c.limits.omega_max_radps, "max |omega| (rad/s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--a-max", c.limits.a_max_mps2, "max |ax|, |az| (m/s^2)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--alpha-max", c.limits.alpha_max_radps2, "max angular acceleration (rad/s^2)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--x-min", c.workspace.x_min_m, "workspace box (m)")->capture_default_str();
+  app.add_option("--x-max", c.workspace.x_max_m, "workspace box (m)")->capture_default_str();
+  app.add_option("--z-min", c.workspace.z_min_m, "workspace box (m)")->capture_default_str();
+  app.add_option("--z-max", c.workspace.z_max_m, "workspace box (m)")->capture_default_str();
+  app.add_option("--theta-min", c.workspace.theta_min_rad, "workspace box (rad)")->capture_default_str();
+  app.add_option("--theta-max", c.workspace.theta_max_rad, "workspace box (rad)")->capture_default_str();
+  app.add_option("--max-command-age-s", c.max_command_age_s, "refuse commands older than this on the rig clock (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-duration-s", c.max_duration_s, "refuse commands longer than this (s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--feedback-stale-periods", c.feedback_stale_periods,
+                 "stop and hold after this many servo periods (wall time) without feedback")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--state-every-steps", c.state_every_steps, "publish BucketState every N setpoints while moving")
+      ->check(CLI::Range(1, 1000000))
+      ->capture_default_str();
+  app.add_option("--idle-state-period-s", o.idle_state_period_s, "BucketState heartbeat at rest (wall s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-tracking-error-m", c.max_tracking_error_m, "stop and hold when |feedback - setpoint| exceeds (m)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-tracking-error-rad", c.max_tracking_error_rad, "same for theta (rad)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--start-x", o.start.x_m, "loopback: initial x (m)")->capture_default_str();
+  app.add_option("--start-z", o.start.z_m, "loopback: initial z (m)")->capture_default_str();
+  app.add_option("--start-theta", o.start.theta_rad, "loopback: initial theta (rad)")->capture_default_str();
+  app.add_flag("--loopback-realtime", o.loopback_realtime, "loopback: pace setpoints at the servo rate (wall clock)");
+  if (auto code = util::Parse(app, argc, argv)) return *code;
+  c.servo_dt_s = 1.0 / o.servo_hz;
+  util::SetupLogging("arm_driver", common.rig, common.log_level);
+  try {
+    return Run(o, common);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rockex-arm_driver: error: " << e.what() << "\n";
+    return util::kUsageError;
+  } catch (const std::exception& e) {
+    std::cerr << "rockex-arm_driver: error: " << e.what() << "\n";
+    return util::ExitCodeFor(e);
+  }
+}
