@@ -384,8 +384,7 @@ ResetResult World::Reset(const Scenario& sc) {
     bool in_plate = false;
     for (const Polygon2& p : plates) in_plate = in_plate || Overlaps(p, g);
     if (in_plate) continue;
-    GrainState at_rest = g;
-    w.AddGrain(at_rest);
+    w.AddGrain(g);
   }
   w.AddRock(rock_pose);
   w.AddBucket(bucket_pose);
