@@ -2,6 +2,8 @@
 // `rockex eval`: the paper's model evaluation (section VI.A): NMSE (eq. 23)
 // and NLPD (eq. 24) per output against training-set size over random
 // train/test splits (Fig. 5), and true vs mean rock length (Table I).
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -127,6 +129,10 @@ int RunEval(EvalArgs a) {
   }
   if (sizes.empty()) throw std::runtime_error("no training size fits the dataset (" + std::to_string(n) + " rows)");
   const int table_size = a.table_size > 0 ? a.table_size : sizes.back();
+  if (table_size + a.test_size > n) {
+    throw std::runtime_error("--table-size " + std::to_string(table_size) + " needs " +
+                             std::to_string(table_size + a.test_size) + " rows, dataset has " + std::to_string(n));
+  }
   if (std::find(sizes.begin(), sizes.end(), table_size) == sizes.end()) sizes.push_back(table_size);
   std::sort(sizes.begin(), sizes.end());
 

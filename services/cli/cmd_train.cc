@@ -1,6 +1,7 @@
 // rockex-cli-requires: rockex_gp rockex_rig rockex_proto
 // `rockex train`: fit the three-output GP rock-motion model to a dataset CSV
 // and write the model file.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>

@@ -65,8 +65,8 @@ void BM_NllWithGradient(benchmark::State& state) {
   const auto& d = Data(n);
   const Eigen::VectorXd y = d.outputs.col(0);
   for (auto _ : state) {
-    const NllResult r = NegativeLogMarginalLikelihood(d.inputs, y, TypicalHyperparameters()[0], true);
-    benchmark::DoNotOptimize(r.value);
+    NllResult r = NegativeLogMarginalLikelihood(d.inputs, y, TypicalHyperparameters()[0], true);
+    benchmark::DoNotOptimize(r.gradient.data());
   }
 }
 BENCHMARK(BM_NllWithGradient)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
@@ -81,8 +81,7 @@ void BM_TrainOneOutput(benchmark::State& state) {
   o.max_evaluations = 100;
   GpFitResult r;
   for (auto _ : state) {
-    r = FitGaussianProcess(d.inputs, y, o);
-    benchmark::DoNotOptimize(r.nll);
+    r = FitGaussianProcess(d.inputs, y, o);  // used by the counters below: no DoNotOptimize (it garbles doubles here)
   }
   state.counters["nll"] = r.nll;
   state.counters["nll_per_point"] = r.nll / n;

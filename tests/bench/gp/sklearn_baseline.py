@@ -39,11 +39,11 @@ def fit_one(x, y):
     kernel = (ConstantKernel(1.0, (1e-4, 1e3)) * RBF(length_scale=[2.0] * 8, length_scale_bounds=(1e-2, 1e3))
               + WhiteKernel(0.1, (1e-6, 10.0)))
     gp = GaussianProcessRegressor(kernel=kernel, normalize_y=True, n_restarts_optimizer=0)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     gp.fit(xs, y)
-    dt = time.perf_counter() - t0
+    dt, dc = time.perf_counter() - t0, time.process_time() - c0
     nll_raw = -gp.log_marginal_likelihood_value_ + len(y) * np.log(y.std())
-    return dt, nll_raw, gp.kernel_
+    return dt, dc, nll_raw, gp.kernel_
 
 
 def predict_time(x, y, q, reps):
@@ -67,12 +67,12 @@ def main():
     d = sys.argv[1]
     sizes = [int(s) for s in sys.argv[2:]] or [250, 500, 1000, 2000]
     q, _ = load(d + "/query_11.csv")
-    print("N,fit_s,nll_total,nll_per_point,predict11_3out_us")
+    print("N,fit_wall_s,fit_cpu_s,nll_total,nll_per_point,predict11_3out_wall_us")
     for n in sizes:
         x, y = load("%s/synthetic_%d.csv" % (d, n))
-        dt, nll, kernel = fit_one(x, y[:, 0])
+        dt, dc, nll, kernel = fit_one(x, y[:, 0])
         pt = predict_time(x, y, q, 200 if n <= 1000 else 50)
-        print("%d,%.4f,%.6f,%.6f,%.1f" % (n, dt, nll, nll / n, pt * 1e6), flush=True)
+        print("%d,%.4f,%.4f,%.6f,%.6f,%.1f" % (n, dt, dc, nll, nll / n, pt * 1e6), flush=True)
         print("  kernel: %s" % kernel, file=sys.stderr)
     return 0
 
