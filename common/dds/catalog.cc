@@ -38,6 +38,7 @@ const std::vector<TopicEntry>& Catalog() {
       Entry<rockex_ControllerState>(false), Entry<rockex_SimResetRequest>(false),
       Entry<rockex_SimResetReply>(false),   Entry<rockex_ModelStatus>(true),
       Entry<rockex_PredictRequest>(true),   Entry<rockex_PredictReply>(true),
+      Entry<rockex_ModelReloadRequest>(true), Entry<rockex_ModelReloadReply>(true),
   };
   return entries;
 }

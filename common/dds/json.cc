@@ -154,6 +154,16 @@ json ToJson(const rockex_PredictReply& s) {
   Q(variance); Q(mean_gradient); Q(variance_gradient);
   return j;
 }
+json ToJson(const rockex_ModelReloadRequest& s) {
+  json j;
+  F(client_id); F(seq); S(target_server); S(model_path);
+  return j;
+}
+json ToJson(const rockex_ModelReloadReply& s) {
+  json j;
+  F(client_id); F(seq); S(server_id); F(status); S(error); S(model_id); F(model_version); F(training_size);
+  return j;
+}
 json ToJson(const rockex_EchoRequest& s) {
   json j;
   F(client_id); F(seq); S(target_server); F(value); Q(payload);

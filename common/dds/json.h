@@ -23,6 +23,8 @@ nlohmann::json ToJson(const rockex_ControllerState& s);
 nlohmann::json ToJson(const rockex_ModelStatus& s);
 nlohmann::json ToJson(const rockex_PredictRequest& s);
 nlohmann::json ToJson(const rockex_PredictReply& s);
+nlohmann::json ToJson(const rockex_ModelReloadRequest& s);
+nlohmann::json ToJson(const rockex_ModelReloadReply& s);
 nlohmann::json ToJson(const rockex_EchoRequest& s);
 nlohmann::json ToJson(const rockex_EchoReply& s);
 

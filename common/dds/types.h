@@ -37,6 +37,8 @@ ROCKEX_TOPIC(SimResetReply, "rr/SimReset")
 ROCKEX_TOPIC(ModelStatus, "ModelStatus")
 ROCKEX_TOPIC(PredictRequest, "rq/Predict")
 ROCKEX_TOPIC(PredictReply, "rr/Predict")
+ROCKEX_TOPIC(ModelReloadRequest, "rq/ModelReload")
+ROCKEX_TOPIC(ModelReloadReply, "rr/ModelReload")
 // Tests and benchmarks.
 ROCKEX_TOPIC(EchoRequest, "rq/Echo")
 ROCKEX_TOPIC(EchoReply, "rr/Echo")

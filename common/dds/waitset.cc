@@ -43,6 +43,7 @@ struct ShutdownState {
   std::atomic<bool> requested{false};
   std::mutex mutex;
   std::vector<GuardCondition*> guards;
+  std::function<void()> on_hangup;
   std::once_flag installed;
 };
 ShutdownState& State() {
@@ -63,11 +64,20 @@ void Shutdown::Install() {
     sigemptyset(&set);
     sigaddset(&set, SIGINT);
     sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
     pthread_sigmask(SIG_BLOCK, &set, nullptr);
     std::thread([set] {
       int sig = 0;
       while (sigwait(&set, &sig) == 0) {
         if (sig == SIGINT || sig == SIGTERM) TriggerAll();
+        if (sig == SIGHUP) {
+          std::function<void()> h;
+          {
+            std::lock_guard lock(State().mutex);
+            h = State().on_hangup;
+          }
+          if (h) h();
+        }
       }
     }).detach();
   });
@@ -79,6 +89,11 @@ void Shutdown::Request() { TriggerAll(); }
 void Shutdown::Register(GuardCondition* guard) {
   std::lock_guard lock(State().mutex);
   State().guards.push_back(guard);
+}
+
+void Shutdown::OnHangup(std::function<void()> on_hangup) {
+  std::lock_guard lock(State().mutex);
+  State().on_hangup = std::move(on_hangup);
 }
 
 void Shutdown::Unregister(GuardCondition* guard) {

@@ -54,6 +54,9 @@ class Shutdown {
   // process's main loop (call Unregister before destroying it).
   static void Register(GuardCondition* guard);
   static void Unregister(GuardCondition* guard);
+  // SIGHUP (blocked too): runs `on_hangup` on the signal thread; without a
+  // handler SIGHUP is ignored (a service does not die on a terminal hangup).
+  static void OnHangup(std::function<void()> on_hangup);
 };
 
 // A guard condition registered with Shutdown for its lifetime.

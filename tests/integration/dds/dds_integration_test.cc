@@ -37,10 +37,10 @@ std::map<std::string, json> ReceivedByTopic(Process& sub, int expect) {
 }
 
 TEST(DdsIntegration, EveryTypeRoundTripsFieldForField) {
-  Process sub(Peer({"subscribe", "--partition", "rig/a", "--expect", "16", "--timeout-ms", "20000"}));
+  Process sub(Peer({"subscribe", "--partition", "rig/a", "--expect", "18", "--timeout-ms", "20000"}));
   ASSERT_TRUE(sub.WaitFor("subscribed", 10s));
   Process pub(Peer({"publish", "--partition", "rig/a", "--k", "3", "--readers", "1"}));
-  auto got = ReceivedByTopic(sub, 16);
+  auto got = ReceivedByTopic(sub, 18);
   ASSERT_EQ(got.size(), AllTypes().size());
   for (const auto& c : AllTypes()) {
     ASSERT_TRUE(got.count(c.topic)) << c.topic;

@@ -89,6 +89,13 @@ void Fill(rockex_PredictReply& s, int k) {
   CopyString(s.model_id, "abc123"); s.model_version = 2u; s.n_points = 2u; FillSeq(s.mean, 6, D(k, 1));
   FillSeq(s.variance, 6, D(k, 2)); FillSeq(s.mean_gradient, 48, D(k, 3)); FillSeq(s.variance_gradient, 48, D(k, 4));
 }
+void Fill(rockex_ModelReloadRequest& s, int k) {
+  s.client_id = 0x99u + k; s.seq = 3u; CopyString(s.target_server, "model-b"); CopyString(s.model_path, "/models/m" + std::to_string(k) + ".pb");
+}
+void Fill(rockex_ModelReloadReply& s, int k) {
+  s.client_id = 0x99u + k; s.seq = 3u; CopyString(s.server_id, "model-b"); s.status = 2; CopyString(s.error, "truncated file");
+  CopyString(s.model_id, "fnv1a64:0011"); s.model_version = 4u + k; s.training_size = 1000u;
+}
 void Fill(rockex_EchoRequest& s, int k) {
   s.client_id = 0x77u + k; s.seq = 1u; CopyString(s.target_server, ""); s.value = -k; FillSeq(s.payload, 16, 1.0);
 }
@@ -131,7 +138,8 @@ const std::vector<TypeCase>& AllTypes() {
       Case<rockex_ArmSetpoint>(),     Case<rockex_ArmFeedback>(),     Case<rockex_GroundTruth>(),
       Case<rockex_EpisodeEvent>(),    Case<rockex_SimResetRequest>(), Case<rockex_SimResetReply>(),
       Case<rockex_RockEstimate>(),    Case<rockex_ControllerState>(), Case<rockex_ModelStatus>(),
-      Case<rockex_PredictRequest>(),  Case<rockex_PredictReply>(),    Case<rockex_EchoRequest>(),
+      Case<rockex_PredictRequest>(),  Case<rockex_PredictReply>(),    Case<rockex_ModelReloadRequest>(),
+      Case<rockex_ModelReloadReply>(), Case<rockex_EchoRequest>(),
       Case<rockex_EchoReply>(),
   };
   return cases;
