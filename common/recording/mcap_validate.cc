@@ -56,10 +56,13 @@ class Validator {
     }
     ParseHeader(h->content);
     const uint64_t footer_len = kRecordPrefixBytes + kFooterContentBytes;
+    data_begin_ = m + h->size();
     if (b_.size() < 2 * m + h->size() + footer_len ||
         std::memcmp(b_.data() + b_.size() - m, kMcapMagic, m) != 0) {
       Error("missing trailing magic (file truncated?)");
-      return false;
+      // Still check and count the data section, up to where it breaks off.
+      footer_at_ = b_.size();
+      return true;
     }
     footer_at_ = b_.size() - m - footer_len;
     auto f = RecordAt(b_, footer_at_);
@@ -68,7 +71,7 @@ class Validator {
       return false;
     }
     footer_ = ParseFooter(f->content);
-    data_begin_ = m + h->size();
+    has_footer_ = true;
     return true;
   }
 
@@ -229,7 +232,7 @@ class Validator {
   }
 
   void CheckSummary() {
-    if (data_end_after_ == 0) return;
+    if (data_end_after_ == 0 || !has_footer_) return;
     if (footer_.summary_start == 0) {
       if (data_end_after_ != footer_at_) Error("records between Data End and Footer but summary_start is 0");
       return;
@@ -318,7 +321,6 @@ class Validator {
       if (!(want == *stats)) Error("Statistics do not match the data section");
     }
     // Summary Offsets.
-    std::set<Opcode> offset_groups;
     for (uint64_t pos = summary_end; pos < footer_at_;) {
       auto rec = RecordAt(b_.subspan(0, footer_at_), pos);
       if (!rec || rec->opcode != Opcode::kSummaryOffset) {
@@ -332,7 +334,6 @@ class Validator {
         Error("Summary Offset for opcode " + std::to_string(static_cast<int>(so.group_opcode)) +
               " does not match its group" + At(pos));
       }
-      offset_groups.insert(so.group_opcode);
       pos += rec->size();
     }
   }
@@ -342,6 +343,7 @@ class Validator {
   uint64_t data_begin_ = 0;
   uint64_t footer_at_ = 0;
   uint64_t data_end_after_ = 0;
+  bool has_footer_ = false;
   FooterRecord footer_;
   std::map<uint16_t, Schema> schemas_;
   std::map<uint16_t, Channel> channels_;

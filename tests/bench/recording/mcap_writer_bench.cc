@@ -44,7 +44,7 @@ void BM_RawWriteSyscall(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations());
   state.SetBytesProcessed(state.iterations() * static_cast<int64_t>(kRecordBytes));
 }
-BENCHMARK(BM_RawWriteSyscall);
+BENCHMARK(BM_RawWriteSyscall)->UseRealTime();
 
 void WriteMessages(benchmark::State& state, bool write_through) {
   const std::string path = TempFile(write_through ? "through" : "buffered");
@@ -69,10 +69,10 @@ void WriteMessages(benchmark::State& state, bool write_through) {
 }
 
 void BM_McapWriteThrough(benchmark::State& state) { WriteMessages(state, true); }
-BENCHMARK(BM_McapWriteThrough);
+BENCHMARK(BM_McapWriteThrough)->UseRealTime();
 
 void BM_McapWriteBuffered(benchmark::State& state) { WriteMessages(state, false); }
-BENCHMARK(BM_McapWriteBuffered);
+BENCHMARK(BM_McapWriteBuffered)->UseRealTime();
 
 // Recover and read a file of state.range(0) messages (as after a crash: no summary).
 std::string MakeCrashedFile(int64_t n) {
@@ -100,7 +100,7 @@ void BM_Recover(benchmark::State& state) {
   std::filesystem::remove(in);
   std::filesystem::remove(out);
 }
-BENCHMARK(BM_Recover)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Recover)->Arg(200000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_IndexedRead(benchmark::State& state) {
   const std::string in = MakeCrashedFile(state.range(0));
@@ -116,7 +116,7 @@ void BM_IndexedRead(benchmark::State& state) {
   std::filesystem::remove(in);
   std::filesystem::remove(out);
 }
-BENCHMARK(BM_IndexedRead)->Arg(200000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_IndexedRead)->Arg(200000)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
 

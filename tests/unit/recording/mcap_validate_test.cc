@@ -96,7 +96,10 @@ TEST(Validate, DetectsTruncationAndGarbage) {
   WriteSample(dir.File("a.mcap"));
   auto bytes = testing::ReadBytes(dir.File("a.mcap"));
   testing::WriteBytes(dir.File("cut.mcap"), bytes, bytes.size() - 1);
-  EXPECT_TRUE(HasError(Validate(dir.File("cut.mcap")), "trailing magic"));
+  ValidationReport cut = Validate(dir.File("cut.mcap"));
+  EXPECT_TRUE(HasError(cut, "trailing magic"));
+  EXPECT_EQ(cut.message_count, 100u);  // the data section is still checked and counted
+  EXPECT_FALSE(cut.has_summary);
   testing::WriteBytes(dir.File("junk.mcap"), std::vector<uint8_t>(64, 0), 64);
   EXPECT_TRUE(HasError(Validate(dir.File("junk.mcap")), "leading magic"));
   EXPECT_THROW(Validate(dir.File("missing.mcap")), McapError);
