@@ -17,6 +17,7 @@
 #include <random>
 #include <regex>
 #include <thread>
+#include <atomic>
 
 #include "dds/endpoint.h"
 #include "dds/types.h"
@@ -191,6 +192,112 @@ TEST(RigIntegration, ArmDriverStopMidMotionStopsShortAndIdles) {
   EXPECT_LT(stopped->x_m, 0.65 - 1e-3);  // short of the commanded target
   EXPECT_NE(std::string(stopped->reason).find("stopped by command 2"), std::string::npos) << stopped->reason;
   driver.Signal(SIGINT);
+  EXPECT_EQ(driver.Wait(10s), 0);
+}
+
+// A stand-in for rig_sim on the lock-step protocol (no physics): answers each
+// ArmSetpoint with ArmFeedback at the setpoint pose, the clock advanced by dt_s;
+// answers a pose query (seq 0) with the current pose. Can fault or go mute.
+class FakeRigSim {
+ public:
+  enum class Behaviour { kNormal, kFault, kMute };
+  FakeRigSim(const std::string& rig, double x, double z, double theta) : x_(x), z_(z), theta_(theta) {
+    thread_ = std::thread([this, rig] { Loop(rig); });
+  }
+  ~FakeRigSim() {
+    stop_ = true;
+    thread_.join();
+  }
+  std::atomic<Behaviour> behaviour{Behaviour::kNormal};
+  std::atomic<uint64_t> answered{0};
+
+ private:
+  void Loop(const std::string& rig) {
+    dds::Participant p(TestDomain());
+    dds::Reader<rockex_ArmSetpoint> in(p, dds::RigPartition(rig), dds::profile::Command());
+    dds::Writer<rockex_ArmFeedback> out(p, dds::RigPartition(rig), dds::profile::Sensor(64));
+    while (!stop_) {
+      in.WaitForData(20ms);
+      for (auto& sp : in.TakeValid()) {
+        if (behaviour == Behaviour::kMute && sp->seq != 0) continue;
+        rockex_ArmFeedback fb{};
+        fb.seq = sp->seq;
+        if (sp->seq != 0) {
+          x_ = sp->x_m;
+          z_ = sp->z_m;
+          theta_ = sp->theta_rad;
+          clock_ns_ += std::llround(sp->dt_s * 1e9);
+        }
+        fb.stamp_ns = clock_ns_;
+        fb.x_m = x_;
+        fb.z_m = z_;
+        fb.theta_rad = theta_;
+        fb.fault = behaviour == Behaviour::kFault && sp->seq != 0;
+        if (fb.fault) dds::CopyString(fb.reason, "bucket hit the pit wall");
+        out.Write(fb);
+        ++answered;
+      }
+    }
+  }
+  std::atomic<bool> stop_{false};
+  double x_, z_, theta_;
+  int64_t clock_ns_ = 5'000'000'000;
+  std::thread thread_;
+};
+
+TEST(RigIntegration, ArmDriverSimBackendLockStepOverDdsWithFaultAndStaleFeedback) {
+  const std::string rig = "itest-sim-" + std::to_string(getpid());
+  FakeRigSim sim(rig, 0.4, 0.3, 0.0);
+  Process driver({BinPath("rockex-arm_driver"), "--backend", "sim", "--domain", std::to_string(TestDomain()), "--rig",
+                  rig, "--feedback-stale-periods", "25", "--idle-state-period-s", "0.2"});
+  ArmClient arm(rig);
+  ASSERT_TRUE(arm.Connect());
+  // The pose comes from the simulator's answer to the pose query.
+  auto s0 = arm.WaitFor([](const auto& s) { return s.mode == rockex_BUCKET_IDLE; }, 10s);
+  ASSERT_TRUE(s0);
+  EXPECT_EQ(s0->x_m, 0.4);
+  EXPECT_EQ(s0->stamp_ns, 5'000'000'000);
+  // 10 s of motion = 1250 lock-step round trips over DDS.
+  const auto t0 = Clock::now();
+  arm.Send(1, rockex_COMMAND_RELATIVE, 0.1, -0.05, 0.2, 10.0, s0->stamp_ns);
+  auto s1 = arm.WaitFor([](const auto& s) { return s.last_completed_command_id == 1; }, 30s);
+  const double wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  ASSERT_TRUE(s1);
+  EXPECT_NEAR(s1->x_m, 0.5, 1e-9);
+  EXPECT_NEAR(s1->z_m, 0.25, 1e-9);
+  EXPECT_NEAR(s1->theta_rad, 0.2, 1e-9);
+  EXPECT_EQ(s1->stamp_ns, 15'000'000'000);
+  const double rate = 1250.0 / wall_s;
+  std::cout << "lock-step over DDS (sim backend, zero-physics peer): " << rate << " setpoints/s ("
+            << rate / 125.0 << "x real time at 125 Hz)" << std::endl;
+  RecordProperty("lockstep_dds_setpoints_per_s", std::to_string(rate));
+
+  // A fault in the feedback: stop and hold with the simulator's reason.
+  sim.behaviour = FakeRigSim::Behaviour::kFault;
+  arm.Send(2, rockex_COMMAND_RELATIVE, 0.05, 0.0, 0.0, 1.0, s1->stamp_ns);
+  auto held = arm.WaitFor([](const auto& s) { return s.mode == rockex_BUCKET_HOLDING; }, 10s);
+  ASSERT_TRUE(held);
+  EXPECT_EQ(std::string(held->reason), "backend fault: bucket hit the pit wall");
+  EXPECT_EQ(held->last_completed_command_id, 1u);
+  arm.Send(3, rockex_COMMAND_RELATIVE, 0.01, 0.0, 0.0, 1.0, held->stamp_ns);
+  auto refused = arm.WaitFor([](const auto& s) { return s.last_rejected_command_id == 3; }, 10s);
+  ASSERT_TRUE(refused);
+  EXPECT_NE(std::string(refused->reason).find("CLEAR_FAULT"), std::string::npos);
+  sim.behaviour = FakeRigSim::Behaviour::kNormal;
+  arm.Send(4, rockex_COMMAND_CLEAR_FAULT, 0, 0, 0, 0, refused->stamp_ns);
+  auto cleared = arm.WaitFor([](const auto& s) { return s.last_completed_command_id == 4; }, 10s);
+  ASSERT_TRUE(cleared);
+  EXPECT_EQ(cleared->mode, rockex_BUCKET_IDLE);
+
+  // The simulator goes silent mid-move: after 25 servo periods of wall time, stop and hold.
+  arm.Send(5, rockex_COMMAND_RELATIVE, 0.05, 0.0, 0.0, 1.0, cleared->stamp_ns);
+  ASSERT_TRUE(arm.WaitFor([](const auto& s) { return s.mode == rockex_BUCKET_MOVING; }, 10s));
+  sim.behaviour = FakeRigSim::Behaviour::kMute;
+  auto stale = arm.WaitFor([](const auto& s) { return s.mode == rockex_BUCKET_HOLDING; }, 10s);
+  ASSERT_TRUE(stale);
+  EXPECT_NE(std::string(stale->reason).find("arm feedback stale"), std::string::npos) << stale->reason;
+  EXPECT_EQ(stale->last_completed_command_id, 4u);
+  driver.Signal(SIGTERM);
   EXPECT_EQ(driver.Wait(10s), 0);
 }
 
