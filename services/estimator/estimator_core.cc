@@ -1,0 +1,258 @@
+// The estimator's event logic: one GP-UKF step per completed bucket command.
+#include "estimator/estimator_core.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include "rig/features.h"
+#include "ukf/angles.h"
+
+namespace rockex::estimator {
+namespace {
+
+int64_t SecondsToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
+
+std::string Fmt(const char* fmt, double a) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, a);
+  return buf;
+}
+
+void Validate(const EstimatorConfig& c) {
+  const auto& t = c.ukf.transition;
+  if (!(c.initial_length_m >= t.min_length_m && c.initial_length_m <= t.max_length_m)) {
+    throw std::invalid_argument("EstimatorConfig: initial_length_m outside the transition's length range");
+  }
+  if (!(c.initial_length_variance > 0.0) || !std::isfinite(c.initial_length_variance)) {
+    throw std::invalid_argument("EstimatorConfig: initial_length_variance must be > 0");
+  }
+  if (!(c.theta_b_variance > 0.0) || !std::isfinite(c.theta_b_variance)) {
+    throw std::invalid_argument("EstimatorConfig: theta_b_variance must be > 0");
+  }
+  if (!(c.pose_tolerance_s >= 0.0) || !(c.pose_wait_s >= 0.0) || !(c.pose_buffer_s > 0.0) ||
+      !(c.model_max_dl_m > 0.0)) {
+    throw std::invalid_argument("EstimatorConfig: tolerances, waits and model_max_dl_m must be >= 0 (> 0)");
+  }
+}
+
+}  // namespace
+
+EstimatorCore::EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig config,
+                             std::function<ModelIdentity()> identity)
+    : predictor_(predictor),
+      config_((Validate(config), std::move(config))),
+      identity_(std::move(identity)),
+      ukf_(predictor_, config_.ukf),
+      poses_(SecondsToNs(config_.pose_buffer_s)) {}
+
+void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t /*now_ns*/) {
+  CommandRecord rec{command, std::nullopt};
+  if (bucket_) rec.start = Pose{bucket_->x_m, bucket_->z_m, bucket_->theta_rad};
+  commands_[command.command_id] = rec;
+  while (commands_.size() > 64) commands_.erase(commands_.begin());
+}
+
+void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns) {
+  bucket_ = state;
+  if (!seen_bucket_) {
+    // The first state may report a step completed before we listened.
+    seen_bucket_ = true;
+    last_completed_seen_ = state.last_completed_command_id;
+    last_end_ = Pose{state.x_m, state.z_m, state.theta_rad};
+    return;
+  }
+  const uint64_t k = state.last_completed_command_id;
+  if (k == 0 || k == last_completed_seen_) return;
+  last_completed_seen_ = k;
+  if (pending_) TryResolve(now_ns, true);  // a new step ended before the old one's pose came
+  PendingStep step;
+  step.command_id = k;
+  auto it = commands_.find(k);
+  if (it != commands_.end()) {
+    step.command = it->second;
+    step.start = it->second.start;
+  }
+  if (!step.start) step.start = last_end_;
+  step.end = state;
+  step.deadline_ns = now_ns + SecondsToNs(config_.pose_wait_s);
+  pending_ = step;
+  last_end_ = Pose{state.x_m, state.z_m, state.theta_rad};
+  TryResolve(now_ns, false);
+}
+
+void EstimatorCore::OnRockPose(const RockPoseSample& pose, int64_t now_ns) {
+  if (config_.body_id >= 0 && pose.body_id != config_.body_id) return;
+  poses_.Add(pose);
+  TryResolve(now_ns, false);
+}
+
+void EstimatorCore::OnEpisodeEvent(const EpisodeEventSample& event, int64_t /*now_ns*/) {
+  if (!event.begin) return;
+  if (have_episode_ && event.episode == episode_) return;  // a repeat (transient-local) of the current one
+  have_episode_ = true;
+  episode_ = event.episode;
+  initialized_ = false;
+  pending_.reset();
+  poses_.Clear();
+  step_ = 0;
+}
+
+void EstimatorCore::Poll(int64_t now_ns) { TryResolve(now_ns, false); }
+
+void EstimatorCore::Flush() { TryResolve(0, true); }
+
+std::vector<Estimate> EstimatorCore::TakeEstimates() {
+  std::vector<Estimate> out;
+  out.swap(out_);
+  return out;
+}
+
+void EstimatorCore::TryResolve(int64_t now_ns, bool force) {
+  if (!pending_) return;
+  const int64_t t_c = pending_->end.stamp_ns;
+  if (!force && !poses_.HasAtOrAfter(t_c) && now_ns < pending_->deadline_ns) return;
+  PoseSelection sel = SelectStepEndPose(poses_, t_c, SecondsToNs(config_.pose_tolerance_s));
+  if (sel.kind == PoseSelection::Kind::kNoPose && !poses_.HasAtOrAfter(t_c)) {
+    sel.reason += Fmt(" (waited %.3f s)", config_.pose_wait_s);
+  }
+  const PendingStep step = *pending_;
+  pending_.reset();
+  Resolve(step, sel);
+}
+
+void EstimatorCore::Anchor(const ukf::RockMeasurement& z, double theta_b_rad, double length_m,
+                           double length_variance) {
+  ukf::RockState m;
+  m << z(0), z(1), z(2), theta_b_rad, length_m;
+  ukf::RockCovariance p = ukf::RockCovariance::Zero();
+  p.diagonal() << config_.ukf.measurement_variance(0), config_.ukf.measurement_variance(1),
+      config_.ukf.measurement_variance(2), config_.theta_b_variance, length_variance;
+  ukf_.Initialize(m, p);
+}
+
+void EstimatorCore::ConditionThetaB(double theta_b_rad) {
+  // Linear Kalman update with H = e_3 (theta_b), R = theta_b_variance.
+  ukf::RockState m = ukf_.mean();
+  ukf::RockCovariance p = ukf_.covariance();
+  const double s = p(ukf::kThetaB, ukf::kThetaB) + config_.theta_b_variance;
+  const ukf::RockState k = p.col(ukf::kThetaB) / s;
+  m += k * ukf::WrapAngle(theta_b_rad - m(ukf::kThetaB));
+  p -= k * p.row(ukf::kThetaB);
+  p = 0.5 * (p + p.transpose()).eval();
+  const auto& t = config_.ukf.transition;
+  m(ukf::kLambdaR) = std::clamp(m(ukf::kLambdaR), t.min_length_m, t.max_length_m);
+  if (m.allFinite() && p.allFinite()) ukf_.Initialize(m, p);
+}
+
+void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
+  const BucketStateSample& end = step.end;
+  std::optional<ukf::RockMeasurement> z;
+  int64_t stamp = end.stamp_ns;
+  if (sel.pose) {
+    z = ukf::RockMeasurement(sel.pose->x_m - end.x_m, sel.pose->z_m - end.z_m, ukf::WrapAngle(sel.pose->theta_rad));
+    stamp = sel.pose->stamp_ns;
+  }
+  const Eigen::Vector3d no_innovation = Eigen::Vector3d::Zero();
+
+  if (!initialized_) {
+    if (!z) {
+      Emit(step, stamp, false, true, no_innovation, 0.0, "not initialised: " + sel.reason);
+      return;
+    }
+    Anchor(*z, end.theta_rad, config_.initial_length_m, config_.initial_length_variance);
+    initialized_ = true;
+    step_ = 0;
+    Emit(step, stamp, true, false, no_innovation, 0.0, "initialised from the measurement");
+    return;
+  }
+  ++step_;
+
+  // The step's u = (phi, dL_b, dtheta_b).
+  std::optional<rig::BucketMotion> motion;
+  if (step.command && step.command->command.kind == CommandKind::kRelative) {
+    const auto& c = step.command->command;
+    motion = rig::BucketMotion{c.dx_m, c.dz_m, c.dtheta_rad};
+  } else if (step.start) {
+    motion = rig::BucketMotion{end.x_m - step.start->x_m, end.z_m - step.start->z_m,
+                               ukf::WrapAngle(end.theta_rad - step.start->theta_rad)};
+  }
+  const double length_m = ukf_.mean()(ukf::kLambdaR);
+  const double length_var = ukf_.covariance()(ukf::kLambdaR, ukf::kLambdaR);
+  if (!motion) {
+    if (z) {
+      Anchor(*z, end.theta_rad, length_m, length_var);
+      Emit(step, stamp, true, false, no_innovation, 0.0, "bucket motion unknown: re-anchored on the measurement");
+    } else {
+      Emit(step, stamp, false, true, no_innovation, 0.0, "bucket motion unknown and " + sel.reason);
+    }
+    return;
+  }
+  const rig::BucketAction a = rig::ToAction(*motion);
+  if (a.dL_b_m > config_.model_max_dl_m) {
+    if (z) {
+      Anchor(*z, end.theta_rad, length_m, length_var);
+      Emit(step, stamp, true, false, no_innovation, 0.0,
+           Fmt("move of %.3f m outside the model's domain: re-anchored on the measurement", a.dL_b_m));
+    } else {
+      ukf::RockState m = ukf_.mean();
+      ukf::RockCovariance p = ukf_.covariance();
+      m(ukf::kXrb) -= motion->dx_b_m;
+      m(ukf::kZrb) -= motion->dz_b_m;
+      m(ukf::kThetaB) = end.theta_rad;
+      const double grow = 0.25 * a.dL_b_m * a.dL_b_m;
+      p(ukf::kXrb, ukf::kXrb) += grow;
+      p(ukf::kZrb, ukf::kZrb) += grow;
+      ukf_.Initialize(m, p);
+      Emit(step, stamp, false, false, no_innovation, 0.0,
+           Fmt("move of %.3f m outside the model's domain, ", a.dL_b_m) + sel.reason +
+               ": shifted assuming the rock stayed");
+    }
+    return;
+  }
+
+  const ukf::Command u(a.phi_rad, a.dL_b_m, a.dtheta_b_rad);
+  const ukf::GpUkfStepResult r = ukf_.Step(u, z);
+  if (!r.predicted) {
+    if (z) Anchor(*z, end.theta_rad, length_m, length_var);
+    Emit(step, stamp, false, true, no_innovation, 0.0, "prediction failed: " + r.status.error);
+    return;
+  }
+  ConditionThetaB(end.theta_rad);
+  if (!r.status.ok()) {
+    Emit(step, stamp, false, false, no_innovation, 0.0, "update failed (predict only): " + r.status.error);
+    return;
+  }
+  if (!r.updated) {
+    Emit(step, stamp, false, false, no_innovation, 0.0, "predict only: " + sel.reason);
+    return;
+  }
+  Emit(step, stamp, true, false, r.innovation, r.nis, "");
+}
+
+void EstimatorCore::Emit(const PendingStep& step, int64_t stamp_ns, bool updated, bool stale,
+                         const Eigen::Vector3d& innovation, double nis, std::string reason) {
+  Estimate e;
+  e.stamp_ns = stamp_ns;
+  e.step = step_;
+  e.command_id = step.command_id;
+  e.episode = episode_;
+  if (ukf_.initialized()) {
+    e.mean = ukf_.mean();
+    e.covariance = ukf_.covariance();
+  }
+  e.innovation = innovation;
+  e.nis = std::isfinite(nis) ? nis : 0.0;
+  e.updated = updated;
+  e.stale = stale;
+  if (identity_) {
+    const ModelIdentity id = identity_();
+    e.model_server_id = id.server_id;
+    e.model_version = id.version;
+  }
+  e.reason = std::move(reason);
+  out_.push_back(std::move(e));
+}
+
+}  // namespace rockex::estimator

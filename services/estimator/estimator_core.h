@@ -1,0 +1,136 @@
+// The estimator service's logic without DDS or clocks: rig events in, one
+// RockEstimate per completed control step out (paper III.B, eq. 14-19).
+//
+// Event protocol (ARCHITECTURE.md "How they talk"):
+//  - OnCommand(k): remembers command k and the bucket pose when it was
+//    issued (the bucket is at rest between steps: the pose at the step start).
+//  - OnBucketState with a new last_completed_command_id = k: step k ended at
+//    that state's stamp t_c. The step is pending until a rock pose stamped
+//    >= t_c has arrived (or pose_wait_s of the caller's monotonic clock
+//    passed); then the pose closest to t_c within +-pose_tolerance_s is the
+//    measurement (pose_selector.h).
+//  - Resolving step k: u = (phi, dL_b, dtheta_b) from the command for
+//    RELATIVE (phi = atan2(dz, dx), dL_b = hypot(dx, dz)); from the measured
+//    bucket motion (end - start pose) for ABSOLUTE, STOP, CLEAR_FAULT or an
+//    unseen command. z = [x_rock - x_bucket, z_rock - z_bucket, theta_rock]
+//    with the bucket pose of the completion state (the same instant). One
+//    GP-UKF Step (predict with u, update with z when there is one); then
+//    theta_b is conditioned on the bucket's own angle (a linear Kalman update
+//    with variance theta_b_variance: "theta_b comes from the bucket").
+//  - No valid pose: predict only (updated = false, covariance grows).
+//  - Predict failed (model server unreachable): the estimate is published
+//    with stale = true and the reason, never as fresh; the position is
+//    re-anchored on the measurement (lambda_r kept) so the next step starts
+//    from where the rock is.
+//  - A step with dL_b > model_max_dl_m (a scripted approach or scoop move,
+//    far outside the training range) does not go through the GP: re-anchor
+//    on the measurement, or without one shift the position as if the rock
+//    stayed (variance grown by (dL_b / 2)^2), updated = false.
+//  - Not initialised yet: the first step with a measurement initialises
+//    x = [z, theta_b, lambda0] with P = diag(R, theta_b_variance,
+//    lambda0_variance) and publishes step 0; without a measurement a stale
+//    "not initialised" estimate is published (so a waiting controller stops).
+//  - OnEpisodeEvent BEGIN (a new episode number): back to not initialised,
+//    pose buffer and pending step dropped, step counter 0.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "estimator/estimator_types.h"
+#include "estimator/pose_selector.h"
+#include "gp/predictor.h"
+#include "ukf/gp_ukf.h"
+
+namespace rockex::estimator {
+
+struct EstimatorConfig {
+  ukf::GpUkfConfig ukf;
+  double initial_length_m = 0.15;          // lambda_r prior mean (m), within the ukf transition's length range
+  double initial_length_variance = 2.5e-3;  // lambda_r prior variance (m^2), > 0 (paper: a broad prior that converges)
+  double theta_b_variance = 1e-6;          // bucket angle measurement variance (rad^2), > 0
+  double pose_tolerance_s = 0.005;         // half a mocap period (100 Hz), >= 0
+  double pose_wait_s = 0.5;                // bounded wait for the step-end pose (caller's clock), >= 0
+  double pose_buffer_s = 5.0;              // rig-clock window of buffered poses, > 0
+  double model_max_dl_m = 0.05;            // steps longer than this bypass the GP, > 0
+  int32_t body_id = -1;                    // RockPose body to track; -1: any
+};
+
+struct ModelIdentity {
+  std::string server_id;
+  uint32_t version = 0;
+};
+
+class EstimatorCore {
+ public:
+  // Keeps a reference to `predictor`. `identity` names the model behind the
+  // last prediction (RemotePredictor's last server); may be empty. Throws
+  // std::invalid_argument on an invalid config.
+  EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig config,
+                std::function<ModelIdentity()> identity = {});
+
+  // now_ns: the caller's monotonic clock (only bounds the pose wait).
+  void OnCommand(const BucketCommandSample& command, int64_t now_ns);
+  void OnBucketState(const BucketStateSample& state, int64_t now_ns);
+  void OnRockPose(const RockPoseSample& pose, int64_t now_ns);
+  void OnEpisodeEvent(const EpisodeEventSample& event, int64_t now_ns);
+  // Resolves a pending step whose pose wait has timed out.
+  void Poll(int64_t now_ns);
+  // Resolves a pending step now with the poses at hand (end of a recording).
+  void Flush();
+
+  // Estimates produced since the last call, oldest first.
+  std::vector<Estimate> TakeEstimates();
+
+  bool initialized() const { return initialized_; }
+  bool step_pending() const { return pending_.has_value(); }
+  uint64_t step() const { return step_; }
+  uint32_t episode() const { return episode_; }
+  const EstimatorConfig& config() const { return config_; }
+
+ private:
+  struct Pose {
+    double x_m = 0.0, z_m = 0.0, theta_rad = 0.0;
+  };
+  struct CommandRecord {
+    BucketCommandSample command;
+    std::optional<Pose> start;
+  };
+  struct PendingStep {
+    uint64_t command_id = 0;
+    std::optional<CommandRecord> command;
+    std::optional<Pose> start;
+    BucketStateSample end;
+    int64_t deadline_ns = 0;
+  };
+
+  void TryResolve(int64_t now_ns, bool force);
+  void Resolve(const PendingStep& step, const PoseSelection& selection);
+  void Emit(const PendingStep& step, int64_t stamp_ns, bool updated, bool stale, const Eigen::Vector3d& innovation,
+            double nis, std::string reason);
+  void Anchor(const ukf::RockMeasurement& z, double theta_b_rad, double length_m, double length_variance);
+  void ConditionThetaB(double theta_b_rad);
+
+  gp::BatchPredictor& predictor_;
+  EstimatorConfig config_;
+  std::function<ModelIdentity()> identity_;
+  ukf::GpUkf ukf_;
+  PoseBuffer poses_;
+  std::map<uint64_t, CommandRecord> commands_;
+  std::optional<BucketStateSample> bucket_;
+  std::optional<Pose> last_end_;
+  uint64_t last_completed_seen_ = 0;
+  bool seen_bucket_ = false;
+  std::optional<PendingStep> pending_;
+  bool initialized_ = false;
+  bool have_episode_ = false;
+  uint32_t episode_ = 0;
+  uint64_t step_ = 0;
+  std::vector<Estimate> out_;
+};
+
+}  // namespace rockex::estimator

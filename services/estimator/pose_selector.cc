@@ -1,0 +1,51 @@
+// End-of-step rock pose selection.
+#include "estimator/pose_selector.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <stdexcept>
+
+namespace rockex::estimator {
+
+PoseBuffer::PoseBuffer(int64_t window_ns) : window_ns_(window_ns) {
+  if (window_ns <= 0) throw std::invalid_argument("PoseBuffer: window must be > 0");
+}
+
+void PoseBuffer::Add(const RockPoseSample& pose) {
+  auto it = std::upper_bound(poses_.begin(), poses_.end(), pose.stamp_ns,
+                             [](int64_t t, const RockPoseSample& p) { return t < p.stamp_ns; });
+  poses_.insert(it, pose);
+  const int64_t oldest = poses_.back().stamp_ns - window_ns_;
+  while (!poses_.empty() && poses_.front().stamp_ns < oldest) poses_.pop_front();
+}
+
+bool PoseBuffer::HasAtOrAfter(int64_t t_ns) const { return !poses_.empty() && poses_.back().stamp_ns >= t_ns; }
+
+PoseSelection SelectStepEndPose(const PoseBuffer& buffer, int64_t t_ns, int64_t tolerance_ns) {
+  if (tolerance_ns < 0) throw std::invalid_argument("SelectStepEndPose: tolerance must be >= 0");
+  PoseSelection out;
+  bool any_near = false;
+  int64_t best = -1;
+  for (const RockPoseSample& p : buffer.poses()) {
+    const int64_t d = std::llabs(p.stamp_ns - t_ns);
+    if (d > tolerance_ns) continue;
+    any_near = true;
+    if (!p.tracking_valid) continue;
+    if (best < 0 || d < best) {
+      best = d;
+      out.pose = p;
+    }
+  }
+  if (out.pose) {
+    out.kind = PoseSelection::Kind::kFound;
+  } else if (any_near) {
+    out.kind = PoseSelection::Kind::kTrackingLost;
+    out.reason = "tracking lost at the step end";
+  } else {
+    out.kind = PoseSelection::Kind::kNoPose;
+    out.reason = "no rock pose within " + std::to_string(tolerance_ns / 1000) + " us of the step end";
+  }
+  return out;
+}
+
+}  // namespace rockex::estimator

@@ -1,0 +1,294 @@
+// The estimator's event logic with an analytic model: one estimate per
+// completed step, the step-end pose (also from a delayed mocap stream), lost
+// tracking, stale on model failure, re-initialisation per episode.
+#include "estimator/estimator_core.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace rockex::estimator {
+namespace {
+
+constexpr int64_t kMs = 1'000'000;
+
+// The rock stays put: the relative position changes by minus the bucket
+// move (dx_rb = -dL cos phi, dz_rb = -dL sin phi), dtheta_r = 0.
+class StillRock final : public gp::BatchPredictor {
+ public:
+  gp::PredictStatus Predict(const Eigen::MatrixXd& in, bool, gp::BatchPrediction& out) override {
+    ++calls;
+    if (fail) return {false, "model server unreachable (injected)"};
+    out.mean.resize(in.rows(), 3);
+    out.variance.setConstant(in.rows(), 3, variance);
+    for (Eigen::Index i = 0; i < in.rows(); ++i) {
+      out.mean(i, 0) = -in(i, 6) * std::cos(in(i, 5));
+      out.mean(i, 1) = -in(i, 6) * std::sin(in(i, 5));
+      out.mean(i, 2) = 0.0;
+    }
+    return {};
+  }
+  double variance = 1e-6;
+  bool fail = false;
+  int calls = 0;
+};
+
+class EstimatorCoreTest : public ::testing::Test {
+ protected:
+  EstimatorCoreTest() : core_(model_, Config(), [] { return ModelIdentity{"fake", 7}; }) {}
+
+  static EstimatorConfig Config() {
+    EstimatorConfig c;
+    c.pose_tolerance_s = 0.005;
+    c.pose_wait_s = 0.5;
+    return c;
+  }
+
+  BucketStateSample Bucket(int64_t t_ns, uint64_t completed) const {
+    BucketStateSample b;
+    b.stamp_ns = t_ns;
+    b.x_m = bx_;
+    b.z_m = bz_;
+    b.theta_rad = bt_;
+    b.last_completed_command_id = completed;
+    return b;
+  }
+  void Pose(int64_t t_ns, bool valid = true) {
+    RockPoseSample p;
+    p.stamp_ns = t_ns;
+    p.x_m = rx_;
+    p.z_m = rz_;
+    p.theta_rad = rt_;
+    p.tracking_valid = valid;
+    core_.OnRockPose(p, now_);
+  }
+  BucketCommandSample Command(CommandKind kind, double a, double b, double c) {
+    BucketCommandSample k;
+    k.command_id = next_id_++;
+    k.kind = kind;
+    k.dx_m = a;
+    k.dz_m = b;
+    k.dtheta_rad = c;
+    k.duration_s = 1.0;
+    return k;
+  }
+  // Issues a command, moves the bucket as it says and reports the completion at t_ns.
+  uint64_t Step(CommandKind kind, double a, double b, double c, int64_t t_ns) {
+    const BucketCommandSample k = Command(kind, a, b, c);
+    core_.OnCommand(k, now_);
+    if (kind == CommandKind::kRelative) {
+      bx_ += a, bz_ += b, bt_ += c;
+    } else if (kind == CommandKind::kAbsolute) {
+      bx_ = a, bz_ = b, bt_ = c;
+    }
+    core_.OnBucketState(Bucket(t_ns, k.command_id), now_);
+    return k.command_id;
+  }
+  // First bucket state, a STOP step at 1 s and the pose: the initial estimate.
+  Estimate Initialise() {
+    core_.OnBucketState(Bucket(0, 0), now_);
+    Step(CommandKind::kStop, 0, 0, 0, 1000 * kMs);
+    Pose(1000 * kMs);
+    auto e = core_.TakeEstimates();
+    EXPECT_EQ(e.size(), 1u);
+    return e.empty() ? Estimate{} : e[0];
+  }
+
+  StillRock model_;
+  EstimatorCore core_;
+  int64_t now_ = 0;
+  uint64_t next_id_ = 1;
+  double bx_ = 0.3, bz_ = 0.0, bt_ = 0.0;    // bucket capture point
+  double rx_ = 0.5, rz_ = 0.01, rt_ = 0.1;   // rock
+};
+
+TEST_F(EstimatorCoreTest, FirstStepInitialisesFromTheMeasurementWithThePriorLength) {
+  const Estimate e = Initialise();
+  EXPECT_EQ(e.step, 0u);
+  EXPECT_EQ(e.command_id, 1u);
+  EXPECT_TRUE(e.updated);
+  EXPECT_FALSE(e.stale);
+  EXPECT_NEAR(e.mean(0), 0.2, 1e-12);
+  EXPECT_NEAR(e.mean(1), 0.01, 1e-12);
+  EXPECT_NEAR(e.mean(2), 0.1, 1e-12);
+  EXPECT_NEAR(e.mean(3), 0.0, 1e-12);
+  EXPECT_NEAR(e.mean(4), 0.15, 1e-12);
+  EXPECT_NEAR(e.covariance(4, 4), 2.5e-3, 1e-15);
+  EXPECT_EQ(e.model_server_id, "fake");
+  EXPECT_EQ(e.model_version, 7u);
+  EXPECT_EQ(model_.calls, 0);  // initialisation does not predict
+}
+
+TEST_F(EstimatorCoreTest, WaitsForTheDelayedStepEndPoseAndIgnoresOlderFrames) {
+  Initialise();
+  const double rock_before = rx_;
+  Pose(1990 * kMs);  // the frame just before the step end, with the rock where it was
+  rx_ = rock_before + 0.01;  // the rock moved during the step (the model says it stays)
+  const uint64_t k = Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  now_ += 100 * kMs;
+  core_.Poll(now_);
+  EXPECT_TRUE(core_.step_pending());
+  EXPECT_TRUE(core_.TakeEstimates().empty()) << "must wait for the frame stamped at the step end";
+  Pose(2000 * kMs);  // the delayed mocap frame arrives
+  const auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  const Estimate& e = es[0];
+  EXPECT_EQ(e.command_id, k);
+  EXPECT_EQ(e.step, 1u);
+  EXPECT_EQ(e.stamp_ns, 2000 * kMs);
+  EXPECT_TRUE(e.updated);
+  // Predicted x_rb = 0.2 - 0.02 = 0.18; measured 0.51 - 0.32 = 0.19.
+  EXPECT_NEAR(e.innovation(0), 0.01, 1e-9);
+  EXPECT_NEAR(e.innovation(1), 0.0, 1e-9);
+  EXPECT_GT(e.mean(0), 0.18);
+  EXPECT_LT(e.mean(0), 0.19 + 1e-9);
+  EXPECT_EQ(model_.calls, 1);  // all sigma points in one batch
+}
+
+TEST_F(EstimatorCoreTest, UsesTheClosestFrameWithinToleranceNotTheFirstAfter) {
+  Initialise();
+  Pose(1996 * kMs);   // 4 ms early: the closest
+  rx_ += 0.05;
+  Pose(2006 * kMs);   // 6 ms late
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  const auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].stamp_ns, 1996 * kMs);
+  EXPECT_NEAR(es[0].innovation(0), 0.0, 1e-9);
+}
+
+TEST_F(EstimatorCoreTest, LostTrackingPredictsOnlyAndRecovers) {
+  const Estimate e0 = Initialise();
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Pose(2000 * kMs, false);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].updated);
+  EXPECT_FALSE(es[0].stale);
+  EXPECT_NE(es[0].reason.find("tracking lost"), std::string::npos) << es[0].reason;
+  EXPECT_NEAR(es[0].mean(0), 0.18, 1e-9);  // the prediction
+  EXPECT_GT(es[0].covariance(0, 0), e0.covariance(0, 0) + 0.9e-6);  // grew by Q (1e-6)
+
+  // No frame at all: the bounded wait times out and the step predicts only.
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
+  now_ += 400 * kMs;
+  core_.Poll(now_);
+  EXPECT_TRUE(core_.TakeEstimates().empty());
+  now_ += 200 * kMs;
+  core_.Poll(now_);
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].updated);
+  EXPECT_NE(es[0].reason.find("no rock pose"), std::string::npos) << es[0].reason;
+  const double grown = es[0].covariance(0, 0);
+
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 4000 * kMs);
+  Pose(4000 * kMs);
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_TRUE(es[0].updated);
+  EXPECT_NEAR(es[0].mean(0), 0.5 - 0.36, 1e-6);
+  EXPECT_LT(es[0].covariance(0, 0), grown);
+  EXPECT_EQ(es[0].step, 3u);
+}
+
+TEST_F(EstimatorCoreTest, ModelFailureIsPublishedStaleNeverFresh) {
+  Initialise();
+  model_.fail = true;
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_TRUE(es[0].stale);
+  EXPECT_FALSE(es[0].updated);
+  EXPECT_NE(es[0].reason.find("prediction failed"), std::string::npos) << es[0].reason;
+  EXPECT_NE(es[0].reason.find("unreachable"), std::string::npos) << es[0].reason;
+  // Re-anchored on the measurement: the next good step starts from the rock.
+  model_.fail = false;
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
+  Pose(3000 * kMs);
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].stale);
+  EXPECT_TRUE(es[0].updated);
+  EXPECT_NEAR(es[0].innovation(0), 0.0, 1e-9);
+  EXPECT_NEAR(es[0].mean(0), 0.5 - 0.34, 1e-9);
+}
+
+TEST_F(EstimatorCoreTest, AbsoluteAndStopStepsUseTheMeasuredBucketMotion) {
+  Initialise();
+  // Absolute move by +1 cm in x (within the model's domain): u from the state delta.
+  Step(CommandKind::kAbsolute, 0.31, 0.0, 0.02, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_TRUE(es[0].updated);
+  EXPECT_NEAR(es[0].innovation(0), 0.0, 1e-9);  // predicted 0.19 = measured
+  EXPECT_NEAR(es[0].mean(3), 0.02, 1e-5);       // theta_b from the bucket
+  // A large approach move bypasses the GP.
+  const int calls = model_.calls;
+  Step(CommandKind::kAbsolute, 0.40, 0.0, 0.0, 6000 * kMs);
+  Pose(6000 * kMs);
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(model_.calls, calls);
+  EXPECT_NE(es[0].reason.find("outside the model's domain"), std::string::npos) << es[0].reason;
+  EXPECT_NEAR(es[0].mean(0), 0.1, 1e-12);
+  EXPECT_NEAR(es[0].mean(4), 0.15, 1e-9);  // lambda_r kept
+}
+
+TEST_F(EstimatorCoreTest, ThetaBFollowsTheBucketAngle) {
+  Initialise();
+  bt_ = 0.0;
+  Step(CommandKind::kRelative, 0.0, 0.0, 0.04, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_NEAR(es[0].mean(3), 0.04, 1e-6);
+  EXPECT_LT(es[0].covariance(3, 3), 1e-6);
+}
+
+TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
+  Initialise();
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Pose(2000 * kMs);
+  ASSERT_EQ(core_.TakeEstimates().size(), 1u);
+  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
+  EXPECT_FALSE(core_.initialized());
+  EXPECT_EQ(core_.episode(), 2u);
+  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);  // a repeat does nothing more
+  bx_ = 0.1, rx_ = 0.7, rz_ = 0.0, rt_ = -0.2;  // the rig was reset
+  Step(CommandKind::kStop, 0, 0, 0, 3000 * kMs);
+  Pose(3000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].step, 0u);
+  EXPECT_EQ(es[0].episode, 2u);
+  EXPECT_EQ(es[0].reason, "initialised from the measurement");
+  EXPECT_NEAR(es[0].mean(0), 0.6, 1e-12);
+  EXPECT_NEAR(es[0].mean(2), -0.2, 1e-12);
+  EXPECT_NEAR(es[0].mean(4), 0.15, 1e-12);
+}
+
+TEST_F(EstimatorCoreTest, WithoutAnyPoseTheFirstStepIsStaleNotInitialised) {
+  core_.OnBucketState(Bucket(0, 0), now_);
+  Step(CommandKind::kStop, 0, 0, 0, 1000 * kMs);
+  core_.Flush();
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_TRUE(es[0].stale);
+  EXPECT_FALSE(core_.initialized());
+}
+
+TEST(EstimatorConfig, RejectsInvalidValues) {
+  StillRock m;
+  EstimatorConfig c;
+  c.initial_length_m = 5.0;
+  EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+  c = EstimatorConfig{};
+  c.theta_b_variance = 0.0;
+  EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockex::estimator
