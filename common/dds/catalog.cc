@@ -21,8 +21,8 @@ class TypedJsonReader final : public JsonReader {
 };
 
 template <class T>
-TopicEntry Entry(bool model) {
-  return TopicEntry{TopicTraits<T>::kTopic, TopicTraits<T>::kTypeName, model,
+TopicEntry Entry(bool model, const char* idl_file) {
+  return TopicEntry{TopicTraits<T>::kTopic, TopicTraits<T>::kTypeName, model, TopicTraits<T>::Descriptor(), idl_file,
                     [](const Participant& p, const std::string& partition, const Qos& qos) {
                       return std::unique_ptr<JsonReader>(new TypedJsonReader<T>(p, partition, qos));
                     }};
@@ -31,14 +31,14 @@ TopicEntry Entry(bool model) {
 
 const std::vector<TopicEntry>& Catalog() {
   static const std::vector<TopicEntry> entries = {
-      Entry<rockex_RockPose>(false),        Entry<rockex_BucketState>(false),
-      Entry<rockex_BucketCommand>(false),   Entry<rockex_ArmSetpoint>(false),
-      Entry<rockex_ArmFeedback>(false),     Entry<rockex_GroundTruth>(false),
-      Entry<rockex_EpisodeEvent>(false),    Entry<rockex_RockEstimate>(false),
-      Entry<rockex_ControllerState>(false), Entry<rockex_SimResetRequest>(false),
-      Entry<rockex_SimResetReply>(false),   Entry<rockex_ModelStatus>(true),
-      Entry<rockex_PredictRequest>(true),   Entry<rockex_PredictReply>(true),
-      Entry<rockex_ModelReloadRequest>(true), Entry<rockex_ModelReloadReply>(true),
+      Entry<rockex_RockPose>(false, "rig"),        Entry<rockex_BucketState>(false, "rig"),
+      Entry<rockex_BucketCommand>(false, "rig"),   Entry<rockex_ArmSetpoint>(false, "rig"),
+      Entry<rockex_ArmFeedback>(false, "rig"),     Entry<rockex_GroundTruth>(false, "rig"),
+      Entry<rockex_EpisodeEvent>(false, "rig"),    Entry<rockex_RockEstimate>(false, "estimation"),
+      Entry<rockex_ControllerState>(false, "estimation"), Entry<rockex_SimResetRequest>(false, "rig"),
+      Entry<rockex_SimResetReply>(false, "rig"),   Entry<rockex_ModelStatus>(true, "model"),
+      Entry<rockex_PredictRequest>(true, "model"),   Entry<rockex_PredictReply>(true, "model"),
+      Entry<rockex_ModelReloadRequest>(true, "model"), Entry<rockex_ModelReloadReply>(true, "model"),
   };
   return entries;
 }

@@ -25,6 +25,8 @@ struct TopicEntry {
   std::string topic;       // "RockPose", "rq/Predict", ...
   std::string type_name;   // "rockex::RockPose"
   bool model_partition;    // true: partition "model"; false: "rig/<id>"
+  const dds_topic_descriptor_t* descriptor;  // for raw (CDR) readers and writers
+  std::string idl_file;    // base name of the idl/*.idl file defining the type ("rig", ...)
   std::function<std::unique_ptr<JsonReader>(const Participant&, const std::string& partition, const Qos&)> make_reader;
 };
 
