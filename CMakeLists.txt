@@ -12,10 +12,22 @@ endif()
 
 option(ROCKEX_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ROCKEX_WERROR "Treat warnings in rockex code as errors" ON)
+# deploy/setup.sh builds on the machine that runs the code, so the GP's dense
+# linear algebra may use every vector unit the CPU has (AVX2/FMA doubles the
+# flops of SSE2). Turn off for a binary that must run on other CPUs (images).
+option(ROCKEX_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+if(ROCKEX_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native ROCKEX_HAS_MARCH_NATIVE)
+  if(ROCKEX_HAS_MARCH_NATIVE)
+    add_compile_options(-march=native)
+  endif()
+endif()
 
 if(ROCKEX_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
