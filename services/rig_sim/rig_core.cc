@@ -1,0 +1,168 @@
+// The simulated rig's logic (protocol in rig_core.h).
+#include "services/rig_sim/rig_core.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace rockex::rig_sim {
+namespace {
+
+RigConfig Validated(RigConfig c) {
+  if (!(c.max_step_m > 0.0) || !std::isfinite(c.max_step_m)) throw std::invalid_argument("max_step_m must be > 0");
+  if (!(c.max_step_rad > 0.0) || !std::isfinite(c.max_step_rad)) {
+    throw std::invalid_argument("max_step_rad must be > 0");
+  }
+  if (c.truth_every_steps < 1) throw std::invalid_argument("truth_every_steps must be >= 1");
+  if (!std::isfinite(c.default_rock_x_m)) throw std::invalid_argument("default_rock_x_m must be finite");
+  return c;
+}
+
+template <class... Args>
+std::string Fmt(const char* fmt, Args... args) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, fmt, args...);
+  return buf;
+}
+
+}  // namespace
+
+RigCore::RigCore(RigConfig config)
+    : config_(Validated(std::move(config))), world_(config_.world), mocap_(config_.mocap) {}
+
+sim::Scenario RigCore::ToScenario(const ResetRequest& r) const {
+  if (r.rock_id.empty()) throw std::invalid_argument("rock_id is empty");
+  sim::Scenario s;
+  s.soil = r.soil;
+  s.rock_id = r.rock_id;
+  s.seed = r.seed;
+  s.rock_x_m = std::isnan(r.rock_x_m) ? config_.default_rock_x_m : r.rock_x_m;
+  if (!std::isnan(r.bucket_x_m) && !std::isnan(r.bucket_z_m) && !std::isnan(r.bucket_theta_rad)) {
+    s.bucket_start = sim::Pose2{r.bucket_x_m, r.bucket_z_m, r.bucket_theta_rad};
+  }
+  return s;
+}
+
+ResetOutcome RigCore::Reset(const ResetRequest& request) {
+  ResetOutcome out;
+  sim::Scenario scenario;
+  try {
+    scenario = ToScenario(request);
+    out.result = world_.Reset(scenario);  // validates before it changes anything
+  } catch (const std::invalid_argument& e) {
+    out.status = kResetBadRequest;
+    out.error = e.what();
+    return out;
+  }
+  has_scene_ = true;
+  ++counters_.resets;
+  if (!out.result.settled) {
+    out.status = kResetNotSettled;
+    out.error = "scene did not settle within settle_max_s";
+  }
+  episode_ = request.episode;
+  steps_since_truth_ = 0;
+  rock_path_.clear();
+  bucket_path_.clear();
+  begin_ = EpisodeBegin{episode_, clock_ns_, sim::ToString(scenario.soil), out.result.rock.id,
+                        out.result.rock.length_m, scenario.seed};
+  out.begin = begin_;
+  out.truth = Truth();
+  out.pose_report = PoseReport();
+  mocap_.Restart(clock_ns_, episode_);
+  out.mocap = mocap_.Flush(clock_ns_, out.truth.rock);
+  return out;
+}
+
+FeedbackOut RigCore::PoseReport() const {
+  const sim::GroundTruthState s = world_.State();  // logic_error before the first Reset
+  FeedbackOut f;
+  f.seq = 0;
+  f.stamp_ns = clock_ns_;
+  f.pose = s.bucket;
+  return f;
+}
+
+FeedbackOut RigCore::Refuse(const SetpointIn& s, std::string reason) {
+  ++counters_.faults;
+  FeedbackOut f;
+  f.seq = s.seq;
+  f.stamp_ns = clock_ns_;
+  f.pose = world_.State().bucket;
+  f.fault = true;
+  f.reason = std::move(reason);
+  return f;
+}
+
+StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
+  if (!has_scene_) throw std::logic_error("RigCore::OnSetpoint before the first Reset");
+  StepOutcome out;
+  if (s.seq == 0) {
+    out.feedback = PoseReport();
+    return out;
+  }
+  const sim::Pose2 now = world_.State().bucket;
+  if (!std::isfinite(s.dt_s) || !(s.dt_s > 0.0 && s.dt_s <= 1.0)) {
+    out.feedback = Refuse(s, Fmt("refused setpoint %llu: dt_s %g outside (0, 1] s", static_cast<unsigned long long>(s.seq), s.dt_s));
+    return out;
+  }
+  if (!std::isfinite(s.target.x_m) || !std::isfinite(s.target.z_m) || !std::isfinite(s.target.theta_rad)) {
+    out.feedback = Refuse(s, Fmt("refused setpoint %llu: non-finite pose", static_cast<unsigned long long>(s.seq)));
+    return out;
+  }
+  const double jump_m = std::hypot(s.target.x_m - now.x_m, s.target.z_m - now.z_m);
+  const double jump_rad = std::abs(s.target.theta_rad - now.theta_rad);
+  std::string refusal;
+  if (!(jump_m <= config_.max_step_m)) {
+    refusal = Fmt("refused setpoint %llu: jump %.4f m > max step %.4f m", static_cast<unsigned long long>(s.seq), jump_m,
+                  config_.max_step_m);
+  } else if (!(jump_rad <= config_.max_step_rad)) {
+    refusal =
+        Fmt("refused setpoint %llu: jump %.4f rad > max step %.4f rad", static_cast<unsigned long long>(s.seq),
+            jump_rad, config_.max_step_rad);
+  }
+  const auto w0 = std::chrono::steady_clock::now();
+  world_.Step(refusal.empty() ? s.target : now, s.dt_s);  // a refused jump holds still for dt_s
+  counters_.step_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  ++counters_.steps;
+  clock_ns_ += std::llround(s.dt_s * 1e9);
+  const sim::GroundTruthState st = world_.State();
+  if (refusal.empty()) {
+    out.feedback.seq = s.seq;
+    out.feedback.stamp_ns = clock_ns_;
+    out.feedback.pose = st.bucket;
+  } else {
+    out.feedback = Refuse(s, std::move(refusal));
+  }
+  if (++steps_since_truth_ >= config_.truth_every_steps) {
+    steps_since_truth_ = 0;
+    out.truth = Truth();
+  }
+  out.mocap = mocap_.AfterStep(clock_ns_, st.rock);
+  return out;
+}
+
+std::optional<natnet::Frame> RigCore::FlushMocap() {
+  if (!has_scene_) return std::nullopt;
+  return mocap_.Flush(clock_ns_, world_.State().rock);
+}
+
+TruthOut RigCore::Truth() {
+  const sim::GroundTruthState s = world_.State();
+  TruthOut t;
+  t.stamp_ns = clock_ns_;
+  t.episode = episode_;
+  t.rock = s.rock;
+  t.rock_length_m = s.rock_length_m;
+  t.bucket = s.bucket;
+  t.rock_in_bucket = s.rock_in_bucket;
+  t.rock_clearance_m = s.rock_clearance_m;
+  if (rock_path_.size() < config_.max_trajectory_points) {
+    rock_path_.push_back({s.rock.x_m, s.rock.z_m});
+    bucket_path_.push_back({s.bucket.x_m, s.bucket.z_m});
+  }
+  return t;
+}
+
+}  // namespace rockex::rig_sim

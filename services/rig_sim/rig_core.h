@@ -1,0 +1,191 @@
+// The simulated rig's logic without DDS or sockets: servo setpoints in,
+// arm feedback, ground truth and mocap frames out; scenario resets. The
+// service's main only moves these between DDS, UDP and this class.
+//
+// Lock-step protocol (services/arm_driver/arm_backend.h is the other side):
+//  - Setpoint seq >= 1: the bucket capture point is driven to (x, z, theta)
+//    over dt_s (sim::World::Step; the velocity fields are not used: the
+//    world moves at the constant velocity that lands on the target), the rig
+//    clock advances by dt_s (rounded to whole ns), and exactly one Feedback
+//    answers it: seq = the setpoint's, stamp = rig clock after the step,
+//    pose = the world's bucket pose after the step.
+//  - Refused setpoints (fault = true, reason set): a pose or dt_s that is not
+//    finite or dt_s outside (0, 1] (nothing moves, the clock stays), or a
+//    target further than max_step_m (Euclidean, x-z) or max_step_rad from
+//    the bucket's current pose (the bucket holds still for dt_s: physics and
+//    clock advance, so the rig keeps time with the driver). Kinematic
+//    buckets are not stopped by the pit, so a jump would blast the grains;
+//    this guard keeps a bad driver from wrecking a run.
+//  - Setpoint seq 0 (the driver's pose query, dt_s 0): nothing moves; the
+//    answer is PoseReport() (seq 0, current pose and clock).
+//  - Reset: the bucket jumps to its start pose (the one allowed jump); the
+//    outcome carries an unsolicited seq 0 Feedback with the new pose, which
+//    the service publishes so an idle driver adopts it (a moving driver
+//    treats it as a fault and holds: do not reset mid-command).
+//
+// Rig clock: int64 ns, starts at 0, advances only with steps; a reset does
+// not advance it (World time restarts at 0 on Reset, the rig clock does
+// not), so stamps are monotonic across episodes and a reset's outputs carry
+// the stamp of the last step before it.
+//
+// Ground truth: after every truth_every_steps-th step of an episode and
+// right after each reset (TruthOut::stamp_ns = rig clock).
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "natnet/frame.h"
+#include "services/rig_sim/mocap_stream.h"
+#include "sim/config.h"
+#include "sim/pose2.h"
+#include "sim/scenario.h"
+#include "sim/world.h"
+
+namespace rockex::rig_sim {
+
+struct RigConfig {
+  sim::WorldConfig world;                 // validated by sim::World
+  double max_step_m = 0.01;               // per setpoint, > 0
+  double max_step_rad = 0.05;             // per setpoint, > 0
+  int truth_every_steps = 10;             // >= 1
+  double default_rock_x_m = 0.60;         // rock placement when a request's rock_x_m is NaN
+  MocapConfig mocap;
+  std::size_t max_trajectory_points = 20000;  // per episode, for rendering
+};
+
+// ArmSetpoint.
+struct SetpointIn {
+  uint64_t seq = 0;
+  sim::Pose2 target;
+  double dt_s = 0.0;
+};
+
+// ArmFeedback.
+struct FeedbackOut {
+  uint64_t seq = 0;
+  int64_t stamp_ns = 0;
+  sim::Pose2 pose;
+  bool fault = false;
+  std::string reason;
+};
+
+// GroundTruth.
+struct TruthOut {
+  int64_t stamp_ns = 0;
+  uint32_t episode = 0;
+  sim::Pose2 rock;
+  double rock_length_m = 0.0;
+  sim::Pose2 bucket;
+  bool rock_in_bucket = false;
+  double rock_clearance_m = 0.0;
+};
+
+// SimResetRequest (NaN placement = default).
+struct ResetRequest {
+  uint32_t episode = 0;
+  sim::SoilCondition soil = sim::SoilCondition::kFlat;
+  std::string rock_id = "train_large";
+  uint64_t seed = 1;
+  double rock_x_m = std::numeric_limits<double>::quiet_NaN();
+  double bucket_x_m = std::numeric_limits<double>::quiet_NaN();
+  double bucket_z_m = std::numeric_limits<double>::quiet_NaN();
+  double bucket_theta_rad = std::numeric_limits<double>::quiet_NaN();
+};
+
+// SimResetReply status codes.
+inline constexpr int32_t kResetOk = 0;
+inline constexpr int32_t kResetBadRequest = 1;   // invalid scenario: nothing changed
+inline constexpr int32_t kResetNotSettled = 2;   // built and begun, but did not settle in settle_max_s
+
+// EpisodeEvent BEGIN.
+struct EpisodeBegin {
+  uint32_t episode = 0;
+  int64_t stamp_ns = 0;
+  std::string scenario;  // "flat" / "disturbed"
+  std::string rock_id;
+  double rock_length_m = 0.0;
+  uint64_t seed = 0;
+};
+
+struct ResetOutcome {
+  int32_t status = kResetOk;
+  std::string error;
+  sim::ResetResult result;        // valid unless kResetBadRequest
+  EpisodeBegin begin;             // publish these (unless kResetBadRequest)
+  TruthOut truth;
+  FeedbackOut pose_report;        // seq 0: the bucket's new pose
+  std::optional<natnet::Frame> mocap;
+};
+
+struct StepOutcome {
+  FeedbackOut feedback;
+  std::optional<TruthOut> truth;
+  std::optional<natnet::Frame> mocap;
+};
+
+struct RigCounters {
+  uint64_t steps = 0;       // setpoints stepped (refused jumps included: they hold still)
+  uint64_t faults = 0;      // refused setpoints
+  uint64_t resets = 0;
+  double step_wall_s = 0.0; // wall time inside World::Step
+};
+
+class RigCore {
+ public:
+  // Throws std::invalid_argument for a bad config (see RigConfig, sim::World,
+  // MocapStream). The rig has no scene until the first Reset.
+  explicit RigCore(RigConfig config);
+
+  // Builds the scenario. Never throws for a bad request: status
+  // kResetBadRequest with the reason (and the previous scene kept).
+  ResetOutcome Reset(const ResetRequest& request);
+
+  // One ArmSetpoint (protocol above). Throws std::logic_error before the
+  // first successful Reset.
+  StepOutcome OnSetpoint(const SetpointIn& setpoint);
+
+  // Feedback seq 0 with the bucket's current pose. std::logic_error before Reset.
+  FeedbackOut PoseReport() const;
+
+  // Mocap frame now, unless one was already sent at this rig time.
+  std::optional<natnet::Frame> FlushMocap();
+
+  bool has_scene() const { return has_scene_; }
+  int64_t clock_ns() const { return clock_ns_; }
+  uint32_t episode() const { return episode_; }
+  const EpisodeBegin& current_episode() const { return begin_; }
+  const sim::World& world() const { return world_; }
+  const RigConfig& config() const { return config_; }
+  const RigCounters& counters() const { return counters_; }
+  const MocapCounters& mocap_counters() const { return mocap_.counters(); }
+  // Rock and bucket capture-point paths of the current episode (one point
+  // per ground-truth sample), for rendering.
+  const std::vector<sim::Point2>& rock_trajectory() const { return rock_path_; }
+  const std::vector<sim::Point2>& bucket_trajectory() const { return bucket_path_; }
+
+  // sim::Scenario of a request (defaults applied). Throws std::invalid_argument
+  // for an empty rock id.
+  sim::Scenario ToScenario(const ResetRequest& request) const;
+
+ private:
+  TruthOut Truth();
+  FeedbackOut Refuse(const SetpointIn& s, std::string reason);
+
+  RigConfig config_;
+  sim::World world_;
+  MocapStream mocap_;
+  bool has_scene_ = false;
+  int64_t clock_ns_ = 0;
+  uint32_t episode_ = 0;
+  EpisodeBegin begin_;
+  int steps_since_truth_ = 0;
+  RigCounters counters_;
+  std::vector<sim::Point2> rock_path_, bucket_path_;
+};
+
+}  // namespace rockex::rig_sim
