@@ -15,17 +15,19 @@ option(ROCKEX_WERROR "Treat warnings in rockex code as errors" ON)
 # deploy/setup.sh builds on the machine that runs the code, so the GP's dense
 # linear algebra may use every vector unit the CPU has (AVX2/FMA doubles the
 # flops of SSE2). Turn off for a binary that must run on other CPUs (images).
-option(ROCKEX_NATIVE "Optimise for the build machine's CPU (-march=native)" ON)
+option(ROCKEX_NATIVE "Use the build machine's AVX2/FMA when it has them" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
 
-if(ROCKEX_NATIVE)
-  include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native ROCKEX_HAS_MARCH_NATIVE)
-  if(ROCKEX_HAS_MARCH_NATIVE)
-    add_compile_options(-march=native)
+if(ROCKEX_NATIVE AND EXISTS /proc/cpuinfo)
+  # AVX2 + FMA (x86-64-v3) when this CPU has them; not AVX-512, which buys
+  # little here and trips GCC 12's -Wmaybe-uninitialized inside Eigen.
+  file(READ /proc/cpuinfo _cpuinfo)
+  if(_cpuinfo MATCHES " avx2" AND _cpuinfo MATCHES " fma")
+    add_compile_options(-march=x86-64-v3)
+    message(STATUS "rockex: building for x86-64-v3 (AVX2, FMA)")
   endif()
 endif()
 

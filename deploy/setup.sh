@@ -2,18 +2,21 @@
 # One-command setup: installs the Debian packages rockex needs (only those
 # missing), then configures and builds into build/. Idempotent; quiet when
 # there is nothing to do.
-#   deploy/setup.sh [--no-build] [--build-type T] [--sanitize]
+#   deploy/setup.sh [--no-build] [--build-type T] [--sanitize] [--bench]
+# --bench also installs what the benchmark baselines need (scikit-learn).
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_type=RelWithDebInfo
 sanitize=OFF
 do_build=1
+bench=0
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) do_build=0 ;;
     --build-type) build_type=$2; shift ;;
     --sanitize) sanitize=ON ;;
-    -h|--help) sed -n 2,5p "$0"; exit 0 ;;
+    --bench) bench=1 ;;
+    -h|--help) sed -n 2,7p "$0"; exit 0 ;;
     *) echo "setup.sh: unknown option '$1'" >&2; exit 2 ;;
   esac
   shift
@@ -34,6 +37,8 @@ packages=(
   nodejs npm
   docker-compose
 )
+
+[ "$bench" -eq 1 ] && packages+=(python3-sklearn)
 
 missing=()
 for p in "${packages[@]}"; do
