@@ -57,11 +57,14 @@ void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t /*now_
 void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns) {
   bucket_ = state;
   if (!seen_bucket_) {
-    // The first state may report a step completed before we listened.
     seen_bucket_ = true;
-    last_completed_seen_ = state.last_completed_command_id;
-    last_end_ = Pose{state.x_m, state.z_m, state.theta_rad};
-    return;
+    // The first state may report a step completed before we listened; it
+    // is a step of ours only if we saw its command.
+    if (commands_.count(state.last_completed_command_id) == 0) {
+      last_completed_seen_ = state.last_completed_command_id;
+      last_end_ = Pose{state.x_m, state.z_m, state.theta_rad};
+      return;
+    }
   }
   const uint64_t k = state.last_completed_command_id;
   if (k == 0 || k == last_completed_seen_) return;

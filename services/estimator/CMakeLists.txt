@@ -1,0 +1,23 @@
+# estimator: RockPose + BucketState + BucketCommand -> GP-UKF -> RockEstimate.
+# rockex_estimator_core is the DDS-free logic (unit-tested in tests/unit/estimator,
+# also run offline by `rockex estimate`); rockex_estimator_dds maps DDS samples
+# and recorded CDR bytes to it.
+rockex_library(NAME rockex_estimator_core SOURCES pose_selector.cc estimator_core.cc
+  DEPS rockex_ukf rockex_rig Eigen3::Eigen)
+target_include_directories(rockex_estimator_core PUBLIC ${CMAKE_SOURCE_DIR}/services)
+
+rockex_library(NAME rockex_estimator_dds SOURCES dds_convert.cc cdr_reader.cc
+  DEPS rockex_estimator_core rockex_idl CycloneDDS::ddsc)
+
+if(TARGET rockex_model_client AND TARGET rockex_gp)
+  rockex_executable(NAME rockex-estimator SOURCES main.cc
+    DEPS rockex_estimator_dds rockex_model_client rockex_gp rockex_dds rockex_util spdlog::spdlog)
+endif()
+
+# `rockex estimate` (services/cli/cmd_estimate.cc) runs this core offline. The
+# CLI is configured before this folder and cannot see these targets, so the
+# command file opts out of the CLI's glob (its requires line) and is added here.
+if(TARGET rockex AND TARGET rockex_recording AND TARGET rockex_gp)
+  target_sources(rockex PRIVATE ${CMAKE_SOURCE_DIR}/services/cli/cmd_estimate.cc)
+  target_link_libraries(rockex PRIVATE rockex_estimator_dds rockex_recording rockex_gp)
+endif()

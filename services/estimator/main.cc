@@ -1,0 +1,170 @@
+// rockex-estimator: the GP-UKF rock estimator as a DDS service. RockPose,
+// BucketState, BucketCommand and EpisodeEvent of one rig in; RockEstimate
+// out (transient-local), one per completed control step. The logic is
+// EstimatorCore; this file only wires DDS and the clock to it.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "dds/endpoint.h"
+#include "dds/error.h"
+#include "dds/types.h"
+#include "dds/waitset.h"
+#include "estimator/dds_convert.h"
+#include "estimator/estimator_core.h"
+#include "gp/model_file.h"
+#include "model_client/remote_predictor.h"
+#include "util/cli.h"
+#include "util/logging.h"
+
+namespace {
+using namespace rockex;
+using namespace std::chrono_literals;
+
+struct Options {
+  estimator::EstimatorConfig config;
+  std::string model_server;  // "" any
+  int predict_timeout_ms = 1000;
+  std::string local_model;   // in-process GP instead of the model server
+  double wait_for_server_s = 10.0;
+};
+
+int64_t MonotonicNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+int Run(const Options& o, const util::CommonOptions& common) {
+  dds::Participant p(common.domain, common.dds_config);
+  std::unique_ptr<gp::BatchPredictor> predictor;
+  std::function<estimator::ModelIdentity()> identity;
+  model_client::RemotePredictor* remote = nullptr;
+  std::unique_ptr<gp::LoadedModel> local;
+  if (!o.local_model.empty()) {
+    local = std::make_unique<gp::LoadedModel>(gp::LoadModelFile(o.local_model));
+    const std::string id = "local:" + local->file_hash;
+    identity = [id] { return estimator::ModelIdentity{id, 0}; };
+    spdlog::info("local model {} (N={})", local->file_hash, local->model->training_size());
+  } else {
+    model_client::RemotePredictorOptions ro;
+    ro.server = o.model_server;
+    ro.timeout = std::chrono::milliseconds(o.predict_timeout_ms);
+    auto rp = std::make_unique<model_client::RemotePredictor>(p, ro);
+    remote = rp.get();
+    if (!rp->WaitForServer(std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(o.wait_for_server_s)))) {
+      spdlog::warn("no model server matched within {} s; estimates will be stale until one answers",
+                   o.wait_for_server_s);
+    }
+    identity = [remote] { return estimator::ModelIdentity{remote->last_server(), remote->last_model_version()}; };
+    predictor = std::move(rp);
+  }
+  gp::BatchPredictor& model = local ? static_cast<gp::BatchPredictor&>(*local->model) : *predictor;
+  estimator::EstimatorCore core(model, o.config, identity);
+
+  const std::string partition = dds::RigPartition(common.rig);
+  dds::Reader<rockex_RockPose> poses(p, partition, dds::profile::Sensor(256));
+  dds::Reader<rockex_BucketState> buckets(p, partition, dds::profile::Sensor(64));
+  dds::Reader<rockex_BucketCommand> commands(p, partition, dds::profile::Command());
+  dds::Reader<rockex_EpisodeEvent> episodes(p, partition, dds::profile::Status(4));
+  dds::Writer<rockex_RockEstimate> estimates(p, partition, dds::profile::Status(4));
+  dds::ShutdownGuard guard(p);
+  dds::WaitSet ws(p);
+  ws.Attach(poses.condition(), 1);
+  ws.Attach(buckets.condition(), 2);
+  ws.Attach(commands.condition(), 3);
+  ws.Attach(episodes.condition(), 4);
+  ws.Attach(guard.get(), 5);
+  spdlog::info("started: model {}, pose tolerance {} s, pose wait {} s, lambda0 {} m (var {} m^2)",
+               local ? "local" : (o.model_server.empty() ? "any server" : o.model_server),
+               o.config.pose_tolerance_s, o.config.pose_wait_s, o.config.initial_length_m,
+               o.config.initial_length_variance);
+
+  uint64_t published = 0;
+  while (!dds::Shutdown::Requested()) {
+    ws.Wait(core.step_pending() ? 5ms : 50ms);
+    // Commands before states, so a step's command is known at its completion.
+    for (auto& c : commands.TakeValid()) core.OnCommand(estimator::FromDds(*c), MonotonicNs());
+    for (auto& e : episodes.TakeValid()) {
+      const auto ev = estimator::FromDds(*e);
+      const uint32_t before = core.episode();
+      core.OnEpisodeEvent(ev, MonotonicNs());
+      if (ev.begin && (core.episode() != before || !core.initialized())) {
+        spdlog::info("episode {} begins: estimator re-initialises", ev.episode);
+      }
+    }
+    for (auto& r : poses.TakeValid(256)) core.OnRockPose(estimator::FromDds(*r), MonotonicNs());
+    for (auto& b : buckets.TakeValid()) core.OnBucketState(estimator::FromDds(*b), MonotonicNs());
+    core.Poll(MonotonicNs());
+    for (const estimator::Estimate& e : core.TakeEstimates()) {
+      dds::Owned<rockex_RockEstimate> m;
+      estimator::ToDds(e, *m);
+      try {
+        estimates.Write(*m);
+        ++published;
+      } catch (const std::exception& ex) {
+        spdlog::error("RockEstimate write failed: {}", ex.what());
+      }
+      const auto level = e.stale ? spdlog::level::warn : spdlog::level::info;
+      spdlog::log(level, "step {} cmd {}: x_rb {:.4f} z_rb {:.4f} theta_r {:.3f} lambda_r {:.4f} (sd {:.4f}){}{}{}{}",
+                  e.step, e.command_id, e.mean(0), e.mean(1), e.mean(2), e.mean(4),
+                  std::sqrt(std::max(0.0, e.covariance(4, 4))), e.updated ? "" : " [predict only]",
+                  e.stale ? " [STALE]" : "", e.reason.empty() ? "" : ": ", e.reason);
+    }
+  }
+  spdlog::info("stopped after {} estimates{}", published,
+               remote ? fmt::format(" ({} model round trips)", remote->round_trips()) : std::string());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dds::Shutdown::Install();
+  CLI::App app{"rockex estimator: GP-UKF rock pose and length estimate per control step", "rockex-estimator"};
+  util::CommonOptions common;
+  util::AddCommonOptions(app, common);
+  Options o;
+  auto& c = o.config;
+  app.add_option("--model-server", o.model_server, "model server id to use (default: any live one, with failover)");
+  app.add_option("--predict-timeout-ms", o.predict_timeout_ms, "per model round trip")
+      ->check(CLI::Range(1, 60000))
+      ->capture_default_str();
+  app.add_option("--local-model", o.local_model, "predict in-process with this model file instead of a model server")
+      ->check(CLI::ExistingFile);
+  app.add_option("--wait-for-server-s", o.wait_for_server_s, "wait this long for a model server at start")
+      ->capture_default_str();
+  app.add_option("--initial-length-m", c.initial_length_m, "lambda_r prior mean (m)")->capture_default_str();
+  app.add_option("--initial-length-var", c.initial_length_variance, "lambda_r prior variance (m^2)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--min-length-m", c.ukf.transition.min_length_m, "lambda_r range (m)")->capture_default_str();
+  app.add_option("--max-length-m", c.ukf.transition.max_length_m, "lambda_r range (m)")->capture_default_str();
+  double var_xz = c.ukf.measurement_variance(0), var_theta = c.ukf.measurement_variance(2);
+  app.add_option("--meas-var-xz", var_xz, "mocap position variance R (m^2)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--meas-var-theta", var_theta, "mocap angle variance R (rad^2)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--theta-b-var", c.theta_b_variance, "bucket angle variance (rad^2)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--pose-tolerance-s", c.pose_tolerance_s, "step-end pose within +- this of the completion (s)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--pose-wait-s", c.pose_wait_s, "wait this long (wall) for the step-end pose, then predict only")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  app.add_option("--model-max-dl-m", c.model_max_dl_m, "steps longer than this bypass the GP (re-anchor)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--body-id", c.body_id, "RockPose body id to track (-1: any)")->capture_default_str();
+  if (auto code = util::Parse(app, argc, argv)) return *code;
+  c.ukf.measurement_variance = Eigen::Vector3d(var_xz, var_xz, var_theta);
+  util::SetupLogging("estimator", common.rig, common.log_level);
+  try {
+    return Run(o, common);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return util::ExitCodeFor(e);
+  }
+}

@@ -1,0 +1,216 @@
+// rockex-optimizer: the 3-stage capture controller (paper Fig. 3, eq. 20-22)
+// as a DDS service. RockEstimate, BucketState and EpisodeEvent of one rig
+// in; BucketCommand and ControllerState out, one command in flight at a
+// time. The logic is OptimizerCore; this file only wires DDS and the clock.
+#include <chrono>
+#include <memory>
+
+#include <spdlog/spdlog.h>
+
+#include "control/model_engage.h"
+#include "control/scripted_baseline.h"
+#include "dds/endpoint.h"
+#include "dds/error.h"
+#include "dds/types.h"
+#include "dds/waitset.h"
+#include "estimator/dds_convert.h"
+#include "model_client/remote_predictor.h"
+#include "optimizer/optimizer_core.h"
+#include "util/cli.h"
+#include "util/logging.h"
+
+namespace {
+using namespace rockex;
+using namespace std::chrono_literals;
+
+struct Options {
+  std::string controller = "gp";
+  control::StageMachineConfig stages;
+  control::ModelEngageConfig engage;
+  control::OptimizerConfig optimizer;
+  control::ScriptedBaselineConfig baseline;
+  optimizer::OptimizerCoreConfig core;
+  std::string model_server;
+  int predict_timeout_ms = 1000;
+  bool start = false;
+  uint32_t episode = 1;
+  bool exit_after_episode = false;
+};
+
+int64_t MonotonicNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+rockex_CommandKind ToDdsKind(estimator::CommandKind k) { return static_cast<rockex_CommandKind>(k); }
+const char* KindName(estimator::CommandKind k) {
+  switch (k) {
+    case estimator::CommandKind::kRelative: return "RELATIVE";
+    case estimator::CommandKind::kAbsolute: return "ABSOLUTE";
+    case estimator::CommandKind::kStop: return "STOP";
+    case estimator::CommandKind::kClearFault: return "CLEAR_FAULT";
+  }
+  return "?";
+}
+
+void ToDds(const optimizer::ControllerReport& r, rockex_ControllerState& m) {
+  m.stamp_ns = r.stamp_ns;
+  m.episode = r.episode;
+  m.stage = static_cast<rockex_ControllerStage>(r.stage);
+  m.step = r.step;
+  m.command_id = r.command_id;
+  m.phi_rad = r.phi_rad;
+  m.dl_m = r.dl_m;
+  m.dtheta_rad = r.dtheta_rad;
+  for (int i = 0; i < 3; ++i) {
+    m.predicted_mean[i] = r.predicted_mean(i);
+    m.predicted_variance[i] = r.predicted_variance(i);
+  }
+  m.cost = r.cost;
+  m.r_r_m = r.r_r_m;
+  m.round_trips = r.round_trips;
+  dds::CopyString(m.reason, r.reason);
+}
+
+int Run(Options& o, const util::CommonOptions& common) {
+  dds::Participant p(common.domain, common.dds_config);
+  model_client::RemotePredictorOptions ro;
+  ro.server = o.model_server;
+  ro.timeout = std::chrono::milliseconds(o.predict_timeout_ms);
+  model_client::RemotePredictor model(p, ro);
+  control::CaptureOptimizer capture(model, o.optimizer);
+  std::unique_ptr<control::CaptureController> controller;
+  if (o.controller == "gp") {
+    controller = control::MakeModelController(capture, o.stages, o.engage);
+    if (!model.WaitForServer(5s)) spdlog::warn("no model server matched yet; ENGAGE will stop until one answers");
+  } else {
+    controller = control::MakeScriptedBaseline(o.stages, o.baseline);
+  }
+  optimizer::OptimizerCore core(std::move(controller), o.core);
+
+  const std::string partition = dds::RigPartition(common.rig);
+  dds::Reader<rockex_RockEstimate> estimates(p, partition, dds::profile::Status(8));
+  dds::Reader<rockex_BucketState> buckets(p, partition, dds::profile::Sensor(64));
+  dds::Reader<rockex_EpisodeEvent> episodes(p, partition, dds::profile::Status(4));
+  dds::Writer<rockex_BucketCommand> commands(p, partition, dds::profile::Command());
+  dds::Writer<rockex_ControllerState> states(p, partition, dds::profile::Status(16));
+  dds::ShutdownGuard guard(p);
+  dds::WaitSet ws(p);
+  ws.Attach(estimates.condition(), 1);
+  ws.Attach(buckets.condition(), 2);
+  ws.Attach(episodes.condition(), 3);
+  ws.Attach(guard.get(), 4);
+  spdlog::info("started: controller {}, r_S {} m, dL_max {} m, dtheta [{}, {}] rad, max steps {}, {}", o.controller,
+               o.engage.capture_radius_m, o.optimizer.bounds.dl_max_m, o.optimizer.bounds.dtheta_min_rad,
+               o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps,
+               o.start ? "starting episode " + std::to_string(o.episode) : std::string("waiting for EpisodeEvent BEGIN"));
+
+  bool pending_start = o.start;
+  bool was_active = false;
+  while (!dds::Shutdown::Requested()) {
+    ws.Wait(20ms);
+    const int64_t now = MonotonicNs();
+    for (auto& e : episodes.TakeValid()) {
+      const auto ev = estimator::FromDds(*e);
+      if (ev.begin) spdlog::info("EpisodeEvent BEGIN episode {}", ev.episode);
+      core.OnEpisodeEvent(ev, now);
+    }
+    for (auto& b : buckets.TakeValid()) core.OnBucketState(estimator::FromDds(*b), now);
+    // --start: once an arm driver listens (a command to nobody is lost).
+    if (pending_start && commands.MatchedReaders() > 0) {
+      pending_start = false;
+      core.StartEpisode(o.episode, now);
+    }
+    for (auto& e : estimates.TakeValid()) core.OnEstimate(estimator::FromDds(*e), MonotonicNs());
+    core.Poll(MonotonicNs());
+    for (const auto& c : core.TakeCommands()) {
+      dds::Owned<rockex_BucketCommand> m;
+      m->command_id = c.command_id;
+      m->kind = ToDdsKind(c.kind);
+      m->dx_m = c.dx_m;
+      m->dz_m = c.dz_m;
+      m->dtheta_rad = c.dtheta_rad;
+      m->duration_s = c.duration_s;
+      m->issued_ns = c.issued_ns;
+      dds::CopyString(m->source, "optimizer");
+      commands.Write(*m);
+      spdlog::debug("command {} {} ({:.4f}, {:.4f}, {:.4f}) over {} s", c.command_id, KindName(c.kind), c.dx_m,
+                    c.dz_m, c.dtheta_rad, c.duration_s);
+    }
+    for (const auto& r : core.TakeReports()) {
+      dds::Owned<rockex_ControllerState> m;
+      ToDds(r, *m);
+      states.Write(*m);
+      const bool bad = r.stage == control::Stage::kFailed || r.reason.find("stale") != std::string::npos;
+      spdlog::log(bad ? spdlog::level::warn : spdlog::level::info,
+                  "episode {} step {} {}: cmd {} r_R {:.4f} u (phi {:.3f}, dL {:.4f}, dtheta {:.3f}) J {:.3g} "
+                  "round trips {}: {}",
+                  r.episode, r.step, control::ToString(r.stage), r.command_id, r.r_r_m, r.phi_rad, r.dl_m,
+                  r.dtheta_rad, r.cost, r.round_trips, r.reason);
+    }
+    if (was_active && !core.active()) {
+      spdlog::info("episode {} ended in {}", core.episode(), control::ToString(core.stage()));
+      if (o.exit_after_episode) break;
+    }
+    was_active = core.active();
+  }
+  spdlog::info("stopped ({} model round trips)", model.round_trips());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  dds::Shutdown::Install();
+  CLI::App app{"rockex optimizer: the capture controller, one bucket command per estimated step", "rockex-optimizer"};
+  util::CommonOptions common;
+  util::AddCommonOptions(app, common);
+  Options o;
+  auto& b = o.optimizer.bounds;
+  app.add_option("--controller", o.controller, "gp (paper: argmin J) | scripted (baseline push)")
+      ->check(CLI::IsMember({"gp", "scripted"}))
+      ->capture_default_str();
+  app.add_option("--r-s", o.engage.capture_radius_m, "capture radius r_S (m): SCOOP once r_R < r_S")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--lost-radius", o.engage.lost_radius_m, "FAILED once r_R exceeds this (m)")->capture_default_str();
+  app.add_option("--max-steps", o.stages.max_steps, "control steps per episode before FAILED")->capture_default_str();
+  app.add_option("--max-stale-steps", o.stages.max_stale_steps, "consecutive STOPs for stale inputs before FAILED")
+      ->capture_default_str();
+  app.add_option("--max-lost-steps", o.stages.max_lost_steps, "consecutive predict-only estimates before FAILED")
+      ->capture_default_str();
+  app.add_option("--dl-max", b.dl_max_m, "dL_max (m) per step")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--dtheta-min", b.dtheta_min_rad, "dtheta_b lower bound per step (rad)")->capture_default_str();
+  app.add_option("--dtheta-max", b.dtheta_max_rad, "dtheta_b upper bound per step (rad)")->capture_default_str();
+  app.add_option("--step-duration-s", o.engage.step_duration_s, "duration of one ENGAGE step (s)")->capture_default_str();
+  app.add_option("--approach-offset-x", o.stages.approach.offset_x_m, "approach target x_rb (m)")->capture_default_str();
+  app.add_option("--approach-offset-z", o.stages.approach.offset_z_m, "approach target z_rb (m)")->capture_default_str();
+  app.add_option("--approach-duration-s", o.stages.approach.duration_s, "per approach move (s)")->capture_default_str();
+  app.add_option("--push-distance", o.baseline.push_distance_m, "scripted: total push (m)")->capture_default_str();
+  app.add_option("--max-estimate-age-s", o.core.max_estimate_age_s, "older estimates (rig clock) are stale")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-bucket-silence-s", o.core.max_bucket_silence_s, "bucket state stale after this (wall s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--step-timeout-s", o.core.step_timeout_s, "STOP when no estimate for the command in flight (wall s)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--model-server", o.model_server, "model server id (default: any live one, with failover)");
+  app.add_option("--predict-timeout-ms", o.predict_timeout_ms, "per model round trip")
+      ->check(CLI::Range(1, 60000))
+      ->capture_default_str();
+  app.add_flag("--start", o.start, "start an episode now instead of waiting for EpisodeEvent BEGIN");
+  app.add_option("--episode", o.episode, "episode number for --start")->capture_default_str();
+  app.add_flag("--exit-after-episode", o.exit_after_episode, "exit when the episode ends");
+  if (auto code = util::Parse(app, argc, argv)) return *code;
+  o.baseline.push_step_m = b.dl_max_m;
+  o.baseline.step_duration_s = o.engage.step_duration_s;
+  util::SetupLogging("optimizer", common.rig, common.log_level);
+  try {
+    return Run(o, common);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return util::ExitCodeFor(e);
+  }
+}

@@ -1,0 +1,110 @@
+// The optimizer service's logic without DDS or clocks: the capture
+// controller (control::StageMachine, Fig. 3) driven by rig events, one
+// command in flight at a time (ARCHITECTURE.md "How they talk").
+//
+// Event protocol:
+//  - StartEpisode (EpisodeEvent BEGIN of a new episode, or --start): the
+//    controller is reset and a STOP is issued as a sync step (a no-op move
+//    the arm completes at once), so the estimator publishes an estimate
+//    stamped now for a command of ours: the controller never starts from an
+//    estimate of unknown age.
+//  - Command k is in flight until BOTH the RockEstimate with command_id == k
+//    and a BucketState with last_completed_command_id >= k have arrived
+//    (either order). Estimates for other commands are ignored. Then
+//    controller.Next() decides; its move becomes command k+1: RELATIVE
+//    (dx = dL cos phi, dz = dL sin phi, dtheta), ABSOLUTE (scripted
+//    approach) or STOP; a ControllerState report goes with every decision.
+//  - The decision is told the estimate is stale when RockEstimate.stale, or
+//    when it is older than max_estimate_age_s on the rig clock (the
+//    completion BucketState's stamp); the bucket state is stale when none
+//    arrived for max_bucket_silence_s of the caller's clock or it predates
+//    the completion of k. A stale input always gives a STOP (the stage
+//    machine fails the episode after max_stale_steps of them).
+//  - Faults: BucketState HOLDING/FAULT while k is in flight, or k refused by
+//    the arm (last_rejected_command_id == k) -> FAILED and STOP with the
+//    reason; no estimate for k within step_timeout_s -> the decision is
+//    made with no estimate (a STOP with the reason).
+//  - DONE / FAILED end the episode (final ControllerState); EpisodeEvent
+//    END ends it too. Nothing is issued outside an episode.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "control/controller_types.h"
+#include "estimator/estimator_types.h"
+
+namespace rockex::optimizer {
+
+struct OptimizerCoreConfig {
+  double max_estimate_age_s = 0.5;     // rig clock, > 0
+  double max_bucket_silence_s = 3.0;   // caller's clock, > 0
+  double step_timeout_s = 15.0;        // caller's clock, > 0: no estimate for the command in flight
+  uint64_t first_command_id = 1;       // > 0; ids increase strictly from here
+};
+
+// ControllerState (idl/estimation.idl) without DDS.
+struct ControllerReport {
+  int64_t stamp_ns = 0;  // rig clock (the bucket state the decision used)
+  uint32_t episode = 0;
+  control::Stage stage = control::Stage::kIdle;
+  uint32_t step = 0;
+  uint64_t command_id = 0;  // the command issued with this decision (0: none)
+  double phi_rad = 0.0, dl_m = 0.0, dtheta_rad = 0.0;
+  Eigen::Vector3d predicted_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d predicted_variance = Eigen::Vector3d::Zero();
+  double cost = 0.0;
+  double r_r_m = 0.0;
+  uint32_t round_trips = 0;
+  std::string reason;
+};
+
+class OptimizerCore {
+ public:
+  // Throws std::invalid_argument on a null controller or an invalid config.
+  OptimizerCore(std::unique_ptr<control::CaptureController> controller, OptimizerCoreConfig config);
+
+  // now_ns: the caller's monotonic clock.
+  void StartEpisode(uint32_t episode, int64_t now_ns);
+  void OnEpisodeEvent(const estimator::EpisodeEventSample& event, int64_t now_ns);
+  void OnBucketState(const estimator::BucketStateSample& state, int64_t now_ns);
+  void OnEstimate(const estimator::Estimate& estimate, int64_t now_ns);
+  void Poll(int64_t now_ns);
+
+  // Produced since the last call, in issue order.
+  std::vector<estimator::BucketCommandSample> TakeCommands();
+  std::vector<ControllerReport> TakeReports();
+
+  bool active() const { return active_; }
+  uint64_t in_flight() const { return in_flight_; }  // 0: none
+  control::Stage stage() const { return controller_->stage(); }
+  uint32_t episode() const { return episode_; }
+
+ private:
+  void TryDecide(int64_t now_ns);
+  void Decide(int64_t now_ns, const std::string& why_no_estimate);
+  void Fail(const std::string& reason, int64_t now_ns);
+  uint64_t Issue(estimator::CommandKind kind, const control::BucketMove& move, int64_t now_ns);
+  void IssueSync(int64_t now_ns);
+  int64_t RigNow() const { return bucket_ ? bucket_->stamp_ns : 0; }
+
+  std::unique_ptr<control::CaptureController> controller_;
+  OptimizerCoreConfig config_;
+  bool active_ = false;
+  bool started_any_ = false;
+  bool sync_pending_ = false;
+  uint32_t episode_ = 0;
+  uint64_t next_id_;
+  uint64_t in_flight_ = 0;
+  int64_t sent_ns_ = 0;
+  std::optional<estimator::BucketStateSample> bucket_;
+  int64_t bucket_rx_ns_ = 0;
+  std::optional<estimator::Estimate> estimate_;  // for in_flight_
+  std::vector<estimator::BucketCommandSample> commands_;
+  std::vector<ControllerReport> reports_;
+};
+
+}  // namespace rockex::optimizer

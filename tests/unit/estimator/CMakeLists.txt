@@ -1,0 +1,3 @@
+rockex_test(NAME estimator_core_test SOURCES estimator_core_test.cc DEPS rockex_estimator_core)
+rockex_test(NAME estimator_pose_selector_test SOURCES pose_selector_test.cc DEPS rockex_estimator_core)
+rockex_test(NAME estimator_cdr_reader_test SOURCES cdr_reader_test.cc DEPS rockex_estimator_dds rockex_dds)

@@ -1,0 +1,1 @@
+rockex_test(NAME optimizer_core_test SOURCES optimizer_core_test.cc DEPS rockex_optimizer_core)

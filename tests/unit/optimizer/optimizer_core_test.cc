@@ -1,0 +1,258 @@
+// The optimizer's event logic over a simulated rig (bucket moves exactly as
+// commanded, the rock stays put, the "estimator" reports the true relative
+// pose): acts only on the estimate of the command in flight, STOP on stale
+// inputs, faults end the episode, decisions come out in order.
+#include "optimizer/optimizer_core.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "control/model_engage.h"
+#include "unit/control/analytic_predictors.h"
+
+namespace rockex::optimizer {
+namespace {
+
+using control::Stage;
+using estimator::CommandKind;
+constexpr int64_t kS = 1'000'000'000;
+
+class OptimizerCoreTest : public ::testing::Test {
+ protected:
+  OptimizerCoreTest()
+      : optimizer_(model_, {}),
+        core_(control::MakeModelController(optimizer_, control::StageMachineConfig{}), OptimizerCoreConfig{}) {}
+
+  estimator::BucketStateSample Bucket(uint64_t completed) const {
+    estimator::BucketStateSample b;
+    b.stamp_ns = rig_ns_;
+    b.x_m = bx_;
+    b.z_m = bz_;
+    b.theta_rad = bt_;
+    b.last_completed_command_id = completed;
+    return b;
+  }
+  estimator::Estimate TrueEstimate(uint64_t command_id) const {
+    estimator::Estimate e;
+    e.command_id = command_id;
+    e.stamp_ns = rig_ns_;
+    e.mean << rx_ - bx_, rz_ - bz_, 0.0, bt_, 0.15;
+    e.updated = true;
+    return e;
+  }
+  // The arm executes `c` and reports its completion.
+  void Execute(const estimator::BucketCommandSample& c) {
+    if (c.kind == CommandKind::kRelative) {
+      bx_ += c.dx_m, bz_ += c.dz_m, bt_ += c.dtheta_rad;
+    } else if (c.kind == CommandKind::kAbsolute) {
+      bx_ = c.dx_m, bz_ = c.dz_m, bt_ = c.dtheta_rad;
+    }
+    rig_ns_ += static_cast<int64_t>(c.duration_s * 1e9) + 8'000'000;
+    now_ += kS / 100;
+    core_.OnBucketState(Bucket(c.command_id), now_);
+  }
+  // Starts an episode: returns the sync STOP.
+  estimator::BucketCommandSample Start() {
+    core_.StartEpisode(1, now_);
+    EXPECT_TRUE(core_.TakeCommands().empty()) << "no command before the bucket pose is known";
+    core_.OnBucketState(Bucket(0), now_);
+    auto cs = core_.TakeCommands();
+    EXPECT_EQ(cs.size(), 1u);
+    return cs.empty() ? estimator::BucketCommandSample{} : cs[0];
+  }
+
+  control::testing::StillRockPredictor model_;
+  control::CaptureOptimizer optimizer_;
+  OptimizerCore core_;
+  int64_t now_ = 0, rig_ns_ = 5 * kS;
+  double bx_ = 0.3, bz_ = 0.0, bt_ = 0.0;
+  double rx_ = 0.5, rz_ = 0.0;
+};
+
+TEST_F(OptimizerCoreTest, RunsAnEpisodeToDoneWithOneCommandInFlightAndOrderedReports) {
+  const auto sync = Start();
+  EXPECT_EQ(sync.kind, CommandKind::kStop);
+  EXPECT_EQ(sync.command_id, 1u);
+  EXPECT_EQ(sync.issued_ns, rig_ns_);
+  std::vector<estimator::BucketCommandSample> issued{sync};
+  std::vector<ControllerReport> reports = core_.TakeReports();
+  estimator::BucketCommandSample in_flight = sync;
+  for (int i = 0; i < 40 && core_.active(); ++i) {
+    Execute(in_flight);
+    EXPECT_TRUE(core_.TakeCommands().empty()) << "must wait for the estimate of command " << in_flight.command_id;
+    core_.OnEstimate(TrueEstimate(in_flight.command_id), now_);
+    auto cs = core_.TakeCommands();
+    auto rs = core_.TakeReports();
+    ASSERT_EQ(rs.size(), 1u);
+    reports.push_back(rs[0]);
+    if (cs.empty()) break;
+    ASSERT_EQ(cs.size(), 1u);
+    EXPECT_EQ(cs[0].command_id, in_flight.command_id + 1);
+    EXPECT_EQ(rs[0].command_id, cs[0].command_id);
+    EXPECT_EQ(core_.in_flight(), cs[0].command_id);
+    EXPECT_EQ(cs[0].issued_ns, rig_ns_);
+    in_flight = cs[0];
+    issued.push_back(cs[0]);
+  }
+  EXPECT_FALSE(core_.active());
+  EXPECT_EQ(reports.back().stage, Stage::kDone);
+  // Stages never go back: IDLE -> APPROACH -> ENGAGE -> SCOOP -> DONE.
+  std::vector<Stage> seen;
+  for (const auto& r : reports) {
+    if (seen.empty() || seen.back() != r.stage) seen.push_back(r.stage);
+  }
+  EXPECT_EQ(seen, (std::vector<Stage>{Stage::kIdle, Stage::kApproach, Stage::kEngage, Stage::kScoop, Stage::kDone}));
+  // The approach is absolute to 8 cm behind the rock; each ENGAGE step is a
+  // 2 cm push straight at it (still rock: phi = 0, dL = dL_max).
+  EXPECT_EQ(issued[1].kind, CommandKind::kAbsolute);
+  EXPECT_NEAR(issued[1].dx_m, 0.42, 1e-12);
+  int engage = 0;
+  for (const auto& r : reports) {
+    if (r.stage != Stage::kEngage) continue;
+    ++engage;
+    EXPECT_NEAR(r.dl_m, 0.02, 1e-4);
+    EXPECT_NEAR(r.phi_rad, 0.0, 1e-2);
+    EXPECT_GE(r.round_trips, 1u);
+    EXPECT_LE(r.round_trips, 5u);
+  }
+  EXPECT_EQ(engage, 3);
+  for (size_t i = 0; i < issued.size(); ++i) {
+    if (issued[i].kind == CommandKind::kRelative && reports[i].stage == Stage::kEngage) {
+      EXPECT_NEAR(issued[i].dx_m, 0.02, 1e-4);
+      EXPECT_NEAR(issued[i].dz_m, 0.0, 1e-4);
+    }
+  }
+  // Captured 2 cm from the rock (r_S = 3 cm) at x_b = 0.48, then the first scoop move pushes 2 cm on.
+  EXPECT_NEAR(bx_, 0.50, 1e-3);
+}
+
+TEST_F(OptimizerCoreTest, IgnoresEstimatesOfOtherCommandsAndWaitsForTheCompletion) {
+  const auto sync = Start();
+  core_.TakeReports();
+  core_.OnEstimate(TrueEstimate(sync.command_id), now_);  // before the arm reported completion
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  Execute(sync);  // now both are in: decide
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  Execute(cs[0]);
+  core_.OnEstimate(TrueEstimate(cs[0].command_id + 5), now_);  // not ours
+  core_.OnEstimate(TrueEstimate(sync.command_id), now_);       // an old one
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  core_.OnEstimate(TrueEstimate(cs[0].command_id), now_);
+  EXPECT_EQ(core_.TakeCommands().size(), 1u);
+}
+
+TEST_F(OptimizerCoreTest, StaleEstimatesOnlyEverGiveStopsThenFail) {
+  auto c = Start();
+  core_.TakeReports();
+  for (int i = 0; i < 4; ++i) {
+    Execute(c);
+    estimator::Estimate e = TrueEstimate(c.command_id);
+    e.stale = true;
+    e.reason = "prediction failed: timeout";
+    core_.OnEstimate(e, now_);
+    auto cs = core_.TakeCommands();
+    auto rs = core_.TakeReports();
+    ASSERT_EQ(cs.size(), 1u);
+    ASSERT_EQ(rs.size(), 1u);
+    EXPECT_EQ(cs[0].kind, CommandKind::kStop) << "never a move from a missing prediction";
+    EXPECT_NE(rs[0].reason.find("estimate stale"), std::string::npos) << rs[0].reason;
+    EXPECT_NE(rs[0].reason.find("prediction failed"), std::string::npos) << rs[0].reason;
+    if (i < 3) {
+      EXPECT_EQ(rs[0].stage, Stage::kIdle);
+      EXPECT_TRUE(core_.active());
+    } else {
+      EXPECT_EQ(rs[0].stage, Stage::kFailed);  // max_stale_steps = 3
+      EXPECT_FALSE(core_.active());
+    }
+    c = cs[0];
+  }
+  Execute(c);
+  core_.OnEstimate(TrueEstimate(c.command_id), now_);
+  EXPECT_TRUE(core_.TakeCommands().empty()) << "nothing after the episode ended";
+}
+
+TEST_F(OptimizerCoreTest, AnEstimateOldOnTheRigClockIsStale) {
+  const auto sync = Start();
+  Execute(sync);
+  estimator::Estimate e = TrueEstimate(sync.command_id);
+  e.stamp_ns = rig_ns_ - kS;  // 1 s older than the completion (max 0.5 s)
+  core_.OnEstimate(e, now_);
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_NE(core_.TakeReports().back().reason.find("old on the rig clock"), std::string::npos);
+}
+
+TEST_F(OptimizerCoreTest, ArmFaultOrRefusalFailsTheEpisodeWithAStop) {
+  auto c = Start();
+  estimator::BucketStateSample b = Bucket(0);
+  b.mode = estimator::BucketMode::kHolding;
+  b.reason = "tracking error";
+  core_.OnBucketState(b, now_);
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  auto rs = core_.TakeReports();
+  EXPECT_EQ(rs.back().stage, Stage::kFailed);
+  EXPECT_NE(rs.back().reason.find("bucket fault"), std::string::npos) << rs.back().reason;
+  EXPECT_FALSE(core_.active());
+
+  // A new episode; the arm refuses its sync command.
+  core_.OnEpisodeEvent({2, true, rig_ns_}, now_);
+  c = core_.TakeCommands().at(0);
+  estimator::BucketStateSample r = Bucket(0);
+  r.last_rejected_command_id = c.command_id;
+  r.reason = "stale: issued 0.9 s ago";
+  core_.OnBucketState(r, now_);
+  cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  rs = core_.TakeReports();
+  EXPECT_EQ(rs.back().stage, Stage::kFailed);
+  EXPECT_EQ(rs.back().episode, 2u);
+  EXPECT_NE(rs.back().reason.find("refused"), std::string::npos) << rs.back().reason;
+}
+
+TEST_F(OptimizerCoreTest, NoEstimateWithinTheStepTimeoutGivesAStop) {
+  const auto sync = Start();
+  Execute(sync);
+  core_.TakeReports();
+  core_.Poll(now_ + 14 * kS);
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  core_.Poll(now_ + 16 * kS);
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_NE(core_.TakeReports().back().reason.find("no estimate"), std::string::npos);
+}
+
+TEST_F(OptimizerCoreTest, EpisodeEndStopsIssuingAndABeginRestartsWithASync) {
+  const auto sync = Start();
+  core_.OnEpisodeEvent({1, false, rig_ns_}, now_);
+  EXPECT_FALSE(core_.active());
+  Execute(sync);
+  core_.OnEstimate(TrueEstimate(sync.command_id), now_);
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  core_.OnEpisodeEvent({1, true, rig_ns_}, now_);  // a repeat of the ended episode's BEGIN
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  core_.OnEpisodeEvent({3, true, rig_ns_}, now_);
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_GT(cs[0].command_id, sync.command_id);
+  EXPECT_EQ(core_.episode(), 3u);
+}
+
+TEST(OptimizerCore, RejectsBadConfig) {
+  control::testing::StillRockPredictor m;
+  control::CaptureOptimizer opt(m, {});
+  OptimizerCoreConfig c;
+  c.max_estimate_age_s = 0;
+  EXPECT_THROW(OptimizerCore(control::MakeModelController(opt, {}), c), std::invalid_argument);
+  EXPECT_THROW(OptimizerCore(nullptr, OptimizerCoreConfig{}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockex::optimizer
