@@ -410,7 +410,7 @@ int Run(Options& o, const util::CommonOptions& common) {
   const auto& c = rig.core().counters();
   const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
   const double sim_s = static_cast<double>(rig.core().clock_ns()) * 1e-9;
-  spdlog::info("stopped: {} steps, {:.2f} s rig time in {:.1f} s wall ({:.1f} s cpu, {:.2f} s in physics), {} faults, "
+  spdlog::info("stopped: {} steps, {:.3f} s rig time in {:.3f} s wall ({:.3f} s cpu, {:.3f} s in physics), {} faults, "
                "{} resets, {} mocap frames ({} dropouts), {} UDP errors",
                c.steps, sim_s, wall, CpuSeconds() - cpu0, c.step_wall_s, c.faults, c.resets,
                rig.core().mocap_counters().frames, rig.core().mocap_counters().dropouts, rig.udp_errors());

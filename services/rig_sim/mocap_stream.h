@@ -16,7 +16,7 @@
 // mocap period the frame rate is the servo rate. Flush() adds a frame at t
 // unless one was already produced at t (reset, and the service's idle
 // flush when the setpoint stream pauses, so the end of every command has a
-// frame stamped at its end).
+// frame stamped at its end). A reset always produces a frame (Force).
 //
 // Noise and dropouts are a pure function of (seed, episode, stamp_ns):
 // x, z, theta get independent N(0, noise^2) and the body is "not tracked"
@@ -65,6 +65,9 @@ class MocapStream {
 
   // A frame at now_ns unless one was already produced at now_ns.
   std::optional<natnet::Frame> Flush(int64_t now_ns, const sim::Pose2& rock);
+  // A frame at now_ns in any case (a reset: the scene changed at the same
+  // rig time, so a second frame with that stamp carries the new rock).
+  natnet::Frame Force(int64_t now_ns, const sim::Pose2& rock) { return Make(now_ns, rock); }
 
   // The boundary index floor(t * rate_hz) of rig time t_ns (0.5 ns tolerance).
   int64_t BoundaryIndex(int64_t t_ns) const;

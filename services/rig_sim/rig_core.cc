@@ -71,7 +71,7 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
   out.truth = Truth();
   out.pose_report = PoseReport();
   mocap_.Restart(clock_ns_, episode_);
-  out.mocap = mocap_.Flush(clock_ns_, out.truth.rock);
+  out.mocap = mocap_.Force(clock_ns_, out.truth.rock);
   return out;
 }
 

@@ -119,7 +119,7 @@ struct ResetOutcome {
   EpisodeBegin begin;             // publish these (unless kResetBadRequest)
   TruthOut truth;
   FeedbackOut pose_report;        // seq 0: the bucket's new pose
-  std::optional<natnet::Frame> mocap;
+  std::optional<natnet::Frame> mocap;  // always set unless kResetBadRequest
 };
 
 struct StepOutcome {

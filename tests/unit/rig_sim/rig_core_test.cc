@@ -174,9 +174,9 @@ TEST(RigCore, BadResetChangesNothingAndResetKeepsTheRigClock) {
   EXPECT_NEAR(r.pose_report.pose.theta_rad, 0.1, 1e-6);
   EXPECT_NEAR(r.truth.rock.x_m, 0.35, 0.01);
   EXPECT_TRUE(r.result.soil_from_cache);  // same seed and soil: cached
-  // The frame at the reset's stamp was already sent before it (the 80 ms step
-  // crossed a boundary), so none is repeated; the next step's numbering goes on.
-  EXPECT_FALSE(r.mocap);
+  // A frame of the new scene, although the 80 ms step already sent one at this stamp.
+  ASSERT_TRUE(r.mocap);
+  EXPECT_EQ(r.mocap->timestamp_s, 0.08);
   EXPECT_EQ(rig.rock_trajectory().size(), 1u);  // the new episode's path starts at the reset
 }
 
