@@ -38,7 +38,7 @@ RigProcesses::RigProcesses(const RigProcessOptions& o) {
   }
   rig_sim_log_ = o.work_dir + "/rig_sim.log";
   std::vector<std::string> argv{BinPath("rockex-rig_sim"), "--domain", domain, "--rig", o.rig, "--natnet-dest", dest,
-                                "--calibration", calibration, "--cache-dir", o.work_dir + "/soil-cache"};
+                                "--calibration", calibration, "--cache-dir", o.cache_dir.empty() ? o.work_dir + "/soil-cache" : o.cache_dir};
   Append(argv, o.rig_sim_args);
   rig_sim_ = std::make_unique<Process>(argv, std::vector<std::string>{}, rig_sim_log_);
   if (!rig_sim_->WaitFor("ready", 120s)) throw std::runtime_error("rig_sim did not start (see " + rig_sim_log_ + ")");

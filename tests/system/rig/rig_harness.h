@@ -24,7 +24,8 @@ struct RigProcessOptions {
   std::vector<std::string> rig_sim_args;  // extra flags for rockex-rig_sim
   bool with_bridge = true;
   std::vector<std::string> bridge_args;
-  std::string work_dir;                 // logs, calibration file, soil cache
+  std::string work_dir;                 // logs, calibration file
+  std::string cache_dir;                // soil cache; empty: work_dir/soil-cache
 };
 
 class RigProcesses {
