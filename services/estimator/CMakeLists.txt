@@ -9,6 +9,10 @@ target_include_directories(rockex_estimator_core PUBLIC ${CMAKE_SOURCE_DIR}/serv
 rockex_library(NAME rockex_estimator_dds SOURCES dds_convert.cc cdr_reader.cc
   DEPS rockex_estimator_core rockex_idl CycloneDDS::ddsc)
 
+if(TARGET rockex_recording)
+  rockex_library(NAME rockex_estimator_offline SOURCES offline.cc DEPS rockex_estimator_dds rockex_recording)
+endif()
+
 if(TARGET rockex_model_client AND TARGET rockex_gp)
   rockex_executable(NAME rockex-estimator SOURCES main.cc
     DEPS rockex_estimator_dds rockex_model_client rockex_gp rockex_dds rockex_util spdlog::spdlog)
@@ -17,7 +21,7 @@ endif()
 # `rockex estimate` (services/cli/cmd_estimate.cc) runs this core offline. The
 # CLI is configured before this folder and cannot see these targets, so the
 # command file opts out of the CLI's glob (its requires line) and is added here.
-if(TARGET rockex AND TARGET rockex_recording AND TARGET rockex_gp)
+if(TARGET rockex AND TARGET rockex_estimator_offline AND TARGET rockex_gp)
   target_sources(rockex PRIVATE ${CMAKE_SOURCE_DIR}/services/cli/cmd_estimate.cc)
-  target_link_libraries(rockex PRIVATE rockex_estimator_dds rockex_recording rockex_gp)
+  target_link_libraries(rockex PRIVATE rockex_estimator_offline rockex_gp)
 endif()

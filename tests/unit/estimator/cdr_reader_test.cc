@@ -2,57 +2,17 @@
 // (local writer -> reader, dds_takecdr), field by field.
 #include "estimator/cdr_reader.h"
 
-#include <dds/dds.h>
-#include <dds/ddsi/ddsi_serdata.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <cstring>
-#include <thread>
 #include <vector>
 
-#include "dds/types.h"
+#include "unit/estimator/local_cdr.h"
 
 namespace rockex::estimator {
 namespace {
 
-class LocalCdr {
- public:
-  LocalCdr() : participant_(dds_create_participant(static_cast<dds_domainid_t>(201 + getpid() % 20), nullptr, nullptr)) {}
-  ~LocalCdr() { dds_delete(participant_); }
-
-  template <class T>
-  std::vector<uint8_t> Serialise(const T& sample) {
-    const dds_entity_t topic =
-        dds_create_topic(participant_, dds::TopicTraits<T>::Descriptor(), dds::TopicTraits<T>::kTopic, nullptr, nullptr);
-    dds_qos_t* q = dds_create_qos();
-    dds_qset_reliability(q, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-    dds_qset_history(q, DDS_HISTORY_KEEP_ALL, 0);
-    const dds_entity_t w = dds_create_writer(participant_, topic, q, nullptr);
-    const dds_entity_t r = dds_create_reader(participant_, topic, q, nullptr);
-    dds_delete_qos(q);
-    EXPECT_GT(w, 0);
-    EXPECT_GT(r, 0);
-    EXPECT_EQ(dds_write(w, &sample), 0);
-    for (int i = 0; i < 2000; ++i) {
-      ddsi_serdata* sd = nullptr;
-      dds_sample_info_t info;
-      if (dds_takecdr(r, &sd, 1, &info, DDS_ANY_STATE) == 1) {
-        std::vector<uint8_t> bytes(ddsi_serdata_size(sd));
-        ddsi_serdata_to_ser(sd, 0, bytes.size(), bytes.data());
-        ddsi_serdata_unref(sd);
-        return bytes;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    ADD_FAILURE() << "sample not delivered locally";
-    return {};
-  }
-
- private:
-  dds_entity_t participant_;
-};
+using testing::LocalCdr;
 
 TEST(CdrReader, DecodesCycloneBytesOfTheRigTypes) {
   LocalCdr cdr;

@@ -7,31 +7,14 @@
 
 #include <cmath>
 
+#include "unit/estimator/still_rock.h"
+
 namespace rockex::estimator {
 namespace {
 
 constexpr int64_t kMs = 1'000'000;
 
-// The rock stays put: the relative position changes by minus the bucket
-// move (dx_rb = -dL cos phi, dz_rb = -dL sin phi), dtheta_r = 0.
-class StillRock final : public gp::BatchPredictor {
- public:
-  gp::PredictStatus Predict(const Eigen::MatrixXd& in, bool, gp::BatchPrediction& out) override {
-    ++calls;
-    if (fail) return {false, "model server unreachable (injected)"};
-    out.mean.resize(in.rows(), 3);
-    out.variance.setConstant(in.rows(), 3, variance);
-    for (Eigen::Index i = 0; i < in.rows(); ++i) {
-      out.mean(i, 0) = -in(i, 6) * std::cos(in(i, 5));
-      out.mean(i, 1) = -in(i, 6) * std::sin(in(i, 5));
-      out.mean(i, 2) = 0.0;
-    }
-    return {};
-  }
-  double variance = 1e-6;
-  bool fail = false;
-  int calls = 0;
-};
+using testing::StillRock;
 
 class EstimatorCoreTest : public ::testing::Test {
  protected:

@@ -1,0 +1,92 @@
+// Offline estimation over an MCAP recording.
+#include "estimator/offline.h"
+
+#include <map>
+#include <stdexcept>
+#include <string_view>
+
+#include "estimator/cdr_reader.h"
+#include "estimator/dds_convert.h"
+#include "recording/mcap_reader.h"
+
+namespace rockex::estimator {
+namespace {
+
+bool TopicIs(std::string_view topic, std::string_view name) {
+  if (topic == name) return true;
+  return topic.size() > name.size() && topic.substr(topic.size() - name.size()) == name &&
+         topic[topic.size() - name.size() - 1] == '/';
+}
+
+enum class Kind { kPose, kBucket, kCommand, kEpisode };
+
+}  // namespace
+
+OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core,
+                               const std::function<void(const Estimate&)>& on_estimate) {
+  recording::McapReader reader(mcap_path);
+  std::map<uint16_t, Kind> kinds;
+  for (const auto& [id, ch] : reader.channels()) {
+    std::optional<Kind> k;
+    if (TopicIs(ch.topic, "RockPose")) k = Kind::kPose;
+    if (TopicIs(ch.topic, "BucketState")) k = Kind::kBucket;
+    if (TopicIs(ch.topic, "BucketCommand")) k = Kind::kCommand;
+    if (TopicIs(ch.topic, "EpisodeEvent")) k = Kind::kEpisode;
+    if (!k) continue;
+    if (ch.message_encoding != "cdr") {
+      throw std::runtime_error("channel " + ch.topic + " is '" + ch.message_encoding + "', not cdr");
+    }
+    kinds[id] = *k;
+  }
+  OfflineStats stats;
+  auto drain = [&] {
+    for (const Estimate& e : core.TakeEstimates()) {
+      ++stats.estimates;
+      stats.stale += e.stale ? 1 : 0;
+      if (on_estimate) on_estimate(e);
+    }
+  };
+  reader.ForEachMessage({}, [&](const recording::MessageView& m) {
+    const auto it = kinds.find(m.channel_id);
+    if (it == kinds.end()) return;
+    const int64_t now = static_cast<int64_t>(m.log_time_ns);
+    ++stats.messages;
+    try {
+      switch (it->second) {
+        case Kind::kPose: {
+          rockex_RockPose s;
+          DecodeCdr(m.data, s);
+          core.OnRockPose(FromDds(s), now);
+          break;
+        }
+        case Kind::kBucket: {
+          rockex_BucketState s;
+          DecodeCdr(m.data, s);
+          core.OnBucketState(FromDds(s), now);
+          break;
+        }
+        case Kind::kCommand: {
+          rockex_BucketCommand s;
+          DecodeCdr(m.data, s);
+          core.OnCommand(FromDds(s), now);
+          break;
+        }
+        case Kind::kEpisode: {
+          rockex_EpisodeEvent s;
+          DecodeCdr(m.data, s);
+          core.OnEpisodeEvent(FromDds(s), now);
+          break;
+        }
+      }
+    } catch (const CdrError&) {
+      ++stats.undecodable;  // one bad sample does not end the run
+    }
+    core.Poll(now);
+    drain();
+  });
+  core.Flush();
+  drain();
+  return stats;
+}
+
+}  // namespace rockex::estimator
