@@ -44,11 +44,15 @@ function(rockex_test)
 endfunction()
 
 # rockex_bench(NAME gp_bench SOURCES gp_bench.cc DEPS rockex_gp): a Google
-# Benchmark binary in build/bench; not a ctest test (benchmarks are run by hand
-# or by deploy/bench.sh).
+# Benchmark binary in build/bench; not a ctest test, and not built by default
+# (`cmake --build build --target bench` builds them all).
+if(NOT TARGET bench)
+  add_custom_target(bench)
+endif()
 function(rockex_bench)
   cmake_parse_arguments(A "" "NAME" "SOURCES;DEPS" ${ARGN})
-  add_executable(${A_NAME} ${A_SOURCES})
+  add_executable(${A_NAME} EXCLUDE_FROM_ALL ${A_SOURCES})
+  add_dependencies(bench ${A_NAME})
   target_include_directories(${A_NAME} PRIVATE ${CMAKE_SOURCE_DIR}/common ${CMAKE_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests)
   target_compile_options(${A_NAME} PRIVATE ${ROCKEX_WARNINGS})
   target_link_libraries(${A_NAME} PRIVATE ${A_DEPS} benchmark::benchmark Threads::Threads)

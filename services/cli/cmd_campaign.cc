@@ -1,0 +1,244 @@
+// rockex-cli-requires: rockex_dds rockex_campaign
+// `rockex campaign`: the paper's Table II on the simulator. Each trial resets
+// the rig to a seeded scenario and runs the full stack of services as
+// separate processes until the controller finishes; the verdict comes from
+// ground truth. Writes trials.csv and summary.json, a progress line per trial.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "campaign/plan.h"
+#include "cli/command.h"
+#include "cli/rig_stack.h"
+#include "dds/endpoint.h"
+#include "dds/json.h"
+#include "dds/rpc.h"
+#include "dds/waitset.h"
+
+namespace {
+using namespace rockex;
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+struct CampaignOptions {
+  std::string condition = "train-rocks-flat";
+  int trials = 20;
+  std::string model;
+  std::string out = "runs/campaign";
+  std::string controller = "gp";
+  uint64_t seed = 1;
+  double trial_timeout_s = 600;
+  bool small_pit = false;
+  bool record = false;
+  std::string cache_dir;
+  bool no_spawn = false;  // the stack is already running (e.g. on network namespaces)
+};
+
+struct TrialResult {
+  campaign::TrialScenario scenario;
+  std::string final_stage = "none";
+  int steps = 0;
+  double r_r_m = std::numeric_limits<double>::quiet_NaN();
+  double length_estimate_m = std::numeric_limits<double>::quiet_NaN();
+  double rock_length_m = std::numeric_limits<double>::quiet_NaN();
+  bool rock_in_bucket = false;
+  double clearance_m = std::numeric_limits<double>::quiet_NaN();
+  campaign::Verdict verdict;
+  double wall_s = 0;
+  std::string reason;
+};
+
+TrialResult RunTrial(const campaign::TrialScenario& sc,
+                     double timeout_s, dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply>& reset,
+                     dds::Reader<rockex_ControllerState>& controller, dds::Reader<rockex_GroundTruth>& truth,
+                     dds::Reader<rockex_RockEstimate>& estimate, dds::Writer<rockex_EpisodeEvent>& events) {
+  TrialResult r;
+  r.scenario = sc;
+  const auto t0 = std::chrono::steady_clock::now();
+  const uint32_t episode = static_cast<uint32_t>(sc.trial + 1);
+  // Drop what earlier trials left behind.
+  controller.Take(1024);
+  truth.Take(1024);
+  estimate.Take(1024);
+
+  dds::Owned<rockex_SimResetRequest> rq;
+  rq->episode = episode;
+  rq->soil = sc.soil == "disturbed" ? rockex_SOIL_DISTURBED : rockex_SOIL_FLAT;
+  dds::CopyString(rq->rock_id, sc.rock_id);
+  rq->seed = sc.seed;
+  rq->rock_x_m = sc.rock_x_m;
+  rq->bucket_x_m = rq->bucket_z_m = rq->bucket_theta_rad = std::numeric_limits<double>::quiet_NaN();
+  auto rep = reset.Call(*rq, 120s);
+  if (!rep.ok()) {
+    r.reason = "reset failed: " + rep.error;
+    r.verdict = {false, r.reason};
+    return r;
+  }
+  r.rock_length_m = rep.reply->rock_length_m;
+
+  bool finished = false, done = false;
+  rockex_GroundTruth last_truth{};
+  bool have_truth = false;
+  while (!finished) {
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (elapsed > timeout_s) {
+      r.reason = "trial timed out";
+      break;
+    }
+    controller.WaitForData(200ms);
+    for (auto& s : controller.TakeValid()) {
+      if (s->episode != episode) continue;
+      r.steps = static_cast<int>(s->step);
+      r.r_r_m = s->r_r_m;
+      r.final_stage = dds::ToString(s->stage);
+      if (s->stage == rockex_STAGE_DONE || s->stage == rockex_STAGE_FAILED) {
+        finished = true;
+        done = s->stage == rockex_STAGE_DONE;
+        r.reason = s->reason;
+      }
+    }
+    for (auto& e : estimate.TakeValid()) r.length_estimate_m = e->mean[4];
+  }
+  // Ground truth after the scoop has settled: the newest sample a moment later.
+  std::this_thread::sleep_for(300ms);
+  for (auto& g : truth.TakeValid()) {
+    if (g->episode == episode) {
+      last_truth = *g;
+      have_truth = true;
+    }
+  }
+  for (auto& e : estimate.TakeValid()) r.length_estimate_m = e->mean[4];
+  if (have_truth) {
+    r.rock_in_bucket = last_truth.rock_in_bucket;
+    r.clearance_m = last_truth.rock_clearance_m;
+  }
+  r.verdict = campaign::Judge(done, r.rock_in_bucket, have_truth ? r.clearance_m : 0.0);
+  if (!have_truth) r.verdict = {false, "no ground truth"};
+
+  dds::Owned<rockex_EpisodeEvent> end;
+  end->episode = episode;
+  end->kind = rockex_EPISODE_END;
+  dds::CopyString(end->scenario, sc.soil);
+  dds::CopyString(end->rock_id, sc.rock_id);
+  end->rock_length_m = r.rock_length_m;
+  end->seed = sc.seed;
+  dds::CopyString(end->outcome, r.verdict.success ? "success" : "failure");
+  events.Write(*end);
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
+  const campaign::Condition condition = campaign::ParseCondition(o.condition);
+  if (o.controller == "gp" && o.model.empty() && !o.no_spawn) {
+    std::fprintf(stderr, "rockex campaign: error: --controller gp needs --model\n");
+    return util::kUsageError;
+  }
+  fs::create_directories(o.out);
+  dds::Shutdown::Install();
+  std::unique_ptr<cli::RigStack> stack;
+  if (!o.no_spawn) {
+    cli::RigStackOptions so;
+    so.domain = common.domain;
+    so.rig = common.rig;
+    so.dds_config = common.dds_config;
+    so.log_dir = (fs::path(o.out) / "logs").string();
+    so.model_path = o.model.empty() ? "" : fs::absolute(o.model).string();
+    so.spawn_model_server = !o.model.empty();
+    so.estimator = true;
+    so.controller = o.controller;
+    so.small_pit = o.small_pit;
+    so.cache_dir = o.cache_dir;
+    so.recorder = o.record;
+    so.record_dir = (fs::path(o.out) / "recordings").string();
+    if (o.controller == "scripted" && o.model.empty()) so.estimator = false;
+    stack = std::make_unique<cli::RigStack>(so);
+    std::printf("campaign %s: starting the rig stack (logs in %s)\n", o.condition.c_str(), so.log_dir.c_str());
+    std::fflush(stdout);
+    stack->Start();
+  }
+  dds::Participant p(common.domain, common.dds_config);
+  const std::string part = dds::RigPartition(common.rig);
+  dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply> reset(p, part);
+  dds::Reader<rockex_ControllerState> controller(p, part, dds::profile::Status(64));
+  dds::Reader<rockex_GroundTruth> truth(p, part, dds::profile::Sensor(64));
+  dds::Reader<rockex_RockEstimate> estimate(p, part, dds::profile::Status(64));
+  dds::Writer<rockex_EpisodeEvent> events(p, part, dds::profile::Status(4));
+  if (!reset.WaitForServer(60s)) {
+    std::fprintf(stderr, "rockex campaign: error: no rig_sim answers resets on %s\n", part.c_str());
+    return 1;
+  }
+
+  std::ofstream csv(fs::path(o.out) / "trials.csv");
+  csv << "trial,condition,controller,rock_id,rock_length_m,seed,rock_x_m,final_stage,steps,r_r_m,"
+         "length_estimate_m,rock_in_bucket,rock_clearance_m,success,reason,wall_s\n";
+  int successes = 0, ran = 0;
+  for (int k = 0; k < o.trials && !dds::Shutdown::Requested(); ++k) {
+    const auto sc = campaign::MakeTrial(condition, k, o.seed);
+    const TrialResult r = RunTrial(sc, o.trial_timeout_s, reset, controller, truth, estimate, events);
+    ++ran;
+    if (r.verdict.success) ++successes;
+    csv << k << "," << o.condition << "," << o.controller << "," << sc.rock_id << "," << Num(r.rock_length_m) << ","
+        << sc.seed << "," << Num(sc.rock_x_m) << "," << r.final_stage << "," << r.steps << "," << Num(r.r_r_m) << ","
+        << Num(r.length_estimate_m) << "," << (r.rock_in_bucket ? 1 : 0) << "," << Num(r.clearance_m) << ","
+        << (r.verdict.success ? 1 : 0) << ",\"" << r.verdict.reason << (r.reason.empty() ? "" : "; " + r.reason)
+        << "\"," << Num(r.wall_s) << "\n";
+    csv.flush();
+    std::printf("trial %d/%d  %-12s %-9s %-12s steps %3d  r_R %s m  lambda_hat %s m  %s (%s)  %.0f s  [%d/%d]\n", k + 1,
+                o.trials, sc.rock_id.c_str(), sc.soil.c_str(), r.final_stage.c_str(), r.steps, Num(r.r_r_m).c_str(),
+                Num(r.length_estimate_m).c_str(), r.verdict.success ? "SUCCESS" : "failure", r.verdict.reason.c_str(),
+                r.wall_s, successes, ran);
+    std::fflush(stdout);
+    if (stack) {
+      const std::string dead = stack->Dead();
+      if (!dead.empty()) {
+        std::fprintf(stderr, "rockex campaign: error: %s died; stopping (see its log)\n", dead.c_str());
+        break;
+      }
+    }
+  }
+  if (ran == 0) return 1;
+  const auto ci = campaign::Wilson95(successes, ran);
+  nlohmann::json summary{{"condition", o.condition}, {"controller", o.controller}, {"trials", ran},
+                         {"successes", successes},   {"success_rate", static_cast<double>(successes) / ran},
+                         {"wilson95", {ci.low, ci.high}}, {"seed", o.seed}, {"model", o.model}};
+  std::ofstream(fs::path(o.out) / "summary.json") << summary.dump(2) << "\n";
+  std::printf("\n%-24s %-9s %7s %9s %16s\n", "condition", "control", "trials", "success", "Wilson 95%");
+  std::printf("%-24s %-9s %7d %9.2f     [%.2f, %.2f]\n", o.condition.c_str(), o.controller.c_str(), ran,
+              static_cast<double>(successes) / ran, ci.low, ci.high);
+  std::printf("wrote %s/trials.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str());
+  return 0;
+}
+
+const cli::Registrar kCampaign{
+    "campaign", "capture trials on the simulator with the full service stack (Table II)",
+    [](CLI::App& app, const util::CommonOptions& common) {
+      auto o = std::make_shared<CampaignOptions>();
+      app.add_option("--condition", o->condition, "train-rocks-flat | other-rocks-flat | train-rocks-disturbed")
+          ->capture_default_str();
+      app.add_option("--trials", o->trials, "number of trials")->check(CLI::Range(1, 100000))->capture_default_str();
+      app.add_option("--model", o->model, "trained model (model_server is started with it)");
+      app.add_option("--out", o->out, "output directory")->capture_default_str();
+      app.add_option("--controller", o->controller, "gp | scripted")->check(CLI::IsMember({"gp", "scripted"}))
+          ->capture_default_str();
+      app.add_option("--seed", o->seed, "campaign seed (scenarios are derived from it)")->capture_default_str();
+      app.add_option("--trial-timeout", o->trial_timeout_s, "seconds per trial before it is failed")->capture_default_str();
+      app.add_flag("--small", o->small_pit, "small fast pit (tests, quick demo)");
+      app.add_flag("--record", o->record, "also run the recorder (MCAP under OUT/recordings)");
+      app.add_option("--cache-dir", o->cache_dir, "settled-soil cache directory for rig_sim");
+      app.add_flag("--no-spawn", o->no_spawn, "use services already running on this domain/rig");
+      return [o, &common] { return RunCampaign(*o, common); };
+    }};
+}  // namespace

@@ -1,0 +1,64 @@
+// A whole simulated rig as child processes — rig_sim, arm_driver,
+// mocap_bridge, estimator, optimizer, optionally recorder and model_server —
+// each a real service binary talking over DDS, for campaigns, data
+// collection and the demo. The destructor stops them all.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "util/process.h"
+
+namespace rockex::cli {
+
+struct RigStackOptions {
+  std::string bin_dir;             // where rockex-<service> binaries are (default: next to rockex)
+  int domain = 0;
+  std::string rig = "rig1";
+  std::string log_dir;             // each service's stderr goes to <log_dir>/<service>.log
+  std::string log_level = "info";
+  std::string dds_config;
+  // Model server: started here when model_path is set and spawn_model_server.
+  bool spawn_model_server = true;
+  std::string model_path;
+  // Which services to run.
+  bool estimator = true;
+  bool optimizer = true;
+  bool recorder = false;
+  std::string record_dir;
+  std::string controller = "gp";   // optimizer --controller
+  // Simulator.
+  bool small_pit = false;
+  std::string cache_dir;
+  double mocap_noise_m = 0.0005;
+  double mocap_noise_rad = 0.002;
+  std::vector<std::string> rig_sim_args, estimator_args, optimizer_args, arm_driver_args;
+};
+
+class RigStack {
+ public:
+  explicit RigStack(RigStackOptions options);
+  ~RigStack();
+  // Starts every service and waits until each says it is up. Throws
+  // std::runtime_error naming the service that failed (see its log).
+  void Start();
+  void Stop();
+  // Empty when all are running, else the name of one that exited.
+  std::string Dead();
+  const RigStackOptions& options() const { return options_; }
+
+ private:
+  struct Child {
+    std::string name;
+    std::unique_ptr<util::Process> process;
+  };
+  std::string Bin(const std::string& service) const;
+  std::vector<std::string> Common() const;
+  util::Process& Spawn(const std::string& name, std::vector<std::string> argv);
+
+  RigStackOptions options_;
+  std::vector<Child> children_;
+};
+
+}  // namespace rockex::cli
