@@ -1,0 +1,16 @@
+# recorder: every topic of a rig into MCAP files; and the training-data
+# pipeline logic used by `rockex collect|dataset|replay`. rockex_pipeline is
+# the DDS-network-free logic (it decodes CDR with rockex_dds but opens no
+# participant), unit-tested in tests/unit/recorder.
+rockex_library(NAME rockex_pipeline
+  SOURCES recorder_core.cc rig_topics.cc dataset_extract.cc collect_plan.cc
+  DEPS rockex_recording rockex_dds rockex_rig rockex_idl_text rockex_idl)
+
+rockex_executable(NAME rockex-recorder SOURCES main.cc
+  DEPS rockex_pipeline rockex_dds rockex_util rockex_idl CycloneDDS::ddsc spdlog::spdlog Threads::Threads)
+
+# The rockex CLI (services/cli, configured before this folder) links the
+# pipeline for cmd_collect/cmd_dataset/cmd_replay.
+if(TARGET rockex)
+  target_link_libraries(rockex PRIVATE rockex_pipeline)
+endif()

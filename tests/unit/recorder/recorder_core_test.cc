@@ -1,0 +1,198 @@
+// RecorderCore: channel/schema layout, per-channel sequences, rotation per
+// episode (and not on a repeated BEGIN), size rotation into parts, no
+// rotation in mode none, flush at END, naming.
+#include "services/recorder/recorder_core.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "recording/mcap_reader.h"
+#include "recording/mcap_validate.h"
+
+namespace rockex::recorder {
+namespace {
+
+namespace fs = std::filesystem;
+using Kind = EpisodeMark::Kind;
+
+class RecorderCoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("recorder_core_test_" + std::to_string(::getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  RecorderConfig Config(RotateMode mode) {
+    RecorderConfig c;
+    c.out_dir = dir_.string();
+    c.rig = "rigA";
+    c.mode = mode;
+    // 2021-01-02 03:04:05 UTC
+    c.clock = [] { return std::chrono::system_clock::time_point(std::chrono::seconds(1609556645)); };
+    return c;
+  }
+  static std::vector<TopicSpec> Topics() {
+    return {TopicSpec{"RockPose", "rockex::RockPose", "module rockex { struct RockPose { long a; }; };", "rig/rigA"},
+            TopicSpec{"EpisodeEvent", "rockex::EpisodeEvent", "module rockex { struct EpisodeEvent { long b; }; };",
+                      "rig/rigA"}};
+  }
+  static RecordedSample Pose(int64_t t, uint8_t byte) {
+    RecordedSample s;
+    s.topic_index = 0;
+    s.cdr = {0, 1, 0, 0, byte, byte, byte, byte};
+    s.source_timestamp_ns = t - 5;
+    s.receive_time_ns = t;
+    return s;
+  }
+  static RecordedSample Event(int64_t t, Kind k, uint32_t episode) {
+    RecordedSample s;
+    s.topic_index = 1;
+    s.cdr = {0, 1, 0, 0, static_cast<uint8_t>(episode), 0, 0, 0};
+    s.source_timestamp_ns = t;
+    s.receive_time_ns = t;
+    s.episode = EpisodeMark{k, episode};
+    return s;
+  }
+  fs::path dir_;
+};
+
+TEST(RotationDecisionTest, Table) {
+  const EpisodeMark b3{Kind::kBegin, 3}, e3{Kind::kEnd, 3};
+  // per-episode: BEGIN of a new episode rotates; a repeated BEGIN of the open one does not; after END it does.
+  EXPECT_TRUE(RotationDecision(RotateMode::kPerEpisode, b3, 2u, false).rotate_before);
+  EXPECT_FALSE(RotationDecision(RotateMode::kPerEpisode, b3, 3u, false).rotate_before);
+  EXPECT_TRUE(RotationDecision(RotateMode::kPerEpisode, b3, 3u, true).rotate_before);
+  EXPECT_FALSE(RotationDecision(RotateMode::kPerEpisode, b3, std::nullopt, false).rotate_before);
+  EXPECT_FALSE(RotationDecision(RotateMode::kSize, b3, 2u, false).rotate_before);
+  EXPECT_FALSE(RotationDecision(RotateMode::kNone, b3, 2u, false).rotate_before);
+  // END flushes in every mode and never rotates.
+  for (auto m : {RotateMode::kPerEpisode, RotateMode::kSize, RotateMode::kNone}) {
+    EXPECT_TRUE(RotationDecision(m, e3, 3u, false).flush_after);
+    EXPECT_FALSE(RotationDecision(m, e3, 3u, false).rotate_before);
+  }
+  EXPECT_EQ(ParseRotateMode("size"), RotateMode::kSize);
+  EXPECT_THROW(ParseRotateMode("daily"), std::invalid_argument);
+}
+
+TEST_F(RecorderCoreTest, PerEpisodeFilesWithBeginFirstAndContinuousSequences) {
+  std::vector<std::string> files;
+  {
+    RecorderCore core(Config(RotateMode::kPerEpisode), Topics());
+    core.Record(Pose(1000, 1));                       // before any BEGIN: episode 0 file
+    core.Record(Event(2000, Kind::kBegin, 1));
+    core.Record(Pose(3000, 2));
+    core.Record(Event(3500, Kind::kBegin, 1));        // repeated BEGIN (second publisher): same file
+    core.Record(Event(4000, Kind::kEnd, 1));
+    core.Record(Event(5000, Kind::kBegin, 2));
+    core.Record(Pose(6000, 3));
+    core.Close();
+    files = core.files();
+    EXPECT_EQ(core.stats().messages, 7u);
+    EXPECT_EQ(core.stats().per_topic, (std::vector<uint64_t>{3, 4}));
+    EXPECT_EQ(core.stats().episodes_begun, 3u);
+    EXPECT_EQ(core.stats().episodes_ended, 1u);
+  }
+  ASSERT_EQ(files.size(), 3u);
+  EXPECT_EQ(files[0], (dir_ / "rigA_20210102-030405_ep0000.mcap").string());
+  EXPECT_EQ(files[1], (dir_ / "rigA_20210102-030405_ep0001.mcap").string());
+  EXPECT_EQ(files[2], (dir_ / "rigA_20210102-030405_ep0002.mcap").string());
+  for (const auto& f : files) EXPECT_TRUE(recording::Validate(f).ok()) << f;
+
+  recording::McapReader ep1(files[1]);
+  const auto msgs = ep1.ReadMessages();
+  ASSERT_EQ(msgs.size(), 4u);
+  const recording::Channel* events = ep1.FindChannel("/rigA/EpisodeEvent");
+  const recording::Channel* poses = ep1.FindChannel("/rigA/RockPose");
+  ASSERT_NE(events, nullptr);
+  ASSERT_NE(poses, nullptr);
+  EXPECT_EQ(msgs[0].channel_id, events->id);  // BEGIN opens its file
+  EXPECT_EQ(msgs[0].log_time_ns, 2000u);
+  EXPECT_EQ(msgs[1].channel_id, poses->id);
+  EXPECT_EQ(msgs[1].sequence, 2u);            // per channel, continuing from file 0
+  EXPECT_EQ(msgs[1].publish_time_ns, 2995u);
+  EXPECT_EQ(msgs[1].data, (std::vector<uint8_t>{0, 1, 0, 0, 2, 2, 2, 2}));
+  EXPECT_EQ(msgs[3].sequence, 3u);            // events: BEGIN 1 (1), BEGIN 1 again (2), END (3)
+  EXPECT_EQ(poses->message_encoding, "cdr");
+  EXPECT_EQ(poses->metadata.at("partition"), "rig/rigA");
+  EXPECT_EQ(poses->metadata.at("type"), "rockex::RockPose");
+  EXPECT_EQ(poses->metadata.at("dds_topic"), "RockPose");
+  const recording::Schema* schema = ep1.SchemaOf(*poses);
+  ASSERT_NE(schema, nullptr);
+  EXPECT_EQ(schema->encoding, "omgidl");
+  EXPECT_EQ(schema->name, "rockex::RockPose");
+  EXPECT_NE(schema->data.find("struct RockPose"), std::string::npos);
+  // Every file carries every channel, so each is readable alone.
+  recording::McapReader ep2(files[2]);
+  EXPECT_EQ(ep2.channels().size(), 2u);
+}
+
+TEST_F(RecorderCoreTest, SizeLimitSplitsAnEpisodeIntoParts) {
+  RecorderConfig c = Config(RotateMode::kPerEpisode);
+  c.limits.max_file_bytes = 600;
+  std::vector<std::string> files;
+  {
+    RecorderCore core(c, Topics());
+    core.Record(Event(1, Kind::kBegin, 7));
+    for (int i = 0; i < 40; ++i) core.Record(Pose(10 + i, static_cast<uint8_t>(i)));
+    core.Close();
+    files = core.files();
+  }
+  ASSERT_GE(files.size(), 2u);
+  EXPECT_EQ(files[0], (dir_ / "rigA_20210102-030405_ep0007.mcap").string());
+  EXPECT_EQ(files[1], (dir_ / "rigA_20210102-030405_ep0007_p01.mcap").string());
+  uint64_t total = 0;
+  for (const auto& f : files) {
+    EXPECT_TRUE(recording::Validate(f).ok()) << f;
+    total += recording::McapReader(f).statistics().message_count;
+  }
+  EXPECT_EQ(total, 41u);
+}
+
+TEST_F(RecorderCoreTest, ModeNoneWritesOneFileAndEndFlushes) {
+  RecorderConfig c = Config(RotateMode::kNone);
+  c.limits.max_file_bytes = 100;  // ignored in mode none
+  RecorderCore core(c, Topics());
+  core.Record(Event(1, Kind::kBegin, 1));
+  core.Record(Pose(2, 1));
+  core.Record(Event(3, Kind::kEnd, 1));
+  core.Record(Event(4, Kind::kBegin, 2));
+  core.Record(Pose(5, 2));
+  ASSERT_EQ(core.files().size(), 1u);
+  // The END flushed the chunk: a reader of the still-open file sees the
+  // first three messages without salvaging.
+  recording::McapReader open_file(core.files()[0]);
+  EXPECT_GE(open_file.statistics().message_count, 3u);
+  core.Close();
+  EXPECT_EQ(recording::McapReader(core.files()[0]).statistics().message_count, 5u);
+}
+
+TEST_F(RecorderCoreTest, ExistingNameIsNeverOverwritten) {
+  { RecorderCore(Config(RotateMode::kPerEpisode), Topics()).Record(Pose(1, 1)); }
+  RecorderCore core(Config(RotateMode::kPerEpisode), Topics());
+  core.Record(Pose(2, 2));
+  core.Close();
+  EXPECT_EQ(core.files()[0], (dir_ / "rigA_20210102-030405_ep0000_p01.mcap").string());
+  EXPECT_EQ(recording::McapReader((dir_ / "rigA_20210102-030405_ep0000.mcap").string()).statistics().message_count, 1u);
+}
+
+TEST_F(RecorderCoreTest, BadInputThrows) {
+  EXPECT_THROW(RecorderCore(Config(RotateMode::kNone), {}), std::invalid_argument);
+  RecorderConfig bad = Config(RotateMode::kNone);
+  bad.rig = "rig/1";
+  EXPECT_THROW(RecorderCore(bad, Topics()), std::invalid_argument);
+  auto topics = Topics();
+  topics[0].idl_text.clear();
+  EXPECT_THROW(RecorderCore(Config(RotateMode::kNone), topics), std::invalid_argument);
+  RecorderCore core(Config(RotateMode::kNone), Topics());
+  RecordedSample s = Pose(1, 1);
+  s.topic_index = 9;
+  EXPECT_THROW(core.Record(s), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockex::recorder
