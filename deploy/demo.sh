@@ -23,11 +23,15 @@ mkdir -p models "$out"
 # A DDS domain of our own, so a demo does not talk to anything else running.
 export ROCKEX_DOMAIN=${ROCKEX_DOMAIN:-$(( 100 + $$ % 100 ))}
 cache="$out/soil-cache"
-if [ "$quick" -eq 1 ]; then episodes=6; trials=3; small=(--small); else episodes=25; trials=10; small=(); fi
+if [ "$quick" -eq 1 ]; then
+  episodes=6; trials=3; collect_small=(--sim-small); small=(--small)
+else
+  episodes=25; trials=10; collect_small=(); small=()
+fi
 
 echo "== 1/4 collecting $episodes training episodes of 20 random bucket motions (two training rocks)"
 "$bin/rockex" collect --episodes "$episodes" --steps 20 --rocks train_small,train_large \
-  --out "$out/recordings" --spawn-rig --cache-dir "$cache" "${small[@]}"
+  --out "$out/recordings" --spawn-rig --sim-arg="--cache-dir=$cache" "${collect_small[@]}"
 echo "== 2/4 extracting the dataset"
 "$bin/rockex" dataset --in "$out/recordings" --out "$out/dataset.csv"
 echo "== 3/4 training the GP (3 outputs, 8-D ARD)"
