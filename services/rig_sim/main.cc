@@ -311,7 +311,8 @@ int Bench(const Options& o) {
 int Run(Options& o, const util::CommonOptions& common) {
   if (o.small) o.rig.world = sim::SmallTestConfig();
   if (o.grains > 0) o.rig.world.soil.grain_count = o.grains;
-  if (std::isnan(o.rock_x_m)) o.rock_x_m = o.small ? 0.40 : 0.60;
+  // 0.45 in the small pit: the default bucket start (0.30 m behind) then keeps its back plate clear of the rear wall.
+  if (std::isnan(o.rock_x_m)) o.rock_x_m = o.small ? 0.45 : 0.60;
   o.rig.default_rock_x_m = o.rock_x_m;
   if (o.cache_dir.empty()) o.cache_dir = DefaultCacheDir();
   if (o.cache_dir != "none") {
@@ -426,12 +427,12 @@ int main(int argc, char** argv) {
   util::AddCommonOptions(app, common);
   Options o;
   RigConfig& r = o.rig;
-  app.add_flag("--small", o.small, "small fast pit (sim::SmallTestConfig: 0.6 m, 450 grains; rock at x = 0.40 m)");
+  app.add_flag("--small", o.small, "small fast pit (sim::SmallTestConfig: 0.6 m, 450 grains; rock at x = 0.45 m)");
   app.add_option("--grains", o.grains, "grain count (0: the pit's default)")->check(CLI::Range(0, 20000));
   app.add_option("--cache-dir", o.cache_dir,
                  "settled-soil cache directory (created); 'none': memory only; default $XDG_CACHE_HOME/rockex or "
                  "/tmp/rockex-soil-cache");
-  app.add_option("--rock-x-m", o.rock_x_m, "rock placement when a reset leaves it NaN (default 0.60, 0.40 with --small)");
+  app.add_option("--rock-x-m", o.rock_x_m, "rock placement when a reset leaves it NaN (default 0.60, 0.45 with --small)");
   app.add_option("--soil", o.soil, "start-up scenario soil: flat | disturbed")->capture_default_str();
   app.add_option("--rock", o.rock, "start-up scenario rock id (or random)")->capture_default_str();
   app.add_option("--seed", o.seed, "start-up scenario seed")->capture_default_str();

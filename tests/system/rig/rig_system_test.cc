@@ -86,7 +86,7 @@ TEST(RigSystem, MocapTracksTheRockAndTheSameSeedReproducesTheEpisode) {
 
   // Reset replies and episode events.
   EXPECT_NEAR(a.reset.reply.rock_length_m, 0.10, 1e-9);
-  EXPECT_NEAR(a.reset.reply.rock_x_m, 0.40, 0.01);
+  EXPECT_NEAR(a.reset.reply.rock_x_m, 0.45, 0.01);  // --small default
   EXPECT_GT(a.reset.reply.soil_surface_z_m, 0.03);
   std::map<uint32_t, rockex_EpisodeEvent> begins;
   for (const auto& e : client.events) {
