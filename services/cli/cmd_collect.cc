@@ -12,9 +12,10 @@
 // step (outcome "" = completed, "aborted" when interrupted). With
 // --manual-reset there is no simulator and collect publishes BEGIN too.
 //
-// --spawn-rig starts the whole simulated rig as child processes (mocap_bridge,
-// recorder, rig_sim, arm_driver; logs in OUT/logs/), --spawn-recorder only the
-// recorder; they are stopped at the end (recorder last, after its summary).
+// --spawn-rig starts the recorder and then the simulated rig (cli::RigStack:
+// mocap_bridge, rig_sim, arm_driver, sharing the mocap calibration; logs in
+// OUT/logs/) as child processes, --spawn-recorder only the recorder; they
+// are stopped at the end, the recorder last (its summary is printed).
 #include <unistd.h>
 
 #include <chrono>
@@ -30,6 +31,7 @@
 #include <thread>
 
 #include "cli/command.h"
+#include "cli/rig_stack.h"
 #include "dds/endpoint.h"
 #include "dds/rpc.h"
 #include "dds/types.h"
@@ -112,8 +114,8 @@ class RigView {
 enum class CommandResult { kCompleted, kRefused, kTimeout, kInterrupted };
 
 struct Stack {
-  std::vector<std::pair<std::string, std::unique_ptr<util::Process>>> rig;  // stopped first
-  std::unique_ptr<util::Process> recorder;
+  std::unique_ptr<cli::RigStack> rig;         // stopped first
+  std::unique_ptr<util::Process> recorder;   // then this, after its summary
 };
 
 std::unique_ptr<util::Process> Spawn(const std::string& bin, std::vector<std::string> args, const std::string& log) {
@@ -123,15 +125,9 @@ std::unique_ptr<util::Process> Spawn(const std::string& bin, std::vector<std::st
 }
 
 void StopStack(Stack& s) {
-  for (auto it = s.rig.rbegin(); it != s.rig.rend(); ++it) {
-    if (it->second->Running()) it->second->Signal(SIGTERM);
-  }
-  for (auto& [name, proc] : s.rig) {
-    if (!proc->Wait(10s)) {
-      std::cerr << "collect: " << name << " did not stop; killing\n";
-      proc->Signal(SIGKILL);
-      proc->Wait(2s);
-    }
+  if (s.rig) {
+    s.rig->Stop();
+    s.rig.reset();
   }
   if (s.recorder) {
     std::this_thread::sleep_for(300ms);  // let the last samples reach it
@@ -193,14 +189,7 @@ int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
   if (!log_dir.empty() && (o.spawn_rig || o.spawn_recorder)) std::filesystem::create_directories(log_dir);
   auto log_of = [&](const std::string& n) { return log_dir.empty() ? std::string() : log_dir + "/" + n + ".log"; };
 
-  std::string natnet_port;
-  if (o.spawn_rig) {
-    auto bridge = Spawn(bin_dir + "/rockex-mocap_bridge", with_common({"--port", "0"}), log_of("mocap_bridge"));
-    auto line = bridge->WaitFor("listening", 20s);
-    if (!line) throw std::runtime_error("mocap_bridge did not start (see " + log_of("mocap_bridge") + ")");
-    natnet_port = line->substr(line->find(' ') + 1);
-    stack.rig.emplace_back("mocap_bridge", std::move(bridge));
-  }
+  // The recorder first (it must hear the rig's first samples), then the rig.
   if (o.spawn_rig || o.spawn_recorder) {
     std::vector<std::string> a = with_common({"--out", o.out});
     a.insert(a.end(), o.recorder_args.begin(), o.recorder_args.end());
@@ -208,18 +197,23 @@ int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
     if (!stack.recorder->WaitFor("recording", 20s)) throw std::runtime_error("recorder did not start");
   }
   if (o.spawn_rig) {
-    std::vector<std::string> a = with_common({"--natnet-dest", "127.0.0.1:" + natnet_port, "--truth-every-steps",
-                                              std::to_string(o.truth_every_steps), "--rock", o.rocks.front(),
-                                              "--seed", std::to_string(o.seed), "--soil", o.soil});
-    if (o.sim_small) a.push_back("--small");
-    a.insert(a.end(), o.sim_args.begin(), o.sim_args.end());
-    auto sim = Spawn(bin_dir + "/rockex-rig_sim", a, log_of("rig_sim"));
-    if (!sim->WaitFor("ready", std::chrono::seconds(static_cast<int>(o.reset_timeout_s)))) {
-      throw std::runtime_error("rig_sim did not start (see " + log_of("rig_sim") + ")");
-    }
-    stack.rig.emplace_back("rig_sim", std::move(sim));
-    stack.rig.emplace_back("arm_driver",
-                           Spawn(bin_dir + "/rockex-arm_driver", with_common({"--backend", "sim"}), log_of("arm_driver")));
+    cli::RigStackOptions ro;
+    ro.bin_dir = bin_dir;
+    ro.domain = common.domain;
+    ro.rig = common.rig;
+    ro.log_dir = log_dir;
+    ro.log_level = common.log_level;
+    ro.dds_config = common.dds_config;
+    ro.spawn_model_server = false;
+    ro.estimator = false;
+    ro.optimizer = false;
+    ro.recorder = false;  // ours, above: started first, stopped last
+    ro.small_pit = o.sim_small;
+    ro.rig_sim_args = {"--truth-every-steps", std::to_string(o.truth_every_steps), "--rock", o.rocks.front(),
+                       "--seed", std::to_string(o.seed), "--soil", o.soil};
+    ro.rig_sim_args.insert(ro.rig_sim_args.end(), o.sim_args.begin(), o.sim_args.end());
+    stack.rig = std::make_unique<cli::RigStack>(ro);
+    stack.rig->Start();
   }
 
   dds::Participant p(common.domain, common.dds_config);
@@ -232,7 +226,7 @@ int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
   const uint32_t want_readers = stack.recorder ? 2 : 1;
   if (!commands.WaitForReaders(want_readers, 30s)) throw std::runtime_error("no arm driver (BucketCommand reader) matched");
   if (stack.recorder && !events.WaitForReaders(1, 10s)) throw std::runtime_error("recorder did not match EpisodeEvent");
-  if (resets && !resets->WaitForServer(60s)) throw std::runtime_error("no rig_sim answers SimReset (or use --manual-reset)");
+  if (resets && !resets->WaitForServer(std::chrono::seconds(static_cast<int>(o.reset_timeout_s)))) throw std::runtime_error("no rig_sim answers SimReset (or use --manual-reset)");
   const auto t_wait = Clock::now();
   while (!rig.state() && Clock::now() - t_wait < 30s && !dds::Shutdown::Requested()) rig.Poll(200ms);
   if (!rig.state()) throw std::runtime_error("no BucketState from the arm driver");
