@@ -61,7 +61,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
   try {
     cfg.version = natnet::ParseNatNetVersion(o.natnet_version);
     cfg.body_id = o.body_id;
-    cfg.calibration = o.calibration_file.empty() ? natnet::Calibration::Identity()
+    // Motive streams Y-up by default; rig_sim's default matches.
+    cfg.calibration = o.calibration_file.empty() ? natnet::Calibration::MotiveYUp()
                                                  : natnet::LoadCalibrationFile(o.calibration_file);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
@@ -192,7 +193,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--body-id", o.body_id, "streaming id of the rock's rigid body")->capture_default_str();
   app.add_option("--calibration", o.calibration_file, "mocap-to-world calibration file (natnet/calibration.h); "
-                                                      "default: identity");
+                                                      "default: Motive Y-up (preset motive_y_up)");
   app.add_option("--stats-interval-s", o.stats_interval_s, "log counters every this many seconds")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
