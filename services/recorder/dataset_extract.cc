@@ -29,7 +29,7 @@ void DatasetExtractor::Add(std::string_view dds_topic, std::span<const uint8_t> 
       ++counts_.undecodable;
       return;
     }
-    poses_.push_back(Pose{p->stamp_ns, p->x_m, p->z_m, p->theta_rad, p->tracking_valid});
+    poses_.push_back(Pose{segment_, p->stamp_ns, p->x_m, p->z_m, p->theta_rad, p->tracking_valid});
   } else if (dds_topic == "BucketState") {
     dds::Owned<rockex_BucketState> s;
     if (!dds::DecodeCdr(cdr, s, &why)) {
@@ -48,7 +48,7 @@ void DatasetExtractor::Add(std::string_view dds_topic, std::span<const uint8_t> 
     if (!options_.command_source.empty() && options_.command_source != c->source) return;
     ++counts_.relative_commands;
     const double length = rock_length_m_ > 0.0 ? rock_length_m_ : truth_length_m_;
-    commands_.push_back(Command{c->command_id, c->dx_m, c->dz_m, c->dtheta_rad, episode_, rock_id_, length});
+    commands_.push_back(Command{segment_, c->command_id, c->dx_m, c->dz_m, c->dtheta_rad, episode_, rock_id_, length});
   } else if (dds_topic == "EpisodeEvent") {
     dds::Owned<rockex_EpisodeEvent> e;
     if (!dds::DecodeCdr(cdr, e, &why)) {
@@ -56,6 +56,7 @@ void DatasetExtractor::Add(std::string_view dds_topic, std::span<const uint8_t> 
       return;
     }
     if (e->kind == rockex_EPISODE_BEGIN) {
+      ++segment_;
       episode_ = e->episode;
       rock_id_ = e->rock_id;
       rock_length_m_ = e->rock_length_m;
@@ -77,22 +78,27 @@ ExtractResult DatasetExtractor::Finish() const {
   ExtractCounts& n = r.counts;
 
   std::vector<Pose> poses = poses_;
-  std::stable_sort(poses.begin(), poses.end(), [](const Pose& a, const Pose& b) { return a.stamp_ns < b.stamp_ns; });
+  auto before = [](const Pose& a, const Pose& b) {
+    return a.segment != b.segment ? a.segment < b.segment : a.stamp_ns < b.stamp_ns;
+  };
+  std::stable_sort(poses.begin(), poses.end(), before);
   const auto gap_ns = static_cast<int64_t>(std::llround(options_.max_pose_gap_s * 1e9));
-  auto nearest = [&](int64_t t) -> std::optional<Pose> {
-    auto it = std::lower_bound(poses.begin(), poses.end(), t, [](const Pose& p, int64_t v) { return p.stamp_ns < v; });
+  auto first_at = [&](int64_t segment, int64_t t) {
+    return std::lower_bound(poses.begin(), poses.end(), Pose{segment, t, 0, 0, 0, false}, before);
+  };
+  auto nearest = [&](int64_t segment, int64_t t) -> std::optional<Pose> {
+    auto it = first_at(segment, t);
     std::optional<Pose> best;
-    if (it != poses.end()) best = *it;
-    if (it != poses.begin()) {
+    if (it != poses.end() && it->segment == segment) best = *it;
+    if (it != poses.begin() && std::prev(it)->segment == segment) {
       const Pose& prev = *std::prev(it);
       if (!best || t - prev.stamp_ns < best->stamp_ns - t) best = prev;
     }
     if (best && std::llabs(best->stamp_ns - t) > gap_ns) return std::nullopt;
     return best;
   };
-  auto lost_between = [&](int64_t t0, int64_t t1) {
-    auto it = std::lower_bound(poses.begin(), poses.end(), t0, [](const Pose& p, int64_t v) { return p.stamp_ns < v; });
-    for (; it != poses.end() && it->stamp_ns <= t1; ++it) {
+  auto lost_between = [&](int64_t segment, int64_t t0, int64_t t1) {
+    for (auto it = first_at(segment, t0); it != poses.end() && it->segment == segment && it->stamp_ns <= t1; ++it) {
       if (!it->valid) return true;
     }
     return false;
@@ -132,13 +138,13 @@ ExtractResult DatasetExtractor::Finish() const {
       ++n.no_rock_length;
       continue;
     }
-    const auto p0 = nearest(s0.stamp_ns);
-    const auto p1 = nearest(s1.stamp_ns);
+    const auto p0 = nearest(c.segment, s0.stamp_ns);
+    const auto p1 = nearest(c.segment, s1.stamp_ns);
     if (!p0 || !p1) {
       ++n.no_pose;
       continue;
     }
-    if (!p0->valid || !p1->valid || lost_between(s0.stamp_ns, s1.stamp_ns)) {
+    if (!p0->valid || !p1->valid || lost_between(c.segment, s0.stamp_ns, s1.stamp_ns)) {
       ++n.lost_tracking;
       continue;
     }

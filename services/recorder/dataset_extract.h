@@ -8,7 +8,10 @@
 //    that names k (active or completed), i.e. the pose at rest when k was
 //    accepted; stamp t0. Refused commands (last_rejected_command_id == k
 //    before any completion) give no row.
-//  - rock: the RockPose stamped nearest t0 and t1 (within max_pose_gap_s).
+//  - rock: the RockPose stamped nearest t0 and t1 (within max_pose_gap_s),
+//    among those recorded in the same episode as the command (after the same
+//    EpisodeEvent BEGIN): a reset does not advance the rig clock, so the
+//    frame at a reset carries the stamp of the previous episode's last step.
 //  - xi = [x_rb, z_rb, theta_r, theta_b, lambda_r, phi, dL_b, dtheta_b] with
 //    x_rb = x_rock(t0) - x_bucket(t0), z_rb likewise, theta_r = theta_rock(t0),
 //    theta_b = theta_bucket(t0), lambda_r the episode's rock length (the
@@ -77,11 +80,13 @@ class DatasetExtractor {
     uint64_t active, completed, rejected;
   };
   struct Pose {
+    int64_t segment;  // EpisodeEvent BEGINs seen before it (a reset keeps the rig clock: stamps repeat)
     int64_t stamp_ns;
     double x, z, theta;
     bool valid;
   };
   struct Command {
+    int64_t segment;
     uint64_t id;
     double dx, dz, dtheta;
     int64_t episode;
@@ -94,6 +99,7 @@ class DatasetExtractor {
   std::vector<Pose> poses_;
   std::vector<Command> commands_;
   int64_t episode_ = -1;
+  int64_t segment_ = 0;
   std::string rock_id_;
   double rock_length_m_ = 0.0;
   double truth_length_m_ = 0.0;

@@ -124,7 +124,8 @@ TEST(CollectSystem, ThreeEpisodesGiveSixtyRowsMatchingGroundTruth) {
   // there is one stamped exactly at every step's start and end.
   const recorder::ExtractResult x = recorder::ExtractDataset(files);
   ASSERT_EQ(x.counts.rows, 60u);
-  std::map<int64_t, rockex_GroundTruth> truth;
+  // A reset keeps the rig clock, so stamps repeat across episodes: key by both.
+  std::map<std::pair<int64_t, int64_t>, rockex_GroundTruth> truth;
   for (const auto& f : files) {
     recording::McapReader reader(f);
     const recording::Channel* ch = reader.FindChannel("/" + rig + "/GroundTruth");
@@ -135,15 +136,16 @@ TEST(CollectSystem, ThreeEpisodesGiveSixtyRowsMatchingGroundTruth) {
       dds::Owned<rockex_GroundTruth> g;
       std::string why;
       ASSERT_TRUE(dds::DecodeCdr(m.data, g, &why)) << why;
-      truth[g->stamp_ns] = *g;  // plain data: no heap members
+      truth.emplace(std::make_pair(int64_t{g->episode}, g->stamp_ns), *g);  // plain data: no heap members
     });
   }
   // y is a difference of two noisy rock poses (the bucket is exact): 5 sigma.
   const double tol_m = 5 * std::sqrt(2.0) * kNoiseM, tol_rad = 5 * std::sqrt(2.0) * kNoiseRad;
   double max_err_m = 0, max_err_rad = 0, moved = 0;
   for (Eigen::Index i = 0; i < d.size(); ++i) {
-    auto a = truth.find(x.step_start_ns[static_cast<std::size_t>(i)]);
-    auto b = truth.find(x.step_end_ns[static_cast<std::size_t>(i)]);
+    const int64_t ep = d.episode[static_cast<std::size_t>(i)];
+    auto a = truth.find({ep, x.step_start_ns[static_cast<std::size_t>(i)]});
+    auto b = truth.find({ep, x.step_end_ns[static_cast<std::size_t>(i)]});
     ASSERT_TRUE(a != truth.end() && b != truth.end()) << "no GroundTruth at step " << i;
     const auto& g0 = a->second;
     const auto& g1 = b->second;

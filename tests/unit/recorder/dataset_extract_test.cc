@@ -128,6 +128,9 @@ TEST(DatasetExtract, KnownPosesGiveKnownRowsAndLeftOutStepsAreCounted) {
     r.State(4 * kS + kS / 2, 0.31, 0.095, -0.02, 15, 14, 12);
     r.State(5 * kS + kS / 4, 0.31, 0.085, -0.02, 0, 15, 12);
     r.Pose(5 * kS + kS / 4, 0.60, 0.09, -0.31);
+    // A reset keeps the rig clock: the next episode's first frame has step 15's end stamp.
+    r.Begin(7, "train_small", 0.10);
+    r.Pose(5 * kS + kS / 4, 0.99, 0.99, 0.99);
     // Step 16: the recording ends mid-step.
     r.Command(16, rockex_COMMAND_RELATIVE, 0.01, 0.0, 0.0);
     r.State(5 * kS + kS / 4, 0.31, 0.085, -0.02, 16, 15, 12);
