@@ -3,8 +3,8 @@
 // rockex-arm_driver --backend loopback, with this test as the mocap (a rock
 // that stays put, its frames delayed 30 ms and stamped on the rig clock).
 // Checks: one command in flight at a time (the arm never refuses one as
-// busy), an estimate per step for the command just completed, the stages
-// progress to DONE; and once the model server is killed, the estimate goes
+// busy), an estimate per step for the command just completed (predict only
+// on the step where tracking is lost), the stages progress to DONE; and once the model server is killed, the estimate goes
 // stale and every later command is a STOP, ending in FAILED.
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -113,14 +113,16 @@ class ControlLoopTest : public ::testing::Test {
       for (auto& b : buckets_->TakeValid()) {
         bucket_states_.push_back(*b);
         order_.push_back({Seen::kBucket, bucket_states_.size() - 1});
-        frames_.push_back({Clock::now() + 30ms, b->stamp_ns});  // the mocap frame at this instant, delayed
+        // The mocap frame at this instant, delayed; tracking lost at the end of step `lost_command_`.
+        const bool lost = lost_command_ != 0 && b->last_completed_command_id == lost_command_;
+        frames_.push_back({Clock::now() + 30ms, b->stamp_ns, !lost});
       }
       for (auto& s : states_->TakeValid()) {
         ctl_.push_back(*s);
         order_.push_back({Seen::kState, ctl_.size() - 1});
       }
-      while (!hold_frames_ && !frames_.empty() && frames_.front().first <= Clock::now()) {
-        PublishPose(frames_.front().second);
+      while (!hold_frames_ && !frames_.empty() && frames_.front().due <= Clock::now()) {
+        PublishPose(frames_.front().stamp_ns, frames_.front().valid);
         frames_.pop_front();
       }
       if (done()) return true;
@@ -129,7 +131,7 @@ class ControlLoopTest : public ::testing::Test {
     return false;
   }
 
-  void PublishPose(int64_t stamp_ns) {
+  void PublishPose(int64_t stamp_ns, bool valid) {
     rockex_RockPose m{};
     m.body_id = 1;
     m.stamp_ns = stamp_ns;
@@ -137,7 +139,7 @@ class ControlLoopTest : public ::testing::Test {
     m.x_m = rock_x_;
     m.z_m = rock_z_;
     m.theta_rad = 0.05;
-    m.tracking_valid = true;
+    m.tracking_valid = valid;
     poses_->Write(m);
   }
 
@@ -179,7 +181,13 @@ class ControlLoopTest : public ::testing::Test {
   std::vector<rockex_ControllerState> ctl_;
   std::vector<rockex_BucketState> bucket_states_;
   std::vector<Seen> order_;
-  std::deque<std::pair<Clock::time_point, int64_t>> frames_;
+  struct Frame {
+    Clock::time_point due;
+    int64_t stamp_ns;
+    bool valid;
+  };
+  std::deque<Frame> frames_;
+  uint64_t lost_command_ = 0;
   std::function<void(const rockex_BucketCommand&)> on_command_;
   bool hold_frames_ = false;
   uint64_t frame_ = 0;
@@ -190,7 +198,11 @@ TEST_F(ControlLoopTest, StepsOneCommandAtATimeToDoneThenStopsWhenTheModelServerD
   WaitForServices();
   if (HasFatalFailure()) return;
 
-  // Episode 1: a still rock 20 cm ahead of the bucket.
+  // Episode 1: a still rock 20 cm ahead of the bucket; tracking is lost at
+  // the end of the first ENGAGE move (the estimator coasts on it).
+  on_command_ = [&](const rockex_BucketCommand& c) {
+    if (lost_command_ == 0 && c.kind == rockex_COMMAND_RELATIVE) lost_command_ = c.command_id;
+  };
   const auto t0 = Clock::now();
   Begin(1);
   ASSERT_TRUE(Pump([&] { return EpisodeOver(1); }, 40s)) << "episode 1 did not end";
@@ -220,7 +232,10 @@ TEST_F(ControlLoopTest, StepsOneCommandAtATimeToDoneThenStopsWhenTheModelServerD
       if (e.command_id != c.command_id) continue;
       ++n;
       EXPECT_FALSE(e.stale) << e.reason;
-      EXPECT_TRUE(e.updated) << e.reason;
+      EXPECT_EQ(e.updated, c.command_id != lost_command_) << e.reason;
+      if (c.command_id == lost_command_) {
+        EXPECT_NE(std::string(e.reason).find("tracking lost"), std::string::npos) << e.reason;
+      }
       EXPECT_NEAR(e.mean[2], 0.05, 1e-3);
     }
     EXPECT_EQ(n, 1) << "estimates for command " << c.command_id;
@@ -246,6 +261,8 @@ TEST_F(ControlLoopTest, StepsOneCommandAtATimeToDoneThenStopsWhenTheModelServerD
   // Episode 2: the rock 20 cm ahead again; kill the model server while the
   // first ENGAGE move is in flight (frames held so the estimator has not
   // predicted yet).
+  ASSERT_NE(lost_command_, 0u);
+  lost_command_ = 0;
   const std::size_t cmds_before = cmds_.size(), ests_before = ests_.size();
   const auto& last = bucket_states_.back();
   rock_x_ = last.x_m + 0.2;
