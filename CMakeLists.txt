@@ -67,8 +67,16 @@ foreach(area common services tests/unit tests/integration tests/system tests/ben
     if(ROCKEX_PACKAGES AND NOT _rel IN_LIST ROCKEX_PACKAGES)
       continue()
     endif()
+    # The CLI links whatever libraries exist: it comes after every service.
+    if(_rel STREQUAL "services/cli")
+      continue()
+    endif()
     if(IS_DIRECTORY ${_pkg} AND EXISTS ${_pkg}/CMakeLists.txt)
       add_subdirectory(${_pkg})
     endif()
   endforeach()
+  if(area STREQUAL "services" AND EXISTS ${CMAKE_SOURCE_DIR}/services/cli/CMakeLists.txt
+     AND (NOT ROCKEX_PACKAGES OR "services/cli" IN_LIST ROCKEX_PACKAGES))
+    add_subdirectory(services/cli)
+  endif()
 endforeach()

@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_recording rockex_rig rockex_dds
+// rockex-cli-requires: rockex_pipeline rockex_recording rockex_rig rockex_dds
 // `rockex collect`: training data as in the paper (Sec. V.B). Per episode:
 // reset the rig (SimReset rpc to rig_sim, or an operator with
 // --manual-reset), wait until the arm driver reports the reset pose, move

@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_recording rockex_rig rockex_dds
+// rockex-cli-requires: rockex_pipeline rockex_recording rockex_rig rockex_dds
 // `rockex dataset --in DIR --out D.csv`: the training dataset (one row per
 // completed RELATIVE step, ARCHITECTURE.md "Dataset columns") from the MCAP
 // recordings of `rockex collect` (services/recorder/dataset_extract.h).

@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_estimator_offline
+// rockex-cli-requires: rockex_estimator_offline rockex_gp
 // `rockex estimate`: runs the estimator service's core offline over an MCAP
 // recording (RockPose, BucketState, BucketCommand, EpisodeEvent as CDR) and
 // writes one CSV row per estimate. The recording's log time stands in for

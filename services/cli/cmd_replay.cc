@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_recording rockex_dds
+// rockex-cli-requires: rockex_pipeline rockex_recording rockex_dds
 // `rockex replay FILE [--rate 1.0 | --as-fast-as-possible] [--rig R] [--topics a,b]`:
 // republishes a recording's CDR samples on DDS (RawWriter, the rig's QoS
 // per topic) with their original timing (log-time deltas divided by the

@@ -17,11 +17,3 @@ if(TARGET rockex_model_client AND TARGET rockex_gp)
   rockex_executable(NAME rockex-estimator SOURCES main.cc
     DEPS rockex_estimator_dds rockex_model_client rockex_gp rockex_dds rockex_util spdlog::spdlog)
 endif()
-
-# `rockex estimate` (services/cli/cmd_estimate.cc) runs this core offline. The
-# CLI is configured before this folder and cannot see these targets, so the
-# command file opts out of the CLI's glob (its requires line) and is added here.
-if(TARGET rockex AND TARGET rockex_estimator_offline AND TARGET rockex_gp)
-  target_sources(rockex PRIVATE ${CMAKE_SOURCE_DIR}/services/cli/cmd_estimate.cc)
-  target_link_libraries(rockex PRIVATE rockex_estimator_offline rockex_gp)
-endif()

@@ -8,9 +8,3 @@ rockex_library(NAME rockex_pipeline
 
 rockex_executable(NAME rockex-recorder SOURCES main.cc
   DEPS rockex_pipeline rockex_dds rockex_util rockex_idl CycloneDDS::ddsc spdlog::spdlog Threads::Threads)
-
-# The rockex CLI (services/cli, configured before this folder) links the
-# pipeline for cmd_collect/cmd_dataset/cmd_replay.
-if(TARGET rockex)
-  target_link_libraries(rockex PRIVATE rockex_pipeline)
-endif()
