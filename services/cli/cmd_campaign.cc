@@ -37,6 +37,7 @@ struct CampaignOptions {
   bool record = false;
   std::string cache_dir;
   bool no_spawn = false;  // the stack is already running (e.g. on network namespaces)
+  double rock_x_m = std::numeric_limits<double>::quiet_NaN();  // nominal; NaN: the pit's default
 };
 
 struct TrialResult {
@@ -51,7 +52,57 @@ struct TrialResult {
   campaign::Verdict verdict;
   double wall_s = 0;
   std::string reason;
+  bool reset_failed = false;  // the trial never started: a setup problem, not a capture failure
 };
+
+// Before a reset the rig must be at rest: the controller's episode ended
+// (EpisodeEvent END, which the optimizer obeys) and the arm idle (STOP, then
+// CLEAR_FAULT if it holds after a fault) — a reset while the bucket moves is
+// a fault for the arm driver. Commands carry the rig clock from BucketState.
+bool QuiesceRig(uint32_t episode, dds::Writer<rockex_EpisodeEvent>& events, dds::Writer<rockex_BucketCommand>& commands,
+                dds::Reader<rockex_BucketState>& bucket, uint64_t& next_command_id, std::string& why) {
+  dds::Owned<rockex_EpisodeEvent> end;
+  end->episode = episode;
+  end->kind = rockex_EPISODE_END;
+  dds::CopyString(end->outcome, "aborted");
+  events.Write(*end);
+  const auto deadline = std::chrono::steady_clock::now() + 20s;
+  rockex_BucketMode mode = rockex_BUCKET_MOVING;
+  int64_t clock_ns = 0;
+  bool have_state = false;
+  auto refresh = [&] {
+    for (auto& b : bucket.TakeValid(256)) {
+      mode = b->mode;
+      clock_ns = b->stamp_ns;
+      have_state = true;
+    }
+  };
+  auto send = [&](rockex_CommandKind kind) {
+    dds::Owned<rockex_BucketCommand> c;
+    c->command_id = next_command_id++;
+    c->kind = kind;
+    c->issued_ns = clock_ns;
+    dds::CopyString(c->source, "campaign");
+    commands.Write(*c);
+  };
+  std::this_thread::sleep_for(100ms);  // let the optimizer see END before the arm is stopped
+  bool stop_sent = false, clear_sent = false;
+  while (std::chrono::steady_clock::now() < deadline) {
+    bucket.WaitForData(100ms);
+    refresh();
+    if (!have_state) continue;
+    if (mode == rockex_BUCKET_IDLE && stop_sent) return true;
+    if (!stop_sent) {
+      send(rockex_COMMAND_STOP);
+      stop_sent = true;
+    } else if (mode == rockex_BUCKET_HOLDING && !clear_sent) {
+      send(rockex_COMMAND_CLEAR_FAULT);
+      clear_sent = true;
+    }
+  }
+  why = have_state ? std::string("arm did not come to rest (mode ") + dds::ToString(mode) + ")" : "no BucketState from the arm";
+  return false;
+}
 
 TrialResult RunTrial(const campaign::TrialScenario& sc,
                      double timeout_s, dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply>& reset,
@@ -77,6 +128,7 @@ TrialResult RunTrial(const campaign::TrialScenario& sc,
   if (!rep.ok()) {
     r.reason = "reset failed: " + rep.error;
     r.verdict = {false, r.reason};
+    r.reset_failed = true;
     return r;
   }
   r.rock_length_m = rep.reply->rock_length_m;
@@ -176,6 +228,9 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   dds::Reader<rockex_GroundTruth> truth(p, part, dds::profile::Sensor(64));
   dds::Reader<rockex_RockEstimate> estimate(p, part, dds::profile::Status(64));
   dds::Writer<rockex_EpisodeEvent> events(p, part, dds::profile::Status(4));
+  dds::Writer<rockex_BucketCommand> commands(p, part, dds::profile::Command());
+  dds::Reader<rockex_BucketState> bucket(p, part, dds::profile::Sensor(256));
+  uint64_t next_command_id = 1;
   if (!reset.WaitForServer(60s)) {
     std::fprintf(stderr, "rockex campaign: error: no rig_sim answers resets on %s\n", part.c_str());
     return 1;
@@ -186,8 +241,20 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
          "length_estimate_m,rock_in_bucket,rock_clearance_m,success,reason,wall_s\n";
   int successes = 0, ran = 0;
   for (int k = 0; k < o.trials && !dds::Shutdown::Requested(); ++k) {
-    const auto sc = campaign::MakeTrial(condition, k, o.seed);
+    // The simulator's default placement: 0.60 m in the full pit, 0.45 m in the small one.
+    const double nominal_x = std::isfinite(o.rock_x_m) ? o.rock_x_m : (o.small_pit ? 0.45 : 0.60);
+    const auto sc = campaign::MakeTrial(condition, k, o.seed, nominal_x);
+    std::string why;
+    // Episode k (0: the simulator's start-up scenario) ends before trial k+1 begins.
+    if (!QuiesceRig(static_cast<uint32_t>(k), events, commands, bucket, next_command_id, why)) {
+      std::fprintf(stderr, "rockex campaign: error: before trial %d: %s\n", k + 1, why.c_str());
+      return 1;
+    }
     const TrialResult r = RunTrial(sc, o.trial_timeout_s, reset, controller, truth, estimate, events);
+    if (r.reset_failed) {
+      std::fprintf(stderr, "rockex campaign: error: trial %d: %s\n", k + 1, r.reason.c_str());
+      return 1;
+    }
     ++ran;
     if (r.verdict.success) ++successes;
     csv << k << "," << o.condition << "," << o.controller << "," << sc.rock_id << "," << Num(r.rock_length_m) << ","
@@ -236,6 +303,7 @@ const cli::Registrar kCampaign{
       app.add_option("--seed", o->seed, "campaign seed (scenarios are derived from it)")->capture_default_str();
       app.add_option("--trial-timeout", o->trial_timeout_s, "seconds per trial before it is failed")->capture_default_str();
       app.add_flag("--small", o->small_pit, "small fast pit (tests, quick demo)");
+      app.add_option("--rock-x", o->rock_x_m, "nominal rock x (m), jittered +-2 cm per trial (default: the pit's)");
       app.add_flag("--record", o->record, "also run the recorder (MCAP under OUT/recordings)");
       app.add_option("--cache-dir", o->cache_dir, "settled-soil cache directory for rig_sim");
       app.add_flag("--no-spawn", o->no_spawn, "use services already running on this domain/rig");
