@@ -38,6 +38,7 @@ struct CampaignOptions {
   std::string cache_dir;
   bool no_spawn = false;  // the stack is already running (e.g. on network namespaces)
   double rock_x_m = std::numeric_limits<double>::quiet_NaN();  // nominal; NaN: the pit's default
+  double approach_offset_x_m = 0.25;
 };
 
 struct TrialResult {
@@ -215,6 +216,10 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
     so.cache_dir = o.cache_dir;
     so.recorder = o.record;
     so.record_dir = (fs::path(o.out) / "recordings").string();
+    // "Just behind the rock" (Fig. 3a) for this bucket: its cutting edge is
+    // 0.16 m ahead of the capture point, so the capture point stops about
+    // 0.16 + lambda/2 + a margin behind the rock's centre.
+    so.optimizer_args = {"--approach-offset-x", std::to_string(o.approach_offset_x_m)};
     if (o.controller == "scripted" && o.model.empty()) so.estimator = false;
     stack = std::make_unique<cli::RigStack>(so);
     std::printf("campaign %s: starting the rig stack (logs in %s)\n", o.condition.c_str(), so.log_dir.c_str());
@@ -303,6 +308,8 @@ const cli::Registrar kCampaign{
       app.add_option("--seed", o->seed, "campaign seed (scenarios are derived from it)")->capture_default_str();
       app.add_option("--trial-timeout", o->trial_timeout_s, "seconds per trial before it is failed")->capture_default_str();
       app.add_flag("--small", o->small_pit, "small fast pit (tests, quick demo)");
+      app.add_option("--approach-offset-x", o->approach_offset_x_m, "x_rb the approach stops at (m)")
+          ->capture_default_str();
       app.add_option("--rock-x", o->rock_x_m, "nominal rock x (m), jittered +-2 cm per trial (default: the pit's)");
       app.add_flag("--record", o->record, "also run the recorder (MCAP under OUT/recordings)");
       app.add_option("--cache-dir", o->cache_dir, "settled-soil cache directory for rig_sim");
