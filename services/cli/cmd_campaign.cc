@@ -220,6 +220,10 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
     // 0.16 m ahead of the capture point, so the capture point stops about
     // 0.16 + lambda/2 + a margin behind the rock's centre.
     so.optimizer_args = {"--approach-offset-x", std::to_string(o.approach_offset_x_m)};
+    // The scripted baseline pushes straight ahead until the rock would be at
+    // the capture radius if it did not move (the paper's Fig. 1 heuristic).
+    so.optimizer_args.push_back("--push-distance");
+    so.optimizer_args.push_back(std::to_string(o.approach_offset_x_m - 0.03));
     if (o.controller == "scripted" && o.model.empty()) so.estimator = false;
     stack = std::make_unique<cli::RigStack>(so);
     std::printf("campaign %s: starting the rig stack (logs in %s)\n", o.condition.c_str(), so.log_dir.c_str());
