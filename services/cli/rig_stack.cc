@@ -46,6 +46,12 @@ void RigStack::Start() {
   auto fail = [&](const std::string& who, const std::string& why) {
     throw std::runtime_error(who + " " + why + " (log: " + (fs::path(options_.log_dir) / (who + ".log")).string() + ")");
   };
+  // The recorder first, so it hears every service's first samples (and it is
+  // stopped last, below).
+  if (options_.recorder) {
+    auto& rec = Spawn("recorder", {Bin("recorder"), "--out", options_.record_dir});
+    if (!rec.WaitFor("recording", 20s)) fail("recorder", "did not start");
+  }
   if (options_.spawn_model_server && !options_.model_path.empty()) {
     Spawn("model_server", {Bin("model_server"), "--model", options_.model_path, "--server-id",
                            "model-" + options_.rig});
@@ -92,9 +98,6 @@ void RigStack::Start() {
     opt.insert(opt.end(), options_.optimizer_args.begin(), options_.optimizer_args.end());
     Spawn("optimizer", opt);
   }
-  if (options_.recorder) {
-    Spawn("recorder", {Bin("recorder"), "--out", options_.record_dir});
-  }
   std::this_thread::sleep_for(300ms);
   const std::string dead = Dead();
   if (!dead.empty()) fail(dead, "exited at start");
@@ -108,12 +111,22 @@ std::string RigStack::Dead() {
 }
 
 void RigStack::Stop() {
-  // Reverse order: controllers first, the simulator and model last.
-  for (auto it = children_.rbegin(); it != children_.rend(); ++it) it->process->Signal(SIGTERM);
+  // Reverse order of start: controllers first, the simulator and model after
+  // them, the recorder (started first) last, once the others are quiet.
+  auto stop = [](Child& c) {
+    c.process->Signal(SIGTERM);
+    if (!c.process->Wait(5s)) {
+      c.process->Signal(SIGKILL);
+      c.process->Wait(2s);
+    }
+  };
   for (auto it = children_.rbegin(); it != children_.rend(); ++it) {
-    if (!it->process->Wait(5s)) {
-      it->process->Signal(SIGKILL);
-      it->process->Wait(2s);
+    if (it->name != "recorder") stop(*it);
+  }
+  for (auto& c : children_) {
+    if (c.name == "recorder") {
+      std::this_thread::sleep_for(300ms);  // let the last samples reach it
+      stop(c);
     }
   }
   children_.clear();

@@ -25,7 +25,7 @@ struct RigStackOptions {
   // Which services to run.
   bool estimator = true;
   bool optimizer = true;
-  bool recorder = false;
+  bool recorder = false;           // started first and stopped last, so it misses nothing
   std::string record_dir;
   std::string controller = "gp";   // optimizer --controller
   // Simulator.
