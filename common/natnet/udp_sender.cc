@@ -12,19 +12,8 @@
 #include "natnet/frame.h"
 
 namespace rockex::natnet {
-namespace {
-
-uint32_t ParseIpv4(const std::string& text, const char* what) {
-  in_addr addr{};
-  if (::inet_pton(AF_INET, text.c_str(), &addr) != 1) {
-    throw std::invalid_argument(std::string(what) + ": '" + text + "' is not a dotted IPv4 address");
-  }
-  return addr.s_addr;
-}
-
-std::system_error SystemError(const char* what) { return std::system_error(errno, std::generic_category(), what); }
-
-}  // namespace
+using socket_detail::ParseIpv4;
+using socket_detail::SystemError;
 
 UdpSender::UdpSender(const UdpSenderOptions& options) {
   destination_ip_be_ = ParseIpv4(options.destination_address, "UdpSender destination");
