@@ -1,0 +1,27 @@
+# Override for several hosts without multicast between them: every container
+# on its host's network, Cyclone with unicast peers (cyclonedds-unicast.xml).
+#   docker-compose -f compose.yaml -f compose.unicast.yaml up -d
+# Set on each host (an .env file beside these works too):
+#   COMPOSE_PROFILES      the groups this host runs: compute | rig1 | rig2 | ...
+#   ROCKEX_DDS_INTERFACE  the host's interface towards the other nodes (eth0)
+#   ROCKEX_PEER_COMPUTE   (rig hosts) the compute host's name or address
+#   ROCKEX_PEER_RIG1, ROCKEX_PEER_RIG2  (compute host) the rig hosts
+x-unicast: &unicast
+  network_mode: host
+  environment: &unicast-env
+    CYCLONEDDS_URI: ${ROCKEX_DDS_CONFIG:-file:///etc/rockex/cyclonedds-unicast.xml}
+
+services:
+  compute: *unicast
+  rig1-mocap_bridge: *unicast
+  rig1-rig_sim: *unicast
+  rig1-arm_driver: *unicast
+  rig1-estimator: *unicast
+  rig1-optimizer: *unicast
+  rig1-recorder: *unicast
+  rig2-mocap_bridge: *unicast
+  rig2-rig_sim: *unicast
+  rig2-arm_driver: *unicast
+  rig2-estimator: *unicast
+  rig2-optimizer: *unicast
+  rig2-recorder: *unicast

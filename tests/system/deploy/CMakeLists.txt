@@ -1,0 +1,13 @@
+# Deployment (deploy/docker, deploy/netns): shell-script tests, registered
+# with add_test directly (rockex_test is for GoogleTest binaries) and given
+# the same environment (ROCKEX_BIN, ROCKEX_SOURCE). Exit code 77 is a skip:
+# docker-compose not installed, or not root / no `ip netns`.
+set(_deploy_env "ROCKEX_BIN=${CMAKE_BINARY_DIR}/bin;ROCKEX_SOURCE=${CMAKE_SOURCE_DIR};ROCKEX_TEST_TMP=${CMAKE_BINARY_DIR}/tests/deploy")
+
+# Static: docker-compose config (both variants), Cyclone accepts the XML,
+# Dockerfile package lists against ldd and deploy/setup.sh. About 10 s.
+add_test(NAME deploy_compose_config_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compose_config_test.sh
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy_compose_config_test PROPERTIES
+  LABELS "integration;deploy" TIMEOUT 120 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
