@@ -2,6 +2,7 @@
 #include "gp/cholesky.h"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace rockex::gp {
 namespace {
@@ -44,20 +45,35 @@ void LowerGramInPlace(Eigen::Ref<Eigen::MatrixXd> m) {
   auto c = m.bottomRightCorner(n - h, n - h);
   LowerGramInPlace(a);
   a.selfadjointView<Eigen::Lower>().rankUpdate(b.transpose());
-  b = c.triangularView<Eigen::Lower>().transpose() * b;
+  // C^T B cannot be formed in place; the block above the diagonal, which no
+  // recursive call touches, holds its transpose B^T C instead of a temporary.
+  auto scratch = m.topRightCorner(h, n - h);
+  scratch.noalias() = b.transpose() * c.triangularView<Eigen::Lower>();
+  b = scratch.transpose();
   LowerGramInPlace(c);
 }
 
 }  // namespace
 
-Eigen::MatrixXd InverseFromCholesky(const Eigen::MatrixXd& l) {
-  Eigen::MatrixXd m = l;
+void InverseFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> m) {
   InvertLowerInPlace(m);
   LowerGramInPlace(m);
+}
+
+Eigen::MatrixXd InverseFromCholesky(const Eigen::MatrixXd& l) {
+  Eigen::MatrixXd m = l;
+  InverseFromCholeskyInPlace(m);
   return m;
 }
 
-CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Eigen::MatrixXd>& llt) {
+namespace {
+
+// The shared checks and jitter schedule. try_factor(diagonal) factorises the
+// covariance with its diagonal replaced by `diagonal` (nullptr: unchanged)
+// and says whether that succeeded. The jittered diagonal is accumulated step
+// by step, as adding to a copy of the matrix would.
+template <typename TryFactor>
+CholeskyStatus FactorWithJitterSchedule(const Eigen::Ref<const Eigen::MatrixXd>& covariance, TryFactor try_factor) {
   CholeskyStatus status;
   if (covariance.rows() != covariance.cols() || covariance.rows() == 0) {
     status.error = "covariance matrix is empty or not square";
@@ -67,8 +83,7 @@ CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Ei
     status.error = "covariance matrix has non-finite entries";
     return status;
   }
-  llt.compute(covariance);
-  if (llt.info() == Eigen::Success) {
+  if (try_factor(nullptr)) {
     status.ok = true;
     return status;
   }
@@ -77,14 +92,13 @@ CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Ei
     status.error = "covariance matrix has a non-positive mean diagonal";
     return status;
   }
-  Eigen::MatrixXd jittered = covariance;
+  Eigen::VectorXd diagonal = covariance.diagonal();
   double added = 0.0;
   for (double rel = 1e-12; rel <= 1.0001e-6; rel *= 10.0) {
     const double jitter = rel * mean_diag;
-    jittered.diagonal().array() += jitter - added;
+    diagonal.array() += jitter - added;
     added = jitter;
-    llt.compute(jittered);
-    if (llt.info() == Eigen::Success) {
+    if (try_factor(&diagonal)) {
       status.ok = true;
       status.jitter = jitter;
       return status;
@@ -92,6 +106,35 @@ CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Ei
   }
   status.error = "covariance matrix is not positive definite even with jitter 1e-6 x mean diagonal";
   return status;
+}
+
+}  // namespace
+
+CholeskyStatus FactorWithJitter(const Eigen::MatrixXd& covariance, Eigen::LLT<Eigen::MatrixXd>& llt) {
+  Eigen::MatrixXd jittered;
+  return FactorWithJitterSchedule(covariance, [&](const Eigen::VectorXd* diagonal) {
+    if (diagonal == nullptr) {
+      llt.compute(covariance);
+    } else {
+      jittered = covariance;
+      jittered.diagonal() = *diagonal;
+      llt.compute(jittered);
+    }
+    return llt.info() == Eigen::Success;
+  });
+}
+
+CholeskyStatus FactorWithJitterInPlace(const Eigen::Ref<const Eigen::MatrixXd>& covariance,
+                                       Eigen::Ref<Eigen::MatrixXd> factor) {
+  if (factor.rows() != covariance.rows() || factor.cols() != covariance.cols()) {
+    throw std::invalid_argument("FactorWithJitterInPlace: factor and covariance differ in size");
+  }
+  return FactorWithJitterSchedule(covariance, [&](const Eigen::VectorXd* diagonal) {
+    factor.triangularView<Eigen::Lower>() = covariance;
+    if (diagonal != nullptr) factor.diagonal() = *diagonal;
+    const Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(factor);  // factorises `factor` in place
+    return llt.info() == Eigen::Success;
+  });
 }
 
 }  // namespace rockex::gp

@@ -40,14 +40,25 @@ Eigen::MatrixXd ScaledColumns(const Eigen::MatrixXd& inputs, const Eigen::Vector
   return (inputs.transpose().array().colwise() / length_scales.array()).matrix();
 }
 
+void ScaledKernelMatrixInto(const Eigen::MatrixXd& u, const Eigen::VectorXd& u_sq_norms, const Eigen::MatrixXd& v,
+                            const Eigen::VectorXd& v_sq_norms, double signal_variance, Eigen::Ref<Eigen::MatrixXd> out) {
+  if (out.rows() != u.cols() || out.cols() != v.cols()) {
+    throw std::invalid_argument("ScaledKernelMatrixInto: output block has the wrong size");
+  }
+  // |u - v|^2 = |u|^2 + |v|^2 - 2 u.v: one GEMM for the whole block, then one
+  // pass per column (clamped: rounding can make a tiny distance negative).
+  out.noalias() = -2.0 * (u.transpose() * v);
+  for (Eigen::Index j = 0; j < out.cols(); ++j) {
+    auto c = out.col(j).array();
+    c = signal_variance * (-0.5 * ((c + u_sq_norms.array()) + v_sq_norms[j]).max(0.0)).exp();
+  }
+}
+
 Eigen::MatrixXd ScaledKernelMatrix(const Eigen::MatrixXd& u, const Eigen::VectorXd& u_sq_norms,
                                    const Eigen::MatrixXd& v, const Eigen::VectorXd& v_sq_norms,
                                    double signal_variance) {
-  // |u - v|^2 = |u|^2 + |v|^2 - 2 u.v: one GEMM for the whole block.
-  Eigen::MatrixXd k = -2.0 * (u.transpose() * v);
-  k.colwise() += u_sq_norms;
-  k.rowwise() += v_sq_norms.transpose();
-  k = signal_variance * (-0.5 * k.array().max(0.0)).exp();
+  Eigen::MatrixXd k(u.cols(), v.cols());
+  ScaledKernelMatrixInto(u, u_sq_norms, v, v_sq_norms, signal_variance, k);
   return k;
 }
 

@@ -41,4 +41,10 @@ Eigen::MatrixXd ScaledKernelMatrix(const Eigen::MatrixXd& u, const Eigen::Vector
                                    const Eigen::MatrixXd& v, const Eigen::VectorXd& v_sq_norms,
                                    double signal_variance);
 
+// The same block written into `out` (n x m, already sized; distinct from u
+// and v) without allocating: the fitting loop's reusable kernel buffer.
+// Throws std::invalid_argument when out is not n x m.
+void ScaledKernelMatrixInto(const Eigen::MatrixXd& u, const Eigen::VectorXd& u_sq_norms, const Eigen::MatrixXd& v,
+                            const Eigen::VectorXd& v_sq_norms, double signal_variance, Eigen::Ref<Eigen::MatrixXd> out);
+
 }  // namespace rockex::gp

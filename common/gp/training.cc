@@ -19,8 +19,7 @@ constexpr double kMinSignal = 1e-4, kMaxSignal = 1e3;
 constexpr double kMinNoise = 1e-6, kMaxNoise = 10.0;
 
 struct Objective {
-  const Eigen::MatrixXd* inputs = nullptr;
-  const Eigen::VectorXd* outputs = nullptr;
+  NllEvaluator* evaluator = nullptr;  // shared by every restart: its N x N buffers are reused
   int evaluations = 0;
   double best_value = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_theta;
@@ -31,8 +30,7 @@ double Evaluate(const std::vector<double>& x, std::vector<double>& grad, void* d
   auto* obj = static_cast<Objective*>(data);
   ++obj->evaluations;
   const Eigen::VectorXd theta = Eigen::Map<const Eigen::VectorXd>(x.data(), static_cast<Eigen::Index>(x.size()));
-  const NllResult r = NegativeLogMarginalLikelihood(*obj->inputs, *obj->outputs, FromLogHyperparameters(theta, 0.0),
-                                                    !grad.empty());
+  const NllResult r = obj->evaluator->Evaluate(FromLogHyperparameters(theta, 0.0), !grad.empty());
   if (!r.ok || (!grad.empty() && !r.gradient.allFinite())) {
     obj->opt->force_stop();
     return std::numeric_limits<double>::max();
@@ -96,6 +94,7 @@ GpFitResult FitGaussianProcess(const Eigen::MatrixXd& inputs, const Eigen::Vecto
   std::uniform_real_distribution<double> log_sig(std::log(0.1), std::log(10.0));
   std::uniform_real_distribution<double> log_noise(std::log(1e-3), std::log(0.5));
 
+  NllEvaluator evaluator(xs, ys);
   GpFitResult result;
   double best = std::numeric_limits<double>::infinity();
   Eigen::VectorXd best_theta;
@@ -107,8 +106,7 @@ GpFitResult FitGaussianProcess(const Eigen::MatrixXd& inputs, const Eigen::Vecto
 
     nlopt::opt opt(nlopt::LD_LBFGS, static_cast<unsigned>(np));
     Objective obj;
-    obj.inputs = &xs;
-    obj.outputs = &ys;
+    obj.evaluator = &evaluator;
     obj.opt = &opt;
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);

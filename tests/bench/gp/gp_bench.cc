@@ -1,4 +1,5 @@
-// GP benchmarks: NLL+gradient evaluation and training time per output vs N,
+// GP benchmarks: NLL+gradient evaluation (reused workspace, one-shot, value
+// only) and training time per output vs N,
 // batched prediction (mean + variance, 3 outputs) vs batch size, with the
 // point-by-point prediction as the in-run baseline.
 //   gp_bench [benchmark flags]
@@ -60,7 +61,22 @@ const RockMotionModel& Model(int n) {
   return *it->second;
 }
 
+// One NLL + gradient evaluation as the fit makes it: a reused NllEvaluator.
 void BM_NllWithGradient(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto& d = Data(n);
+  const Eigen::VectorXd y = d.outputs.col(0);
+  NllEvaluator evaluator(d.inputs, y);
+  for (auto _ : state) {
+    NllResult r = evaluator.Evaluate(TypicalHyperparameters()[0], true);
+    benchmark::DoNotOptimize(r.gradient.data());
+  }
+}
+BENCHMARK(BM_NllWithGradient)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+
+// The same through the one-shot NegativeLogMarginalLikelihood, which
+// allocates (and page-faults in) its two N x N buffers on every call.
+void BM_NllWithGradientOneShot(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const auto& d = Data(n);
   const Eigen::VectorXd y = d.outputs.col(0);
@@ -69,7 +85,20 @@ void BM_NllWithGradient(benchmark::State& state) {
     benchmark::DoNotOptimize(r.gradient.data());
   }
 }
-BENCHMARK(BM_NllWithGradient)->Arg(250)->Arg(500)->Arg(1000)->Arg(2000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NllWithGradientOneShot)->Arg(1000)->Unit(benchmark::kMillisecond);
+
+// The value alone (the factorisation, no K_y^-1).
+void BM_NllValueOnly(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto& d = Data(n);
+  const Eigen::VectorXd y = d.outputs.col(0);
+  NllEvaluator evaluator(d.inputs, y);
+  for (auto _ : state) {
+    NllResult r = evaluator.Evaluate(TypicalHyperparameters()[0], false);
+    benchmark::DoNotOptimize(r.value);
+  }
+}
+BENCHMARK(BM_NllValueOnly)->Arg(500)->Arg(1000)->Unit(benchmark::kMillisecond);
 
 // One output (dx_rb), 1 restart (the deterministic start), <= 100 evaluations.
 void BM_TrainOneOutput(benchmark::State& state) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <stdexcept>
 
 namespace rockex::gp {
 namespace {
@@ -57,6 +58,36 @@ TEST(CholeskyTest, InverseFromCholeskyEqualsTheDenseInverse) {
     Eigen::MatrixXd diff = (inv - expected).triangularView<Eigen::Lower>();
     EXPECT_LT(diff.cwiseAbs().maxCoeff(), 1e-12 * expected.cwiseAbs().maxCoeff()) << "n = " << n;
   }
+}
+
+// The allocation-free variants give the allocating ones' results: the in-place
+// factor equals LLT's lower triangle (with and without jitter), the in-place
+// inverse equals InverseFromCholesky's lower triangle.
+TEST(CholeskyTest, InPlaceVariantsEqualTheAllocatingOnes) {
+  for (int n : {3, 64, 130, 257}) {
+    const Eigen::MatrixXd a = Eigen::MatrixXd::Random(n, n);
+    Eigen::MatrixXd k = a * a.transpose() + n * Eigen::MatrixXd::Identity(n, n);
+    for (bool singular : {false, true}) {
+      if (singular) k = Eigen::MatrixXd::Ones(n, n);  // rank 1: needs jitter
+      Eigen::LLT<Eigen::MatrixXd> llt;
+      const CholeskyStatus s = FactorWithJitter(k, llt);
+      Eigen::MatrixXd factor = Eigen::MatrixXd::Constant(n, n, 7.0);
+      const CholeskyStatus t = FactorWithJitterInPlace(k, factor);
+      ASSERT_TRUE(s.ok && t.ok) << "n = " << n;
+      EXPECT_EQ(s.jitter, t.jitter) << "n = " << n;
+      EXPECT_EQ(singular, t.jitter > 0.0);
+      const Eigen::MatrixXd l = llt.matrixL();
+      const Eigen::MatrixXd l_in_place = factor.triangularView<Eigen::Lower>();
+      EXPECT_LT((l - l_in_place).cwiseAbs().maxCoeff(), 1e-14 * l.cwiseAbs().maxCoeff()) << "n = " << n;
+      if (singular) continue;
+      const Eigen::MatrixXd inv = InverseFromCholesky(l);
+      InverseFromCholeskyInPlace(factor);
+      const Eigen::MatrixXd diff = (inv - factor).triangularView<Eigen::Lower>();
+      EXPECT_LT(diff.cwiseAbs().maxCoeff(), 1e-14 * inv.cwiseAbs().maxCoeff()) << "n = " << n;
+    }
+  }
+  Eigen::MatrixXd wrong(2, 3);
+  EXPECT_THROW(FactorWithJitterInPlace(Eigen::MatrixXd::Identity(2, 2), wrong), std::invalid_argument);
 }
 
 }  // namespace
