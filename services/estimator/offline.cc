@@ -5,8 +5,9 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "estimator/cdr_reader.h"
 #include "estimator/dds_convert.h"
+#include "dds/raw.h"
+#include "dds/types.h"
 #include "recording/mcap_reader.h"
 
 namespace rockex::estimator {
@@ -19,6 +20,12 @@ bool TopicIs(std::string_view topic, std::string_view name) {
 }
 
 enum class Kind { kPose, kBucket, kCommand, kEpisode };
+
+// Decodes into `out`; false (counted as undecodable) when the bytes are not a T.
+template <class T>
+bool Decode(std::span<const uint8_t> bytes, dds::Owned<T>& out) {
+  return dds::DecodeCdr(bytes, out, nullptr);
+}
 
 }  // namespace
 
@@ -51,36 +58,36 @@ OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core
     if (it == kinds.end()) return;
     const int64_t now = static_cast<int64_t>(m.log_time_ns);
     ++stats.messages;
-    try {
-      switch (it->second) {
-        case Kind::kPose: {
-          rockex_RockPose s;
-          DecodeCdr(m.data, s);
-          core.OnRockPose(FromDds(s), now);
-          break;
-        }
-        case Kind::kBucket: {
-          rockex_BucketState s;
-          DecodeCdr(m.data, s);
-          core.OnBucketState(FromDds(s), now);
-          break;
-        }
-        case Kind::kCommand: {
-          rockex_BucketCommand s;
-          DecodeCdr(m.data, s);
-          core.OnCommand(FromDds(s), now);
-          break;
-        }
-        case Kind::kEpisode: {
-          rockex_EpisodeEvent s;
-          DecodeCdr(m.data, s);
-          core.OnEpisodeEvent(FromDds(s), now);
-          break;
-        }
+    bool ok = true;
+    switch (it->second) {
+      case Kind::kPose: {
+        dds::Owned<rockex_RockPose> s;
+        if ((ok = Decode(m.data, s))) core.OnRockPose(FromDds(*s), now);
+        break;
       }
-    } catch (const CdrError&) {
-      ++stats.undecodable;  // one bad sample does not end the run
+      case Kind::kBucket: {
+        dds::Owned<rockex_BucketState> s;
+        if ((ok = Decode(m.data, s))) core.OnBucketState(FromDds(*s), now);
+        break;
+      }
+      case Kind::kCommand: {
+        dds::Owned<rockex_BucketCommand> s;
+        if ((ok = Decode(m.data, s))) core.OnCommand(FromDds(*s), now);
+        break;
+      }
+      case Kind::kEpisode: {
+        dds::Owned<rockex_EpisodeEvent> s;
+        if ((ok = Decode(m.data, s))) {
+          core.OnEpisodeEvent(FromDds(*s), now);
+          if (s->kind == rockex_EPISODE_BEGIN &&
+              (stats.episodes.empty() || stats.episodes.back().episode != s->episode)) {
+            stats.episodes.push_back({s->episode, s->rock_id, s->rock_length_m, s->scenario});
+          }
+        }
+        break;
+      }
     }
+    if (!ok) ++stats.undecodable;  // one bad sample does not end the run
     core.Poll(now);
     drain();
   });

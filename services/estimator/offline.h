@@ -8,18 +8,30 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "estimator/estimator_core.h"
 
 namespace rockex::estimator {
 
-struct OfflineStats {
-  uint64_t messages = 0;      // rig messages fed to the core
-  uint64_t undecodable = 0;   // skipped: CdrError
-  uint64_t estimates = 0;
-  uint64_t stale = 0;
+// An EpisodeEvent BEGIN of the recording: which rock the episode had.
+struct RecordedEpisode {
+  uint32_t episode = 0;
+  std::string rock_id;
+  double rock_length_m = 0.0;  // ground truth lambda_r from the rig (0 when unknown)
+  std::string scenario;
 };
 
+struct OfflineStats {
+  uint64_t messages = 0;      // rig messages fed to the core
+  uint64_t undecodable = 0;   // skipped: the bytes do not decode as their type (dds::DecodeCdr)
+  uint64_t estimates = 0;
+  uint64_t stale = 0;
+  std::vector<RecordedEpisode> episodes;  // BEGIN events, in log order, repeats of the same episode dropped
+};
+
+// Samples are decoded by Cyclone's own CDR validation (dds::DecodeCdr, XCDR1
+// or XCDR2, either byte order); an undecodable one is counted and skipped.
 // Throws recording::McapError when the file cannot be read and
 // std::runtime_error when a rig channel is not CDR.
 OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core,

@@ -1,6 +1,7 @@
 // The estimator over a recording: an MCAP file of Cyclone-serialised rig
 // samples (as the recorder writes them) gives the same estimates as the
-// live event sequence, with the late mocap frame matched by its stamp.
+// live event sequence, with the late mocap frame matched by its stamp;
+// samples are decoded by dds::DecodeCdr, a malformed one is skipped.
 #include "estimator/offline.h"
 
 #include <gtest/gtest.h>
@@ -82,6 +83,49 @@ TEST(EstimateRecording, ReplaysARecordedEpisode) {
   EXPECT_EQ(got[1].stamp_ns, static_cast<int64_t>(2000 * kMs));
   EXPECT_NEAR(got[1].innovation(0), 0.01, 1e-9);  // predicted 0.18, measured 0.19
   EXPECT_TRUE(got[1].updated);
+}
+
+TEST(EstimateRecording, ReportsEpisodesAndSkipsUndecodableSamples) {
+  testing::LocalCdr cdr;
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("rockex_offline_bad_" + std::to_string(getpid()) + ".mcap")).string();
+  {
+    recording::McapWriter w(path);
+    const uint16_t s_ev = w.AddSchema({0, "rockex::EpisodeEvent", "omgidl", "// test"});
+    const uint16_t ev_ch = w.AddChannel({0, s_ev, "rig/t1/EpisodeEvent", "cdr", {}});
+    const uint16_t s_pose = w.AddSchema({0, "rockex::RockPose", "omgidl", "// test"});
+    const uint16_t pose_ch = w.AddChannel({0, s_pose, "rig/t1/RockPose", "cdr", {}});
+    rockex_EpisodeEvent ev{};
+    ev.episode = 7;
+    ev.kind = rockex_EPISODE_BEGIN;
+    std::strcpy(ev.scenario, "flat");
+    std::strcpy(ev.rock_id, "train_large");
+    ev.rock_length_m = 0.18;
+    w.Write(ev_ch, 1, 1 * kMs, 1 * kMs, cdr.Serialise(ev));
+    w.Write(ev_ch, 2, 2 * kMs, 2 * kMs, cdr.Serialise(ev));  // a transient-local repeat
+    rockex_RockPose pose{};
+    pose.tracking_valid = true;
+    std::vector<uint8_t> bytes = cdr.Serialise(pose);
+    w.Write(pose_ch, 3, 3 * kMs, 3 * kMs, std::vector<uint8_t>(bytes.begin(), bytes.end() - 9));  // truncated
+    std::vector<uint8_t> unknown = bytes;
+    unknown[0] = 0x7f;  // no such encapsulation
+    w.Write(pose_ch, 4, 4 * kMs, 4 * kMs, unknown);
+    w.Write(pose_ch, 5, 5 * kMs, 5 * kMs, std::vector<uint8_t>(bytes.begin(), bytes.begin() + 2));
+    w.Write(pose_ch, 6, 6 * kMs, 6 * kMs, bytes);
+    w.Close();
+  }
+  testing::StillRock model;
+  EstimatorCore core(model, EstimatorConfig{});
+  const OfflineStats stats = EstimateRecording(path, core, {});
+  std::filesystem::remove(path);
+  EXPECT_EQ(stats.messages, 6u);
+  EXPECT_EQ(stats.undecodable, 3u);
+  ASSERT_EQ(stats.episodes.size(), 1u);
+  EXPECT_EQ(stats.episodes[0].episode, 7u);
+  EXPECT_EQ(stats.episodes[0].rock_id, "train_large");
+  EXPECT_EQ(stats.episodes[0].rock_length_m, 0.18);
+  EXPECT_EQ(stats.episodes[0].scenario, "flat");
+  EXPECT_EQ(core.episode(), 7u);
 }
 
 TEST(EstimateRecording, MissingFileThrows) {

@@ -1,0 +1,272 @@
+// rockex-cli-requires: rockex_estimator_offline rockex_gp
+// `rockex lambda-study`: the paper's Fig. 6 (Sec. VI.B) on the simulator.
+// For each rock (default: the two training rocks), --trials episodes of
+// random forward motion as in the data collection (`rockex collect
+// --spawn-rig --sim-small`, run as a child: the full rig stack, the arm
+// driver's trajectories and the mocap bridge's noise, recorded to MCAP);
+// then the estimator service's own code path (EstimatorCore through
+// EstimateRecording, as `rockex estimate`) over every recording with a
+// local model; the lambda_r estimate per step is summarised across trials.
+// --recordings DIR skips the collection and uses existing recordings.
+//
+// Writes to --out: lambda_trials.csv (every trial, every step),
+// lambda_steps.csv (per rock and step: trials, mean, sd across trials, mean
+// filter sd), summary.json (figures at steps 0, 10, 20 and the last; the
+// time-averaged NIS against its 95 % chi-square bounds) and lambda_study.png
+// (services/cli/plots/lambda_study.py).
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <sstream>
+
+#include "cli/command.h"
+#include "cli/plot_script.h"
+#include "estimator/estimator_core.h"
+#include "estimator/lambda_study.h"
+#include "estimator/offline.h"
+#include "gp/model_file.h"
+#include "ukf/consistency.h"
+#include "util/process.h"
+
+namespace {
+using namespace rockex;
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+struct StudyOptions {
+  std::string model, out, recordings;
+  int trials = 30;
+  int steps = 25;
+  uint64_t seed = 6;
+  std::vector<std::string> rocks{"train_small", "train_large"};
+  std::string soil = "flat";
+  std::string length_range = "model";  // model | config
+  std::string noise_mode = "mean-point";
+  bool no_plot = false;
+  std::vector<std::string> collect_args;
+  estimator::EstimatorConfig config;
+};
+
+std::string SelfPath() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? std::string("rockex") : p.string();
+}
+
+// Runs `rockex collect` as a child, echoing its per-episode lines.
+void Collect(const StudyOptions& o, const util::CommonOptions& common, const fs::path& rec_dir) {
+  std::vector<std::string> argv{SelfPath(), "--domain", std::to_string(common.domain), "--rig", common.rig,
+                                "--log-level", "warn"};
+  if (!common.dds_config.empty()) {
+    argv.push_back("--dds-config");
+    argv.push_back(common.dds_config);
+  }
+  std::string rocks;
+  for (const auto& r : o.rocks) rocks += (rocks.empty() ? "" : ",") + r;
+  const std::vector<std::string> tail{"collect", "--spawn-rig", "--sim-small", "--episodes",
+                                      std::to_string(o.trials * static_cast<int>(o.rocks.size())), "--steps",
+                                      std::to_string(o.steps), "--rocks", rocks, "--soil", o.soil, "--seed",
+                                      std::to_string(o.seed), "--out", rec_dir.string()};
+  argv.insert(argv.end(), tail.begin(), tail.end());
+  argv.insert(argv.end(), o.collect_args.begin(), o.collect_args.end());
+  util::Process child(argv, {}, (rec_dir / "collect.stderr.log").string());
+  while (auto line = child.ReadLine(std::chrono::minutes(10))) std::printf("collect: %s\n", line->c_str()), std::fflush(stdout);
+  const auto rc = child.Wait(60s);
+  if (!rc || *rc != 0) {
+    throw std::runtime_error("rockex collect failed (exit " + (rc ? std::to_string(*rc) : std::string("?")) +
+                             "); see " + (rec_dir / "collect.stderr.log").string());
+  }
+}
+
+struct RockSummary {
+  std::string rock_id;
+  double true_length_m = 0.0;
+  std::vector<estimator::LambdaTrial> trials;
+  std::vector<estimator::LambdaStepStats> stats;
+};
+
+std::string Num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+std::string CsvNum(double v) {
+  if (!std::isfinite(v)) return "";
+  char b[40];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
+  if (o.length_range != "model" && o.length_range != "config") throw CLI::ValidationError("--length-range", "model | config");
+  const fs::path out(o.out);
+  fs::create_directories(out);
+  fs::path rec_dir = o.recordings.empty() ? out / "recordings" : fs::path(o.recordings);
+  if (o.recordings.empty()) {
+    fs::create_directories(rec_dir);
+    Collect(o, common, rec_dir);
+  }
+
+  const gp::LoadedModel loaded = gp::LoadModelFile(o.model);
+  estimator::EstimatorConfig config = o.config;
+  config.ukf.transition.noise_mode =
+      o.noise_mode == "weighted-mean" ? ukf::ProcessNoiseMode::kWeightedMean : ukf::ProcessNoiseMode::kAtMeanPoint;
+  if (o.length_range == "model") {
+    // The GP knows lambda_r only over its training range: outside it the
+    // prediction reverts to the prior mean, which "explains" a still rock.
+    config.ukf.transition.min_length_m = loaded.input_min(ukf::kLambdaR);
+    config.ukf.transition.max_length_m = loaded.input_max(ukf::kLambdaR);
+    config.initial_length_m = std::clamp(config.initial_length_m, config.ukf.transition.min_length_m,
+                                         config.ukf.transition.max_length_m);
+  }
+  std::printf("lambda-study: model %s (lambda_r trained on [%.3f, %.3f] m), filter range [%.3f, %.3f] m, "
+              "prior %.3f m (sd %.3f m), process noise %s\n",
+              loaded.file_hash.c_str(), loaded.input_min(ukf::kLambdaR), loaded.input_max(ukf::kLambdaR),
+              config.ukf.transition.min_length_m, config.ukf.transition.max_length_m, config.initial_length_m,
+              std::sqrt(config.initial_length_variance), o.noise_mode.c_str());
+
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(rec_dir)) {
+    if (entry.path().extension() == ".mcap") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::map<std::string, RockSummary> rocks;
+  std::vector<double> all_nis;
+  std::ofstream trials_csv(out / "lambda_trials.csv", std::ios::trunc);
+  trials_csv << "trial,episode,rock_id,true_length_m,step,lambda_r,var_lambda_r,nis\n";
+  int trial = 0;
+  for (const fs::path& file : files) {
+    estimator::EstimatorCore core(*loaded.model, config);
+    std::vector<estimator::Estimate> estimates;
+    const estimator::OfflineStats stats = estimator::EstimateRecording(
+        file.string(), core, [&](const estimator::Estimate& e) { estimates.push_back(e); });
+    for (const estimator::RecordedEpisode& ep : stats.episodes) {
+      std::vector<estimator::Estimate> mine;
+      for (const auto& e : estimates) {
+        if (e.episode == ep.episode) mine.push_back(e);
+      }
+      estimator::LambdaTrial t = estimator::TrialFromEstimates(mine, ep.rock_id, ep.rock_length_m);
+      if (t.length_m.size() < 2 || ep.rock_length_m <= 0.0) continue;  // never initialised or no truth
+      ++trial;
+      double sum_nis = 0.0;
+      int n_nis = 0;
+      for (std::size_t k = 0; k < t.length_m.size(); ++k) {
+        trials_csv << trial << ',' << ep.episode << ',' << ep.rock_id << ',' << CsvNum(ep.rock_length_m) << ',' << k
+                   << ',' << CsvNum(t.length_m[k]) << ',' << CsvNum(t.length_variance[k]) << ',' << CsvNum(t.nis[k])
+                   << '\n';
+        if (std::isfinite(t.nis[k])) {
+          all_nis.push_back(t.nis[k]);
+          sum_nis += t.nis[k];
+          ++n_nis;
+        }
+      }
+      const std::size_t last = t.length_m.size() - 1;
+      std::printf("trial %d: episode %u rock %s (%.3f m): %zu steps, lambda_r %.4f m (filter sd %.4f m), "
+                  "mean NIS %.2f over %d updates%s\n",
+                  trial, ep.episode, ep.rock_id.c_str(), ep.rock_length_m, last, t.length_m[last],
+                  std::sqrt(t.length_variance[last]), n_nis ? sum_nis / n_nis : 0.0, n_nis,
+                  stats.undecodable ? " (undecodable samples skipped)" : "");
+      std::fflush(stdout);
+      RockSummary& r = rocks[ep.rock_id];
+      r.rock_id = ep.rock_id;
+      r.true_length_m = ep.rock_length_m;
+      r.trials.push_back(std::move(t));
+    }
+  }
+  trials_csv.close();
+  if (rocks.empty()) throw std::runtime_error("no usable episode in " + rec_dir.string());
+
+  std::ofstream steps_csv(out / "lambda_steps.csv", std::ios::trunc);
+  steps_csv << "rock_id,true_length_m,step,trials,mean_m,sd_m,mean_filter_sd_m\n";
+  std::ostringstream json;
+  json << "{\n  \"model\": \"" << loaded.file_hash << "\",\n  \"prior_length_m\": " << Num(config.initial_length_m)
+       << ",\n  \"prior_sd_m\": " << Num(std::sqrt(config.initial_length_variance))
+       << ",\n  \"length_range_m\": [" << Num(config.ukf.transition.min_length_m) << ", "
+       << Num(config.ukf.transition.max_length_m) << "],\n  \"process_noise\": \"" << o.noise_mode
+       << "\",\n  \"rocks\": [";
+  bool first_rock = true;
+  for (auto& [id, r] : rocks) {
+    r.stats = estimator::LambdaStatsPerStep(r.trials);
+    for (const auto& s : r.stats) {
+      steps_csv << id << ',' << CsvNum(r.true_length_m) << ',' << s.step << ',' << s.trials << ',' << CsvNum(s.mean_m)
+                << ',' << CsvNum(s.sd_m) << ',' << CsvNum(s.mean_filter_sd_m) << '\n';
+    }
+    json << (first_rock ? "\n" : ",\n") << "    {\"rock_id\": \"" << id << "\", \"true_length_m\": "
+         << Num(r.true_length_m) << ", \"trials\": " << r.trials.size() << ", \"at_step\": [";
+    first_rock = false;
+    const int last = static_cast<int>(r.stats.size()) - 1;
+    std::vector<int> at;
+    for (int k : {0, 10, 20, last}) {
+      if (k <= last && std::find(at.begin(), at.end(), k) == at.end()) at.push_back(k);
+    }
+    bool first = true;
+    std::printf("%s (true %.3f m):", id.c_str(), r.true_length_m);
+    for (int k : at) {
+      const auto& s = r.stats[static_cast<std::size_t>(k)];
+      const double rel = (s.mean_m - r.true_length_m) / r.true_length_m;
+      json << (first ? "" : ", ") << "{\"step\": " << k << ", \"trials\": " << s.trials << ", \"mean_m\": "
+           << Num(s.mean_m) << ", \"sd_m\": " << Num(s.sd_m) << ", \"mean_filter_sd_m\": " << Num(s.mean_filter_sd_m)
+           << ", \"relative_error\": " << Num(rel) << "}";
+      first = false;
+      std::printf("  step %d: %.4f +- %.4f m (filter sd %.4f, %+.1f %%)", k, s.mean_m, s.sd_m, s.mean_filter_sd_m,
+                  100.0 * rel);
+    }
+    std::printf("\n");
+    json << "]}";
+  }
+  steps_csv.close();
+  const ukf::NisConsistency nis = ukf::AverageNisTest(all_nis, ukf::kMeasurementDim, 0.95);
+  json << "\n  ],\n  \"nis\": {\"samples\": " << nis.samples << ", \"average\": " << Num(nis.average_nis)
+       << ", \"lower_95\": " << Num(nis.lower) << ", \"upper_95\": " << Num(nis.upper)
+       << ", \"within\": " << (nis.within ? "true" : "false") << "}\n}\n";
+  std::ofstream(out / "summary.json", std::ios::trunc) << json.str();
+  std::printf("time-averaged NIS %.3f over %ld updates; 95 %% bounds [%.3f, %.3f] (chi2 %d dof): %s\n",
+              nis.average_nis, nis.samples, nis.lower, nis.upper, ukf::kMeasurementDim,
+              nis.within ? "consistent" : "OUTSIDE");
+  if (!o.no_plot) cli::RunPlotScript("lambda-study", "lambda_study.py", {out.string()});
+  std::printf("lambda-study: %d trials -> %s\n", trial, out.c_str());
+  return 0;
+}
+
+const cli::Registrar kLambdaStudy{
+    "lambda-study", "rock-length estimate over random forward motion on the simulator (paper Fig. 6)",
+    [](CLI::App& sub, const util::CommonOptions& common) {
+      auto o = std::make_shared<StudyOptions>();
+      auto& c = o->config;
+      sub.add_option("--model", o->model, "model file")->required()->check(CLI::ExistingFile);
+      sub.add_option("--out", o->out, "output directory")->required();
+      sub.add_option("--trials", o->trials, "trials per rock")->check(CLI::PositiveNumber)->capture_default_str();
+      sub.add_option("--steps", o->steps, "random forward increments per trial")->check(CLI::PositiveNumber)
+          ->capture_default_str();
+      sub.add_option("--seed", o->seed, "seed of the scenarios and motions (use one the model was not trained on)")
+          ->capture_default_str();
+      sub.add_option("--rocks", o->rocks, "rock ids")->delimiter(',')->capture_default_str();
+      sub.add_option("--soil", o->soil, "flat | disturbed")->capture_default_str();
+      sub.add_option("--recordings", o->recordings, "use these recordings instead of collecting")
+          ->check(CLI::ExistingDirectory);
+      sub.add_option("--collect-arg", o->collect_args, "extra `rockex collect` flag (repeat)");
+      sub.add_option("--initial-length-m", c.initial_length_m, "lambda_r prior mean (m)")->capture_default_str();
+      sub.add_option("--initial-length-var", c.initial_length_variance, "lambda_r prior variance (m^2)")
+          ->capture_default_str();
+      sub.add_option("--length-range", o->length_range,
+                     "model: lambda_r kept to the model's training range; config: --min/--max-length-m")
+          ->capture_default_str();
+      sub.add_option("--min-length-m", c.ukf.transition.min_length_m, "lambda_r range with --length-range config (m)")
+          ->capture_default_str();
+      sub.add_option("--max-length-m", c.ukf.transition.max_length_m, "lambda_r range with --length-range config (m)")
+          ->capture_default_str();
+      sub.add_option("--process-noise", o->noise_mode, "mean-point (eq. 17) | weighted-mean")
+          ->check(CLI::IsMember({"mean-point", "weighted-mean"}))
+          ->capture_default_str();
+      sub.add_flag("--no-plot", o->no_plot, "CSVs and summary.json only");
+      return [o, &common] { return RunStudy(*o, common); };
+    }};
+
+}  // namespace
