@@ -52,7 +52,8 @@ struct GpFitResult {
 
 // inputs: N x D (N >= 2, finite), outputs: N (finite). Throws
 // std::invalid_argument on bad sizes, non-finite data or options. Calls
-// `progress` after each restart. Cost: restarts x evaluations x O(N^3).
+// `progress` after each restart. Cost: restarts x evaluations x O(N^3); one
+// NllEvaluator (2 N^2 doubles of workspace) serves every evaluation.
 GpFitResult FitGaussianProcess(const Eigen::MatrixXd& inputs, const Eigen::VectorXd& outputs,
                                const FitOptions& options, const FitProgressFn& progress = {});
 
