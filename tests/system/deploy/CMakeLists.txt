@@ -11,3 +11,13 @@ add_test(NAME deploy_compose_config_test
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(deploy_compose_config_test PROPERTIES
   LABELS "integration;deploy" TIMEOUT 120 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+
+# For real on network namespaces (root): one model server, two rigs' campaigns
+# concurrently, partition isolation, unicast discovery, teardown on SIGINT,
+# cleanup of stale runs. About 90 s (a minute more on the first run, which
+# trains the model it caches in build/tests/deploy).
+add_test(NAME deploy_netns_system_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_system_test.sh
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy_netns_system_test PROPERTIES
+  LABELS "system;deploy" TIMEOUT 400 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
