@@ -8,8 +8,9 @@
 #     (NatNet body 1; rig2's is body 2), and the reverse, while the control
 #     monitors show each rig's traffic does reach the other's node;
 #  3. unicast discovery (cyclonedds-unicast.xml, no multicast) between
-#     compute and a rig, then Ctrl-C (SIGINT) tears the run down: no
-#     namespace, no process left;
+#     compute and a rig; the containers' health probe passes for each live
+#     service and fails for a rig that is not there; then Ctrl-C (SIGINT)
+#     tears the run down: no namespace, no process left;
 #  4. `cleanup` removes a stale run's namespaces and the processes in them.
 # Needs root and `ip netns`; exit 77 (ctest: skipped) otherwise.
 # Model: ROCKEX_DEPLOY_MODEL, else ROCKEX_TEST_TMP/model.pb from an earlier
@@ -116,10 +117,11 @@ t0=$SECONDS
 # A background job of a script ignores SIGINT; python restores it so the
 # runner sees Ctrl-C as from a terminal.
 "$py" - "$runner" "$id2" "$tmp/uni" "$bin" "$model" "$cache/soil" <<'EOF' >"$tmp/uni.log" 2>&1 || { cat "$tmp/uni.log"; fail "unicast run"; }
-import signal, subprocess, sys, time
+import os, signal, subprocess, sys, time
 runner, rid, out, bin_dir, model, soil = sys.argv[1:]
 p = subprocess.Popen([runner, "run", "--id", rid, "--out", out, "--bin", bin_dir, "--model", model,
-                      "--rigs", "rig1", "--controller", "scripted", "--dds", "unicast", "--hold", "--cache-dir", soil],
+                      "--rigs", "rig1", "--controller", "scripted", "--dds", "unicast", "--record", "--hold",
+                      "--cache-dir", soil],
                      stderr=subprocess.PIPE, text=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
 up = False
 deadline = time.time() + 90
@@ -140,6 +142,19 @@ if up:
     b = probe("compute", "--rig", "rig1", "echo", "BucketState", "--volatile", "--count", "1", "--timeout", "15")
     print(f"unicast: rig1 sees ModelStatus: {bool(a)}; compute sees rig1 BucketState: {bool(b)}")
     ok = bool(a) and bool(b)
+    # The containers' health probe (deploy/docker/healthcheck.sh) against
+    # the live services, and against a rig that does not exist.
+    health = os.path.join(os.path.dirname(runner), "..", "docker", "healthcheck.sh")
+    def healthy(node, service, rig="rig1"):
+        env = [f"ROCKEX_CLI={bin_dir}/rockex", f"ROCKEX_RIG={rig}", "ROCKEX_SERVER_ID=compute",
+               f"ROCKEX_RECORD_DIR={out}/rig1/recordings", "ROCKEX_HEALTH_WAIT_S=1"]
+        return subprocess.run([runner, "exec", rid, node, "env", *env, "sh", health, service],
+                              capture_output=True, timeout=30).returncode == 0
+    results = {sv: healthy("compute" if sv == "model_server" else "rig1", sv) for sv in
+               ("model_server", "rig_sim", "arm_driver", "mocap_bridge", "estimator", "optimizer", "recorder")}
+    ghost = healthy("rig1", "estimator", rig="rig9")
+    print(f"health probes: {results}; a rig9 estimator: {ghost}")
+    ok = ok and all(results.values()) and not ghost
 # The processes of the run, to check none outlives it.
 pids = []
 for ns in subprocess.run(["ip", "netns", "list"], capture_output=True, text=True).stdout.split("\n"):
@@ -155,7 +170,6 @@ except subprocess.TimeoutExpired:
     p.kill(); rest = p.communicate()[1]; ok = False
 print(rest, end="")
 print(f"runner exit {p.returncode}")
-import os
 alive = []
 for pid in pids:
     try:
@@ -167,7 +181,7 @@ if alive:
 sys.exit(0 if ok and p.returncode == 130 else 1)
 EOF
 cat "$tmp/uni.log"
-ok "unicast discovery between compute and rig1, SIGINT exits 130 ($((SECONDS - t0)) s)"
+ok "unicast discovery between compute and rig1, every health probe passes (and fails for a missing rig), SIGINT exits 130 ($((SECONDS - t0)) s)"
 [ -z "$(left_behind "$id2")" ] || fail "SIGINT left namespaces: $(left_behind "$id2")"
 grep -q "stopped after" "$tmp/uni/compute/logs/model_server.log" || fail "model server was not stopped cleanly on SIGINT"
 ok "SIGINT: no namespace, no process left; services stopped cleanly"
