@@ -26,11 +26,22 @@ namespace rockex::ukf {
 enum class ProcessNoiseMode { kAtMeanPoint, kWeightedMean };
 
 struct GpTransitionConfig {
-  ProcessNoiseMode noise_mode = ProcessNoiseMode::kAtMeanPoint;
+  // kWeightedMean by default: on the simulator (60 held-out trials of random
+  // forward motion, `rockex lambda-study`) the time-averaged NIS is 3.03,
+  // inside its 95 % bounds [2.88, 3.13], against 3.19 (outside) with
+  // kAtMeanPoint; the lambda_r estimates are the same to 1 mm. The mean point
+  // alone misses the GP variance at the spread-out sigma points (lambda_r
+  // sigma points sit +-sqrt(5) prior sd away), so the filter is overconfident.
+  ProcessNoiseMode noise_mode = ProcessNoiseMode::kWeightedMean;
   double bucket_angle_variance = 1e-6;  // sigma_theta^2 (rad^2): bucket angle tracking error per step
   double length_variance = 0.0;         // sigma_lambda^2 (m^2): 0 in the paper (constant rock)
-  double min_length_m = 0.01;           // lambda_r clamp for GP inputs, > 0
-  double max_length_m = 1.0;
+  // lambda_r range (GP-input clamp and, in GpUkf, mean projection), 0 <
+  // min < max: the rig's rocks, 0.05-0.22 m (paper Fig. 8; sim/rock.h
+  // kMin/kMaxRockLength_m). A wider range lets a closed loop drift to
+  // lengths no rock has (0.3-0.45 m seen for a 0.10 m rock) where the GP,
+  // trained on two lengths, only reverts to its prior mean.
+  double min_length_m = 0.05;
+  double max_length_m = 0.22;
 };
 
 class GpTransition final : public TransitionModel {

@@ -45,8 +45,8 @@ struct StudyOptions {
   uint64_t seed = 6;
   std::vector<std::string> rocks{"train_small", "train_large"};
   std::string soil = "flat";
-  std::string length_range = "model";  // model | config
-  std::string noise_mode = "mean-point";
+  std::string length_range = "config";  // config | model
+  std::string noise_mode = "weighted-mean";
   bool no_plot = false;
   std::vector<std::string> collect_args;
   estimator::EstimatorConfig config;
@@ -117,7 +117,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   const gp::LoadedModel loaded = gp::LoadModelFile(o.model);
   estimator::EstimatorConfig config = o.config;
   config.ukf.transition.noise_mode =
-      o.noise_mode == "weighted-mean" ? ukf::ProcessNoiseMode::kWeightedMean : ukf::ProcessNoiseMode::kAtMeanPoint;
+      o.noise_mode == "mean-point" ? ukf::ProcessNoiseMode::kAtMeanPoint : ukf::ProcessNoiseMode::kWeightedMean;
   if (o.length_range == "model") {
     // The GP knows lambda_r only over its training range: outside it the
     // prediction reverts to the prior mean, which "explains" a still rock.
@@ -256,13 +256,13 @@ const cli::Registrar kLambdaStudy{
       sub.add_option("--initial-length-var", c.initial_length_variance, "lambda_r prior variance (m^2)")
           ->capture_default_str();
       sub.add_option("--length-range", o->length_range,
-                     "model: lambda_r kept to the model's training range; config: --min/--max-length-m")
+                     "config: --min/--max-length-m (the estimator's range); model: the model's training range of lambda_r")
           ->capture_default_str();
       sub.add_option("--min-length-m", c.ukf.transition.min_length_m, "lambda_r range with --length-range config (m)")
           ->capture_default_str();
       sub.add_option("--max-length-m", c.ukf.transition.max_length_m, "lambda_r range with --length-range config (m)")
           ->capture_default_str();
-      sub.add_option("--process-noise", o->noise_mode, "mean-point (eq. 17) | weighted-mean")
+      sub.add_option("--process-noise", o->noise_mode, "weighted-mean (the estimator default) | mean-point (eq. 17 literally)")
           ->check(CLI::IsMember({"mean-point", "weighted-mean"}))
           ->capture_default_str();
       sub.add_flag("--no-plot", o->no_plot, "CSVs and summary.json only");

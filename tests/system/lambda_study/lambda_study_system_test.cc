@@ -83,7 +83,7 @@ std::string Slurp(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(f), {});
 }
 
-std::pair<int, std::string> Run(std::vector<std::string> argv) {
+std::pair<int, std::string> RunTool(std::vector<std::string> argv) {
   test::Process p(std::move(argv));
   std::string all;
   for (const auto& l : p.ReadAll(170s)) all += l + "\n";
@@ -100,7 +100,7 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
   const std::string domain = std::to_string(test::TestDomain());
   const std::string rig = "ls" + std::to_string(::getpid());
   const fs::path out = dir / "study";
-  const auto [rc, log] = Run({rockex, "--domain", domain, "--rig", rig, "--log-level", "warn", "lambda-study", "--model",
+  const auto [rc, log] = RunTool({rockex, "--domain", domain, "--rig", rig, "--log-level", "warn", "lambda-study", "--model",
                               model, "--trials", "2", "--steps", "4", "--seed", "11", "--out", out.string()});
   ASSERT_EQ(rc, 0) << log;
   int trial_lines = 0;
@@ -117,8 +117,8 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
     EXPECT_TRUE(std::isfinite(mean) && std::isfinite(sd) && std::isfinite(fsd)) << r.at("step");
     EXPECT_GE(sd, 0.0);
     EXPECT_GT(fsd, 0.0);
-    EXPECT_GE(mean, 0.10 - 1e-9);  // kept to the model's training range
-    EXPECT_LE(mean, 0.18 + 1e-9);
+    EXPECT_GE(mean, 0.05 - 1e-9);  // kept to the estimator's length range (the rig's rocks)
+    EXPECT_LE(mean, 0.22 + 1e-9);
     EXPECT_EQ(r.at("trials"), "2");
     if (r.at("step") == "0") {
       EXPECT_NEAR(mean, 0.15, 1e-9);  // the configured prior
@@ -143,7 +143,7 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
 
   // The estimation half alone, over the same recordings: the same numbers.
   const fs::path again = dir / "again";
-  const auto [rc2, log2] = Run({rockex, "lambda-study", "--model", model, "--recordings", (out / "recordings").string(),
+  const auto [rc2, log2] = RunTool({rockex, "lambda-study", "--model", model, "--recordings", (out / "recordings").string(),
                                 "--no-plot", "--out", again.string()});
   ASSERT_EQ(rc2, 0) << log2;
   EXPECT_EQ(Slurp(again / "lambda_steps.csv"), Slurp(out / "lambda_steps.csv"));
