@@ -8,7 +8,8 @@
      An unresolvable peer is skipped with a log line; unset ones fall back to
      localhost (this host's own other participants).
        ROCKEX_DDS_INTERFACE  interface to use (default eth0)
-       ROCKEX_PEER_COMPUTE, ROCKEX_PEER_RIG1, ROCKEX_PEER_RIG2, ROCKEX_PEER_EXTRA
+       ROCKEX_PEER_COMPUTE, ROCKEX_PEER_COMPUTE2 (a second model-server replica),
+       ROCKEX_PEER_RIG1, ROCKEX_PEER_RIG2, ROCKEX_PEER_EXTRA
                              host names or IPv4 addresses of the other nodes -->
 <CycloneDDS xmlns="https://cdds.io/config">
   <Domain Id="any">
@@ -24,6 +25,7 @@
       <Peers>
         <Peer Address="localhost"/>
         <Peer Address="${ROCKEX_PEER_COMPUTE:-localhost}"/>
+        <Peer Address="${ROCKEX_PEER_COMPUTE2:-localhost}"/>
         <Peer Address="${ROCKEX_PEER_RIG1:-localhost}"/>
         <Peer Address="${ROCKEX_PEER_RIG2:-localhost}"/>
         <Peer Address="${ROCKEX_PEER_EXTRA:-localhost}"/>

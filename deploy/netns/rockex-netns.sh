@@ -31,6 +31,8 @@
 #   --bin DIR            rockex binaries (default: ROCKEX_BIN or build/bin)
 #   --cache-dir DIR      rig_sim settled-soil cache (default /tmp/rockex-soil-cache)
 #   --hold               after start, wait for SIGINT/SIGTERM instead of running campaigns
+#   --replicas N         model-server replicas, one per node compute, compute2, ... (default 1);
+#                        clients pick a live one and fail over (pids in STATE/pids/<node>.model_server)
 # Each rig's rock is NatNet body <rig index> (rig1: 1, rig2: 2), so a sample of
 # one rig in another's partition is recognisable.
 # Exit status of run: 0 when every rig's campaign wrote summary.json, else 1.
@@ -146,6 +148,8 @@ make_topology() {
   ip -n "$br" link add br0 type bridge mcast_snooping 0
   ip -n "$br" link set br0 up
   add_node compute 1
+  local r
+  for ((r = 2; r <= replicas; r++)); do add_node "compute$r" "$r"; done
   local k=0 rig
   for rig in $rigs; do
     k=$((k + 1))
@@ -155,18 +159,27 @@ make_topology() {
 
 # --- services -------------------------------------------------------------------
 
-# in NODE CMD...: run CMD in NODE with the DDS environment of this run.
-in_node() {
+# node_cmd NODE CMD...: NODE_CMD becomes CMD run in NODE with the DDS
+# environment of this run. Run as "${NODE_CMD[@]}" & so that $! is the
+# service's own pid (ip and env exec into it; a backgrounded function would
+# be a subshell around it).
+node_cmd() {
   local node=$1; shift
   local peers=(ROCKEX_PEER_COMPUTE="${node_addr[compute]}")
+  [ -z "${node_addr[compute2]:-}" ] || peers+=(ROCKEX_PEER_COMPUTE2="${node_addr[compute2]}")
   local k=0 rig
   for rig in $rigs; do
     k=$((k + 1))
     case $k in 1) peers+=(ROCKEX_PEER_RIG1="${node_addr[$rig]}") ;; 2) peers+=(ROCKEX_PEER_RIG2="${node_addr[$rig]}") ;;
                3) peers+=(ROCKEX_PEER_EXTRA="${node_addr[$rig]}") ;; esac
   done
-  ip netns exec "$(ns_name "$id" "$node")" env ROCKEX_DOMAIN="$domain" ROCKEX_DDS_INTERFACE=rx0 \
-    CYCLONEDDS_URI="file://$repo/deploy/docker/cyclonedds-$dds.xml" "${peers[@]}" "$@"
+  NODE_CMD=(ip netns exec "$(ns_name "$id" "$node")" env ROCKEX_DOMAIN="$domain" ROCKEX_DDS_INTERFACE=rx0
+            CYCLONEDDS_URI="file://$repo/deploy/docker/cyclonedds-$dds.xml" "${peers[@]}" "$@")
+}
+# in_node NODE CMD...: run it in the foreground.
+in_node() {
+  node_cmd "$@"
+  "${NODE_CMD[@]}"
 }
 
 # start NODE SERVICE CMD...: in the background, log to OUT/NODE/logs/SERVICE.log.
@@ -174,7 +187,8 @@ start() {
   local node=$1 service=$2; shift 2
   local logf="$out/$node/logs/$service.log"
   mkdir -p "$out/$node/logs"
-  in_node "$node" "$@" >"$logf" 2>&1 &
+  node_cmd "$node" "$@"
+  "${NODE_CMD[@]}" >"$logf" 2>&1 &
   echo $! >"$state/pids/$node.$service"
 }
 
@@ -204,9 +218,17 @@ train_model() {
   model="$dir/model.pb"
 }
 
+# One replica per compute node; server id = node name.
 start_compute() {
-  start compute model_server "$bin/rockex-model_server" --model "$model" --server-id compute --log-level info
-  wait_log compute model_server "serving Predict" 30
+  local r node
+  for ((r = 1; r <= replicas; r++)); do
+    node=compute; [ "$r" -eq 1 ] || node=compute$r
+    start "$node" model_server "$bin/rockex-model_server" --model "$model" --server-id "$node" --log-level info
+  done
+  for ((r = 1; r <= replicas; r++)); do
+    node=compute; [ "$r" -eq 1 ] || node=compute$r
+    wait_log "$node" model_server "serving Predict" 30
+  done
 }
 
 # The services rockex campaign's RigStack spawns, with the same arguments,
@@ -224,14 +246,14 @@ start_rig() {
   if [ "$monitor" -eq 1 ]; then
     # What this rig's estimator can receive: RockPose in partition rig/<rig>,
     # and, as a control, the other rig's partition heard from this node.
-    in_node "$rig" "$bin/rockex" --rig "$rig" --log-level warn echo RockPose --volatile \
-      >"$out/$rig/RockPose.jsonl" 2>"$out/$rig/logs/monitor.log" &
+    node_cmd "$rig" "$bin/rockex" --rig "$rig" --log-level warn echo RockPose --volatile
+    "${NODE_CMD[@]}" >"$out/$rig/RockPose.jsonl" 2>"$out/$rig/logs/monitor.log" &
     echo $! >"$state/pids/$rig.monitor"
     local other
     other=$(next_rig "$rig")
     if [ "$other" != "$rig" ]; then
-      in_node "$rig" "$bin/rockex" --rig "$other" --log-level warn echo RockPose --volatile --count 20 \
-        >"$out/$rig/RockPose.from-$other.jsonl" 2>>"$out/$rig/logs/monitor.log" &
+      node_cmd "$rig" "$bin/rockex" --rig "$other" --log-level warn echo RockPose --volatile --count 20
+      "${NODE_CMD[@]}" >"$out/$rig/RockPose.from-$other.jsonl" 2>>"$out/$rig/logs/monitor.log" &
       echo $! >"$state/pids/$rig.monitor-$other"
     fi
   fi
@@ -267,7 +289,7 @@ next_rig() {
 # --- run ------------------------------------------------------------------------
 
 cmd_run() {
-  id="" out="" rigs="rig1 rig2" model="" train=0 controller=gp trials=2 max_steps=80 trial_timeout=300
+  id="" out="" rigs="rig1 rig2" replicas=1 model="" train=0 controller=gp trials=2 max_steps=80 trial_timeout=300
   dds=multicast domain=0 record=0 monitor=0 hold=0
   bin=${ROCKEX_BIN:-$repo/build/bin} cache_dir=/tmp/rockex-soil-cache
   while [ $# -gt 0 ]; do
@@ -288,6 +310,7 @@ cmd_run() {
       --bin) bin=$2; shift ;;
       --cache-dir) cache_dir=$2; shift ;;
       --hold) hold=1 ;;
+      --replicas) replicas=$2; shift ;;
       *) die "unknown option '$1' (see the header of $0)" ;;
     esac
     shift
@@ -295,6 +318,8 @@ cmd_run() {
   [ "$(id -u)" -eq 0 ] || die "needs root (network namespaces)"
   ip netns list >/dev/null 2>&1 || die "'ip netns' is not available (iproute2)"
   case $dds in multicast|unicast) ;; *) die "--dds multicast|unicast" ;; esac
+  [[ "$replicas" =~ ^[1-9]$ ]] || die "--replicas 1..9"
+  [ "$dds" = multicast ] || [ "$replicas" -le 2 ] || die "--dds unicast has peer slots for 2 replicas"
   case $controller in gp|scripted) ;; *) die "--controller gp|scripted" ;; esac
   [ -x "$bin/rockex" ] || die "no rockex binaries in $bin (--bin)"
   [[ "$id" =~ ^[A-Za-z0-9]{0,8}$ ]] || die "--id: at most 8 letters and digits"
@@ -340,9 +365,9 @@ cmd_run() {
   declare -A cpid=()
   for rig in $rigs; do
     mkdir -p "$out/$rig/campaign"
-    in_node "$rig" "$bin/rockex" --rig "$rig" campaign --no-spawn --controller "$controller" --small \
-      --trials "$trials" --trial-timeout "$trial_timeout" --out "$out/$rig/campaign" \
-      >"$out/$rig/campaign.log" 2>&1 &
+    node_cmd "$rig" "$bin/rockex" --rig "$rig" campaign --no-spawn --controller "$controller" --small \
+      --trials "$trials" --trial-timeout "$trial_timeout" --out "$out/$rig/campaign"
+    "${NODE_CMD[@]}" >"$out/$rig/campaign.log" 2>&1 &
     cpid[$rig]=$!
   done
   local failed=0 rc
