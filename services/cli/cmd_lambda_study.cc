@@ -8,6 +8,11 @@
 // EstimateRecording, as `rockex estimate`) over every recording with a
 // local model; the lambda_r estimate per step is summarised across trials.
 // --recordings DIR skips the collection and uses existing recordings.
+// Why recordings rather than sim::World in-process: the trials then see what
+// the training data saw (the arm driver's servo trajectories, the mocap
+// bridge's noise and timing, step-end pose matching) and the estimator runs
+// exactly as the service and `rockex estimate` run it; the recordings stay
+// behind for re-running the filter with other settings in seconds.
 //
 // Writes to --out: lambda_trials.csv (every trial, every step),
 // lambda_steps.csv (per rock and step: trials, mean, sd across trials, mean

@@ -35,6 +35,7 @@ void Validate(const EstimatorConfig& c) {
       !(c.model_max_dl_m > 0.0)) {
     throw std::invalid_argument("EstimatorConfig: tolerances, waits and model_max_dl_m must be >= 0 (> 0)");
   }
+  if (std::isnan(c.nis_gate)) throw std::invalid_argument("EstimatorConfig: nis_gate is NaN");
 }
 
 }  // namespace
@@ -217,6 +218,12 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
 
   const ukf::Command u(a.phi_rad, a.dL_b_m, a.dtheta_b_rad);
   const ukf::GpUkfStepResult r = ukf_.Step(u, z);
+  if (r.updated && config_.nis_gate > 0.0 && r.nis > config_.nis_gate) {
+    Anchor(*z, end.theta_rad, length_m, length_var);
+    Emit(step, stamp, true, false, r.innovation, r.nis,
+         Fmt("innovation gated (NIS %.1f): re-anchored on the measurement, lambda_r kept", r.nis));
+    return;
+  }
   if (!r.predicted) {
     if (z) Anchor(*z, end.theta_rad, length_m, length_var);
     Emit(step, stamp, false, true, no_innovation, 0.0, "prediction failed: " + r.status.error);

@@ -22,6 +22,9 @@
 //    with stale = true and the reason, never as fresh; the position is
 //    re-anchored on the measurement (lambda_r kept) so the next step starts
 //    from where the rock is.
+//  - An update with NIS > nis_gate is undone: re-anchor on the measurement
+//    with lambda_r and its variance from before the step (the estimate
+//    carries the rejected innovation and NIS, reason "innovation gated").
 //  - A step with dL_b > model_max_dl_m (a scripted approach or scoop move,
 //    far outside the training range) does not go through the GP: re-anchor
 //    on the measurement, or without one shift the position as if the rock
@@ -56,7 +59,16 @@ struct EstimatorConfig {
   double pose_tolerance_s = 0.005;         // half a mocap period (100 Hz), >= 0
   double pose_wait_s = 0.5;                // bounded wait for the step-end pose (caller's clock), >= 0
   double pose_buffer_s = 5.0;              // rig-clock window of buffered poses, > 0
-  double model_max_dl_m = 0.05;            // steps longer than this bypass the GP, > 0
+  // Steps longer than this bypass the GP, > 0. The model's dL_b domain is
+  // collect's increments, dL_b <= hypot(0.02, 0.01) = 0.022 m (the
+  // controller's dL_max is 0.02 m): a longer step is an extrapolation (a
+  // 0.04 m scripted move once threw lambda_r from 0.15 to 0.48 m in a step).
+  double model_max_dl_m = 0.025;
+  // Innovation gate: an update whose NIS exceeds this (chi2(3) 0.9999
+  // quantile = 21.11) is a step the model cannot explain; it is not fused,
+  // the position is re-anchored on the measurement and lambda_r kept. <= 0
+  // disables the gate.
+  double nis_gate = 21.11;
   int32_t body_id = -1;                    // RockPose body to track; -1: any
 };
 

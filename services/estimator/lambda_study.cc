@@ -37,8 +37,9 @@ LambdaTrial TrialFromEstimates(const std::vector<Estimate>& estimates, std::stri
       t.length_m.push_back(e.mean(ukf::kLambdaR));
       t.length_variance.push_back(e.covariance(ukf::kLambdaR, ukf::kLambdaR));
     }
-    // NIS only for a GP-UKF update (not the initialisation or a re-anchor, which report 0).
-    t.nis.push_back(k > 0 && e.updated && !e.stale && e.nis > 0.0 ? e.nis : nan);
+    // NIS of every GP-UKF update, gated ones included (the initialisation,
+    // re-anchors and predict-only steps report 0).
+    t.nis.push_back(k > 0 && !e.stale && e.nis > 0.0 ? e.nis : nan);
   }
   return t;
 }

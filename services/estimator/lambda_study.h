@@ -19,7 +19,7 @@ struct LambdaTrial {
   double true_length_m = 0.0;
   std::vector<double> length_m;         // lambda_r mean after step k
   std::vector<double> length_variance;  // its filter variance (m^2)
-  std::vector<double> nis;              // NaN when step k fused no measurement (and at step 0)
+  std::vector<double> nis;              // NIS of step k's update (also a gated one); NaN without one and at step 0
 };
 
 // The trial of one episode's estimates, in order: the run from the first

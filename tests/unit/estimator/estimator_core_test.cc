@@ -128,6 +128,23 @@ TEST_F(EstimatorCoreTest, WaitsForTheDelayedStepEndPoseAndIgnoresOlderFrames) {
   EXPECT_EQ(model_.calls, 1);  // all sigma points in one batch
 }
 
+TEST_F(EstimatorCoreTest, AStepTheModelCannotExplainIsGatedAndKeepsTheLength) {
+  Initialise();
+  rx_ += 0.10;  // the rock jumps 10 cm while the model says it stays
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Pose(2000 * kMs);
+  const auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  const Estimate& e = es[0];
+  EXPECT_NE(e.reason.find("innovation gated"), std::string::npos) << e.reason;
+  EXPECT_GT(e.nis, core_.config().nis_gate);
+  EXPECT_NEAR(e.innovation(0), 0.10, 1e-9);   // predicted 0.18, measured 0.28
+  EXPECT_NEAR(e.mean(0), 0.60 - 0.32, 1e-12);  // re-anchored on the measurement
+  EXPECT_NEAR(e.mean(4), 0.15, 1e-12);         // lambda_r and its variance as before the step
+  EXPECT_NEAR(e.covariance(4, 4), 2.5e-3, 1e-15);
+  EXPECT_FALSE(e.stale);
+}
+
 TEST_F(EstimatorCoreTest, UsesTheClosestFrameWithinToleranceNotTheFirstAfter) {
   Initialise();
   Pose(1996 * kMs);   // 4 ms early: the closest
