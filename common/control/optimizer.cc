@@ -75,6 +75,7 @@ CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfi
       !(config_.start_separation >= 0.0)) {
     throw std::invalid_argument("CaptureOptimizer: invalid optimizer settings");
   }
+  set_domain(config_.domain);
   lower_ << b.phi_min_rad, 0.0, b.dtheta_min_rad;
   upper_ << b.phi_max_rad, b.dl_max_m, b.dtheta_max_rad;
   const Eigen::Vector3d span = upper_ - lower_;
@@ -92,18 +93,42 @@ CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfi
   }
 }
 
+void CaptureOptimizer::set_domain(const StateDomain& domain) {
+  if (domain.min.hasNaN() || domain.max.hasNaN() || (domain.max - domain.min).minCoeff() < 0.0) {
+    throw std::invalid_argument("CaptureOptimizer: invalid state domain (NaN or min > max)");
+  }
+  config_.domain = domain;
+}
+
 OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
   if (!x_hat.allFinite()) throw std::invalid_argument("CaptureOptimizer::Optimize: non-finite estimate");
   OptimizeResult result;
   const double x_rb = x_hat(ukf::kXrb), z_rb = x_hat(ukf::kZrb);
-  const Eigen::Vector3d span = (upper_ - lower_).cwiseMax(1e-12);
+  // The model is asked at the estimate clamped into its domain; dtheta_b is
+  // narrowed so theta_b stays (or moves back) inside it.
+  const RockState x_query = x_hat.cwiseMax(config_.domain.min).cwiseMin(config_.domain.max);
+  Eigen::Vector3d lower = lower_, upper = upper_;
+  {
+    const double theta_b = x_hat(ukf::kThetaB);
+    const double lo = config_.domain.min(ukf::kThetaB) - theta_b, hi = config_.domain.max(ukf::kThetaB) - theta_b;
+    // [lower, upper] intersected with [lo, hi]; when they do not meet, the
+    // bound of [lower, upper] nearest to the range.
+    lower(2) = std::min(std::max(lower_(2), lo), upper_(2));
+    upper(2) = std::max(std::min(upper_(2), hi), lower_(2));
+    if (lower(2) > upper(2)) {
+      if (hi < lower_(2)) lower(2) = upper(2) = lower_(2);
+      else lower(2) = upper(2) = upper_(2);
+    }
+  }
+  const Eigen::Vector3d span = (upper - lower).cwiseMax(1e-12);
+  const Eigen::Vector3d full_span = (upper_ - lower_).cwiseMax(1e-12);
 
   Eigen::MatrixXd inputs;
   gp::BatchPrediction pred;
   // Evaluates the commands in `us` (rows) in one batched call.
   auto evaluate = [&](const Eigen::MatrixXd& us, std::vector<Point>& out) -> bool {
     inputs.resize(us.rows(), gp::kInputDim);
-    for (Eigen::Index i = 0; i < us.rows(); ++i) inputs.row(i) << x_hat.transpose(), us.row(i);
+    for (Eigen::Index i = 0; i < us.rows(); ++i) inputs.row(i) << x_query.transpose(), us.row(i);
     ++result.predict_calls;
     ++total_predict_calls_;
     result.evaluations += static_cast<int>(us.rows());
@@ -145,8 +170,13 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
     return true;
   };
 
+  // The candidate set, with its dtheta_b column mapped into this step's range.
+  Eigen::MatrixXd candidates = candidates_;
+  candidates.col(2) = ((candidates_.col(2).array() - lower_(2)) * ((upper(2) - lower(2)) / full_span(2)) + lower(2))
+                          .cwiseMax(lower(2))
+                          .cwiseMin(upper(2));
   std::vector<Point> evaluated;
-  if (!evaluate(candidates_, evaluated)) return result;
+  if (!evaluate(candidates, evaluated)) return result;
   std::vector<int> order(evaluated.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return evaluated[a].cost < evaluated[b].cost; });
@@ -183,8 +213,8 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
       for (double factor : kRadiusFactors) {
         const double radius = std::min(factor * s.radius, 1.0);
         for (int k = 0; k < 3; ++k) {
-          lo[k] = std::min(std::max(lower_(k) - s.at.u(k), -radius * span(k)), 0.0);
-          hi[k] = std::max(std::min(upper_(k) - s.at.u(k), radius * span(k)), 0.0);
+          lo[k] = std::min(std::max(lower(k) - s.at.u(k), -radius * span(k)), 0.0);
+          hi[k] = std::max(std::min(upper(k) - s.at.u(k), radius * span(k)), 0.0);
           d[k] = 0.0;
         }
         sub.set_lower_bounds(lo);
@@ -196,7 +226,7 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
           // NLopt gave up (roundoff on a flat model): d holds its last iterate.
         }
         const Eigen::Vector3d step(d[0], d[1], d[2]);
-        us.row(rows++) = (s.at.u + step).cwiseMax(lower_).cwiseMin(upper_).transpose();
+        us.row(rows++) = (s.at.u + step).cwiseMax(lower).cwiseMin(upper).transpose();
       }
       const Eigen::Vector3d full = us.row(s.first_trial).transpose() - s.at.u;
       if (full.cwiseQuotient(span).cwiseAbs().maxCoeff() < 1e-12) {

@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -33,16 +34,36 @@
 
 namespace rockex::control {
 
+// phi defaults to forward motions, [-pi/2, pi/2]: what `rockex collect` (and
+// the paper's data collection) trains the model on; a command outside the
+// training commands asks the GP to extrapolate, and an argmin over an
+// extrapolating model picks whatever it gets wrong.
 struct CommandBounds {
-  double phi_min_rad = -std::numbers::pi;  // direction of motion, atan2(dz_b, dx_b)
-  double phi_max_rad = std::numbers::pi;
+  double phi_min_rad = -std::numbers::pi / 2;  // direction of motion, atan2(dz_b, dx_b)
+  double phi_max_rad = std::numbers::pi / 2;
   double dl_max_m = 0.02;                  // 0 <= dL_b <= dl_max_m (paper: 0.02 m)
   double dtheta_min_rad = -0.05;           // bucket rotation per step
   double dtheta_max_rad = 0.05;
 };
 
+// Where the model was trained, for the state part of xi = [x_rb, z_rb,
+// theta_r, theta_b, lambda_r, ...]. A GP far outside its training inputs
+// predicts its prior for every command, which makes J flat and the argmin
+// arbitrary (a rotation at its bound, step after step, walked theta_b out of
+// range in closed loop). So Optimize queries the model at the estimate
+// clamped into [state_min, state_max] (J itself uses the true x_rb, z_rb),
+// and narrows the dtheta_b bounds so that theta_b + dtheta_b stays inside
+// [state_min(3), state_max(3)]; from outside, only rotations back toward
+// the range are allowed. Unbounded (+-inf) by default; e.g. the training
+// ranges of the model file (gp::LoadedModel::input_min/max).
+struct StateDomain {
+  RockState min = RockState::Constant(-std::numeric_limits<double>::infinity());
+  RockState max = RockState::Constant(std::numeric_limits<double>::infinity());
+};
+
 struct OptimizerConfig {
   CommandBounds bounds;
+  StateDomain domain;
   int candidate_count = 128;     // >= 17 (16 directions + zero move), points in the batched first call
   int refine_starts = 4;         // >= 0; 0 = candidates only
   int max_predict_calls = 5;     // >= 1, per Optimize
@@ -70,12 +91,16 @@ class CaptureOptimizer {
   CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfig config);
 
   // Throws std::invalid_argument on a non-finite x_hat. A failed Predict is
-  // returned as ok = false with the reason (no command).
+  // returned as ok = false with the reason (no command). See StateDomain for
+  // how x_hat outside the model's domain is handled.
   OptimizeResult Optimize(const RockState& x_hat);
 
   // Candidate commands of step 1 (candidate_count x 3, one u per row).
   const Eigen::MatrixXd& candidates() const { return candidates_; }
   const OptimizerConfig& config() const { return config_; }
+  // Replaces the state domain (e.g. when the model server swaps models).
+  // Throws std::invalid_argument on NaN or min > max.
+  void set_domain(const StateDomain& domain);
   long total_predict_calls() const { return total_predict_calls_; }
 
  private:

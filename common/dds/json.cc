@@ -140,7 +140,7 @@ json ToJson(const rockex_ControllerState& s) {
 json ToJson(const rockex_ModelStatus& s) {
   json j;
   S(server_id); F(stamp_ns); F(ready); S(model_id); F(model_version); F(training_size); F(max_batch);
-  F(requests_served); F(load_rps);
+  F(requests_served); F(load_rps); A(input_min); A(input_max);
   return j;
 }
 json ToJson(const rockex_PredictRequest& s) {

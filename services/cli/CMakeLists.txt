@@ -28,6 +28,6 @@ foreach(_lib rockex_dds rockex_gp rockex_rig rockex_ukf rockex_control rockex_na
     list(APPEND _libs ${_lib})
   endif()
 endforeach()
-rockex_executable(NAME rockex SOURCES main.cc rig_stack.cc ${_cmds} DEPS ${_libs})
+rockex_executable(NAME rockex SOURCES main.cc rig_stack.cc plot_script.cc ${_cmds} DEPS ${_libs})
 target_compile_definitions(rockex PRIVATE ROCKEX_VERSION="${PROJECT_VERSION}")
 target_include_directories(rockex PRIVATE ${CMAKE_SOURCE_DIR}/services)

@@ -13,9 +13,9 @@
 #include <iostream>
 #include <numeric>
 #include <random>
-#include <unistd.h>
 
 #include "cli/command.h"
+#include "cli/plot_script.h"
 #include "gp/metrics.h"
 #include "gp/rock_motion_model.h"
 #include "rig/dataset.h"
@@ -69,46 +69,7 @@ void Score(const Eigen::MatrixXd& xtr, const Eigen::MatrixXd& ytr, const Eigen::
   }
 }
 
-fs::path FindPlotScript() {
-  const fs::path rel = fs::path("services") / "cli" / "plots" / "eval_plots.py";
-  std::vector<fs::path> candidates;
-  if (const char* src = std::getenv("ROCKEX_SOURCE"); src != nullptr && *src != '\0') candidates.push_back(fs::path(src) / rel);
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path dir = exe.parent_path();  // <build>/bin
-    candidates.push_back(dir / "plots" / "eval_plots.py");
-    candidates.push_back(dir / ".." / "share" / "rockex" / "plots" / "eval_plots.py");
-    for (fs::path up = dir; !up.empty() && up != up.root_path(); up = up.parent_path()) {
-      candidates.push_back(up / rel);
-      // A build tree records its source directory.
-      std::ifstream cache(up / "CMakeCache.txt");
-      for (std::string line; std::getline(cache, line);) {
-        if (line.rfind("CMAKE_HOME_DIRECTORY:INTERNAL=", 0) == 0) candidates.push_back(fs::path(line.substr(30)) / rel);
-      }
-    }
-  }
-  for (const auto& c : candidates) {
-    if (fs::exists(c, ec)) return c;
-  }
-  return {};
-}
-
-void DrawPlots(const fs::path& out) {
-  const fs::path script = FindPlotScript();
-  if (script.empty()) {
-    std::cerr << "eval: plot script services/cli/plots/eval_plots.py not found (set ROCKEX_SOURCE); CSVs written, "
-                 "no PNGs\n";
-    return;
-  }
-  if (access("/usr/bin/python3", X_OK) != 0) {
-    std::cerr << "eval: /usr/bin/python3 not found; CSVs written, no PNGs\n";
-    return;
-  }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out.string() + "'";
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) std::cerr << "eval: plotting failed (matplotlib missing?); CSVs written, no PNGs\n";
-}
+void DrawPlots(const fs::path& out) { rockex::cli::RunPlotScript("eval", "eval_plots.py", {out.string()}); }
 
 int RunEval(EvalArgs a) {
   using namespace rockex;

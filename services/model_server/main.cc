@@ -104,6 +104,10 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
     s->max_batch = limits.max_batch;
     s->requests_served = served_requests.load();
     s->load_rps = load_rps;
+    for (int d = 0; d < 8; ++d) {
+      s->input_min[d] = cur.model->input_min[d];
+      s->input_max[d] = cur.model->input_max[d];
+    }
     status.Write(*s);
   };
 

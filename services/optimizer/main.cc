@@ -3,7 +3,11 @@
 // in; BucketCommand and ControllerState out, one command in flight at a
 // time. The logic is OptimizerCore; this file only wires DDS and the clock.
 #include <chrono>
+#include <cmath>
+#include <map>
 #include <memory>
+#include <optional>
+#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -35,6 +39,68 @@ struct Options {
   bool start = false;
   uint32_t episode = 1;
   bool exit_after_episode = false;
+  bool use_model_domain = true;
+};
+
+// The model's state domain from a ModelStatus (the training range of the
+// first five inputs of xi); nullopt when the status carries none (an older
+// server publishes zeros) or it is malformed.
+std::optional<control::StateDomain> DomainOf(const rockex_ModelStatus& s) {
+  control::StateDomain d;
+  for (int i = 0; i < ukf::kStateDim; ++i) {
+    if (!std::isfinite(s.input_min[i]) || !std::isfinite(s.input_max[i]) || !(s.input_max[i] > s.input_min[i])) {
+      return std::nullopt;
+    }
+    d.min(i) = s.input_min[i];
+    d.max(i) = s.input_max[i];
+  }
+  return d;
+}
+
+// Keeps the optimizer's StateDomain that of the model answering it: the
+// latest ModelStatus of the server the predictor last used (of any ready
+// server before the first call), re-applied when that server swaps models.
+class ModelDomainTracker {
+ public:
+  ModelDomainTracker(const dds::Participant& p, control::CaptureOptimizer& optimizer)
+      : optimizer_(optimizer), reader_(p, dds::kModelPartition, dds::profile::Status(8)) {}
+  void Update(const std::string& last_server) {
+    for (auto& s : reader_.TakeValid()) {
+      if (!s->ready) continue;
+      const auto d = DomainOf(*s);
+      if (!d) {
+        if (warned_.insert(s->server_id).second) {
+          spdlog::warn("model server '{}' publishes no training range; the optimizer queries it unclamped",
+                       s->server_id);
+        }
+        continue;
+      }
+      servers_[s->server_id] = {s->model_id, *d};
+    }
+    auto it = servers_.find(last_server);
+    if (it == servers_.end()) it = servers_.begin();
+    if (it == servers_.end()) return;
+    const std::string key = it->first + "/" + it->second.model_id;
+    if (key == applied_) return;
+    optimizer_.set_domain(it->second.domain);
+    applied_ = key;
+    const auto& d = it->second.domain;
+    spdlog::info("model domain from '{}' ({}): x_rb [{:.3f}, {:.3f}] z_rb [{:.3f}, {:.3f}] theta_r [{:.2f}, {:.2f}] "
+                 "theta_b [{:.3f}, {:.3f}] lambda_r [{:.3f}, {:.3f}]",
+                 it->first, it->second.model_id, d.min(0), d.max(0), d.min(1), d.max(1), d.min(2), d.max(2), d.min(3),
+                 d.max(3), d.min(4), d.max(4));
+  }
+
+ private:
+  struct Entry {
+    std::string model_id;
+    control::StateDomain domain;
+  };
+  control::CaptureOptimizer& optimizer_;
+  dds::Reader<rockex_ModelStatus> reader_;
+  std::map<std::string, Entry> servers_;
+  std::set<std::string> warned_;
+  std::string applied_;
 };
 
 int64_t MonotonicNs() {
@@ -87,6 +153,8 @@ int Run(Options& o, const util::CommonOptions& common) {
     controller = control::MakeScriptedBaseline(o.stages, o.baseline);
   }
   optimizer::OptimizerCore core(std::move(controller), o.core);
+  std::optional<ModelDomainTracker> domain;
+  if (o.controller == "gp" && o.use_model_domain) domain.emplace(p, capture);
 
   const std::string partition = dds::RigPartition(common.rig);
   dds::Reader<rockex_RockEstimate> estimates(p, partition, dds::profile::Status(8));
@@ -121,6 +189,7 @@ int Run(Options& o, const util::CommonOptions& common) {
       pending_start = false;
       core.StartEpisode(o.episode, now);
     }
+    if (domain) domain->Update(model.last_server());
     for (auto& e : estimates.TakeValid()) core.OnEstimate(estimator::FromDds(*e), MonotonicNs());
     core.Poll(MonotonicNs());
     for (const auto& c : core.TakeCommands()) {
@@ -203,6 +272,8 @@ int main(int argc, char** argv) {
   app.add_flag("--start", o.start, "start an episode now instead of waiting for EpisodeEvent BEGIN");
   app.add_option("--episode", o.episode, "episode number for --start")->capture_default_str();
   app.add_flag("--exit-after-episode", o.exit_after_episode, "exit when the episode ends");
+  app.add_flag("!--ignore-model-domain", o.use_model_domain,
+               "query the model at the raw estimate, not clamped to its training range (ModelStatus)");
   if (auto code = util::Parse(app, argc, argv)) return *code;
   o.baseline.push_step_m = b.dl_max_m;
   o.baseline.step_duration_s = o.engage.step_duration_s;

@@ -79,6 +79,7 @@ void Fill(rockex_ControllerState& s, int k) {
 void Fill(rockex_ModelStatus& s, int k) {
   CopyString(s.server_id, "model-" + std::to_string(k)); s.stamp_ns = 1 + k; s.ready = true; CopyString(s.model_id, "abc123");
   s.model_version = 2u; s.training_size = 500u; s.max_batch = 4096u; s.requests_served = 1000u + k; s.load_rps = 12.5;
+  for (int i = 0; i < 8; ++i) { s.input_min[i] = D(k, i); s.input_max[i] = D(k, 8 + i); }
 }
 void Fill(rockex_PredictRequest& s, int k) {
   s.client_id = 0xabcdu + k; s.seq = 77u; CopyString(s.target_server, "model-a"); s.n_points = 3u; s.want_gradient = true;

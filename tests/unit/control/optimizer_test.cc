@@ -16,10 +16,29 @@ namespace {
 using testing::DoubleWellPredictor;
 using testing::StillRockPredictor;
 
+// Any direction of motion, not only the forward ones the default allows.
+OptimizerConfig FullCircle() {
+  OptimizerConfig cfg;
+  cfg.bounds.phi_min_rad = -std::numbers::pi;
+  cfg.bounds.phi_max_rad = std::numbers::pi;
+  return cfg;
+}
+
+// Records every input row it is asked for; the rock does not move.
+struct RecordingPredictor final : gp::BatchPredictor {
+  StillRockPredictor inner{1e-6};
+  Eigen::MatrixXd asked;
+  gp::PredictStatus Predict(const Eigen::MatrixXd& inputs, bool want_gradient, gp::BatchPrediction& out) override {
+    asked.conservativeResize(asked.rows() + inputs.rows(), gp::kInputDim);
+    asked.bottomRows(inputs.rows()) = inputs;
+    return inner.Predict(inputs, want_gradient, out);
+  }
+};
+
 // Fig. 7: when moving reduces the distance, the optimum is dL = dL_max toward the rock.
 TEST(CaptureOptimizer, OptimumAtMaxStepTowardTheRock) {
   StillRockPredictor model(1e-6);
-  CaptureOptimizer opt(model, {});
+  CaptureOptimizer opt(model, FullCircle());
   for (const auto& [x, z] : {std::pair{0.1, 0.05}, std::pair{0.06, -0.04}, std::pair{-0.05, 0.08}}) {
     const OptimizeResult r = opt.Optimize(RockState(x, z, 0.0, 0.0, 0.15));
     ASSERT_TRUE(r.ok) << r.error;
@@ -76,7 +95,7 @@ TEST(CaptureOptimizer, FindsGlobalOptimumOfMultiModalCost) {
   ASSERT_GT(local_cost - global_cost, 1e-4);
   model.calls = 0;
 
-  CaptureOptimizer opt(model, {});
+  CaptureOptimizer opt(model, FullCircle());
   const OptimizeResult r = opt.Optimize(RockState(0.1, 0.05, 0.0, 0.0, 0.15));
   ASSERT_TRUE(r.ok);
   EXPECT_NEAR(r.u(0), DoubleWellPredictor::kPg, 0.01);
@@ -111,13 +130,50 @@ TEST(CaptureOptimizer, CandidatesAreInsideBounds) {
   CaptureOptimizer opt(model, cfg);
   const Eigen::MatrixXd& c = opt.candidates();
   ASSERT_EQ(c.rows(), 128);
-  EXPECT_GE(c.col(0).minCoeff(), -std::numbers::pi);
-  EXPECT_LE(c.col(0).maxCoeff(), std::numbers::pi);
+  // Forward motions by default (what the model is trained on).
+  EXPECT_GE(c.col(0).minCoeff(), -std::numbers::pi / 2);
+  EXPECT_LE(c.col(0).maxCoeff(), std::numbers::pi / 2);
   EXPECT_GE(c.col(1).minCoeff(), 0.0);
   EXPECT_LE(c.col(1).maxCoeff(), 0.02);
   EXPECT_GE(c.col(2).minCoeff(), -0.1);
   EXPECT_LE(c.col(2).maxCoeff(), 0.02);
   EXPECT_EQ((c.col(1).array() == 0.02).count(), 16);
+}
+
+// Outside the model's domain the GP is asked at the clamped state, and the
+// bucket is not rotated further out of the trained theta_b range.
+TEST(CaptureOptimizer, QueriesTheModelInsideItsDomain) {
+  RecordingPredictor model;
+  OptimizerConfig cfg;
+  cfg.domain.min << 0.0, -0.05, -1.0, -0.2, 0.10;
+  cfg.domain.max << 0.3, 0.08, 1.0, 0.3, 0.18;
+  CaptureOptimizer opt(model, cfg);
+  // lambda 0.45 (out of range), theta_b 0.28: only 0.02 rad of rotation left.
+  const OptimizeResult r = opt.Optimize(RockState(0.12, 0.01, 0.2, 0.28, 0.45));
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_GT(model.asked.rows(), 100);
+  EXPECT_TRUE((model.asked.col(ukf::kLambdaR).array() == 0.18).all());
+  EXPECT_TRUE((model.asked.col(ukf::kThetaB).array() == 0.28).all());
+  EXPECT_TRUE((model.asked.col(ukf::kXrb).array() == 0.12).all());
+  EXPECT_LE(model.asked.col(5 + ukf::kDthetaB).maxCoeff(), 0.02 + 1e-12);
+  EXPECT_GE(model.asked.col(5 + ukf::kDthetaB).minCoeff(), -0.05 - 1e-12);
+  EXPECT_LE(r.u(ukf::kDthetaB), 0.02 + 1e-12);
+  // The still rock is still reached at dL_max (J uses the true x_rb, z_rb).
+  EXPECT_NEAR(r.u(ukf::kDlB), 0.02, 1e-6);
+  EXPECT_NEAR(r.u(ukf::kPhi), std::atan2(0.01, 0.12), 1e-3);
+
+  // theta_b far above the range: every command rotates back by the most allowed.
+  model.asked.resize(0, gp::kInputDim);
+  const OptimizeResult back = opt.Optimize(RockState(0.12, 0.01, 0.2, 3.0, 0.15));
+  ASSERT_TRUE(back.ok);
+  EXPECT_TRUE((model.asked.col(5 + ukf::kDthetaB).array() == -0.05).all());
+  EXPECT_TRUE((model.asked.col(ukf::kThetaB).array() == 0.3).all());
+  EXPECT_EQ(back.u(ukf::kDthetaB), -0.05);
+
+  StateDomain bad;
+  bad.min(0) = 1.0;
+  bad.max(0) = 0.0;
+  EXPECT_THROW(opt.set_domain(bad), std::invalid_argument);
 }
 
 TEST(CaptureOptimizer, PredictFailureIsReported) {
