@@ -14,6 +14,7 @@
 
 #include "campaign/plan.h"
 #include "cli/command.h"
+#include "cli/plot_script.h"
 #include "cli/rig_stack.h"
 #include "dds/endpoint.h"
 #include "dds/json.h"
@@ -39,6 +40,13 @@ struct CampaignOptions {
   bool no_spawn = false;  // the stack is already running (e.g. on network namespaces)
   double rock_x_m = std::numeric_limits<double>::quiet_NaN();  // nominal; NaN: the pit's default
   double approach_offset_x_m = 0.25;
+  // r_S: the rock counts as "in" the bucket (Fig. 3c) once its centre is this
+  // close to the capture point. For the simulator's bucket the cutting edge is
+  // 0.16 m ahead of the capture point, so 0.07 m puts the largest training
+  // rock (0.18 m long) wholly behind the edge; the bucket fills with soil, so
+  // a rock rarely gets much closer than ~0.06 m.
+  double capture_radius_m = 0.07;
+  std::vector<std::string> optimizer_args;  // passed through to rockex-optimizer
 };
 
 struct TrialResult {
@@ -54,6 +62,12 @@ struct TrialResult {
   double wall_s = 0;
   std::string reason;
   bool reset_failed = false;  // the trial never started: a setup problem, not a capture failure
+  struct TruthPoint {
+    double t_s;
+    std::string stage;
+    rockex_GroundTruth truth;
+  };
+  std::vector<TruthPoint> trajectory;  // ground truth every >= 50 ms, for Fig. 8
 };
 
 // Before a reset the rig must be at rest: the controller's episode ended
@@ -137,6 +151,16 @@ TrialResult RunTrial(const campaign::TrialScenario& sc,
   bool finished = false, done = false;
   rockex_GroundTruth last_truth{};
   bool have_truth = false;
+  int64_t last_kept_ns = 0;
+  auto keep_truth = [&](const rockex_GroundTruth& g) {
+    if (g.episode != episode) return;
+    last_truth = g;
+    have_truth = true;
+    if (!r.trajectory.empty() && g.stamp_ns - last_kept_ns < 50'000'000) return;
+    last_kept_ns = g.stamp_ns;
+    r.trajectory.push_back({std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
+                            r.final_stage, g});
+  };
   while (!finished) {
     const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (elapsed > timeout_s) {
@@ -156,15 +180,11 @@ TrialResult RunTrial(const campaign::TrialScenario& sc,
       }
     }
     for (auto& e : estimate.TakeValid()) r.length_estimate_m = e->mean[4];
+    for (auto& g : truth.TakeValid(1024)) keep_truth(*g);
   }
   // Ground truth after the scoop has settled: the newest sample a moment later.
   std::this_thread::sleep_for(300ms);
-  for (auto& g : truth.TakeValid()) {
-    if (g->episode == episode) {
-      last_truth = *g;
-      have_truth = true;
-    }
-  }
+  for (auto& g : truth.TakeValid(1024)) keep_truth(*g);
   for (auto& e : estimate.TakeValid()) r.length_estimate_m = e->mean[4];
   if (have_truth) {
     r.rock_in_bucket = last_truth.rock_in_bucket;
@@ -195,8 +215,11 @@ std::string Num(double v) {
 
 int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   const campaign::Condition condition = campaign::ParseCondition(o.condition);
-  if (o.controller == "gp" && o.model.empty() && !o.no_spawn) {
-    std::fprintf(stderr, "rockex campaign: error: --controller gp needs --model\n");
+  if (o.model.empty() && !o.no_spawn) {
+    // Both controllers act on the estimator's rock estimate, and the
+    // estimator's transition is the GP model.
+    std::fprintf(stderr, "rockex campaign: error: --model is needed (the estimator tracks the rock with it, for "
+                         "either controller)\n");
     return util::kUsageError;
   }
   fs::create_directories(o.out);
@@ -219,12 +242,14 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
     // "Just behind the rock" (Fig. 3a) for this bucket: its cutting edge is
     // 0.16 m ahead of the capture point, so the capture point stops about
     // 0.16 + lambda/2 + a margin behind the rock's centre.
-    so.optimizer_args = {"--approach-offset-x", std::to_string(o.approach_offset_x_m)};
-    // The scripted baseline pushes straight ahead until the rock would be at
-    // the capture radius if it did not move (the paper's Fig. 1 heuristic).
+    so.optimizer_args = {"--approach-offset-x", std::to_string(o.approach_offset_x_m), "--r-s",
+                         std::to_string(o.capture_radius_m)};
+    // The scripted baseline (the paper's Fig. 1 heuristic) pushes straight
+    // ahead until the rock, if it did not move, would be 0.03 m from the
+    // capture point: as deep into the bucket as the soil lets it, then scoops.
     so.optimizer_args.push_back("--push-distance");
     so.optimizer_args.push_back(std::to_string(o.approach_offset_x_m - 0.03));
-    if (o.controller == "scripted" && o.model.empty()) so.estimator = false;
+    so.optimizer_args.insert(so.optimizer_args.end(), o.optimizer_args.begin(), o.optimizer_args.end());
     stack = std::make_unique<cli::RigStack>(so);
     std::printf("campaign %s: starting the rig stack (logs in %s)\n", o.condition.c_str(), so.log_dir.c_str());
     std::fflush(stdout);
@@ -248,6 +273,9 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   std::ofstream csv(fs::path(o.out) / "trials.csv");
   csv << "trial,condition,controller,rock_id,rock_length_m,seed,rock_x_m,final_stage,steps,r_r_m,"
          "length_estimate_m,rock_in_bucket,rock_clearance_m,success,reason,wall_s\n";
+  std::ofstream traj(fs::path(o.out) / "trajectories.csv");
+  traj << "trial,rock_id,rock_length_m,t_s,stage,bucket_x_m,bucket_z_m,bucket_theta_rad,rock_x_m,rock_z_m,"
+          "rock_theta_rad,rock_in_bucket,rock_clearance_m\n";
   int successes = 0, ran = 0;
   for (int k = 0; k < o.trials && !dds::Shutdown::Requested(); ++k) {
     // The simulator's default placement: 0.60 m in the full pit, 0.45 m in the small one.
@@ -272,6 +300,14 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
         << (r.verdict.success ? 1 : 0) << ",\"" << r.verdict.reason << (r.reason.empty() ? "" : "; " + r.reason)
         << "\"," << Num(r.wall_s) << "\n";
     csv.flush();
+    for (const auto& pt : r.trajectory) {
+      const auto& g = pt.truth;
+      traj << k << "," << sc.rock_id << "," << Num(r.rock_length_m) << "," << Num(pt.t_s) << "," << pt.stage << ","
+           << Num(g.bucket_x_m) << "," << Num(g.bucket_z_m) << "," << Num(g.bucket_theta_rad) << "," << Num(g.rock_x_m)
+           << "," << Num(g.rock_z_m) << "," << Num(g.rock_theta_rad) << "," << (g.rock_in_bucket ? 1 : 0) << ","
+           << Num(g.rock_clearance_m) << "\n";
+    }
+    traj.flush();
     std::printf("trial %d/%d  %-12s %-9s %-12s steps %3d  r_R %s m  lambda_hat %s m  %s (%s)  %.0f s  [%d/%d]\n", k + 1,
                 o.trials, sc.rock_id.c_str(), sc.soil.c_str(), r.final_stage.c_str(), r.steps, Num(r.r_r_m).c_str(),
                 Num(r.length_estimate_m).c_str(), r.verdict.success ? "SUCCESS" : "failure", r.verdict.reason.c_str(),
@@ -294,7 +330,12 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   std::printf("\n%-24s %-9s %7s %9s %16s\n", "condition", "control", "trials", "success", "Wilson 95%");
   std::printf("%-24s %-9s %7d %9.2f     [%.2f, %.2f]\n", o.condition.c_str(), o.controller.c_str(), ran,
               static_cast<double>(successes) / ran, ci.low, ci.high);
-  std::printf("wrote %s/trials.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str());
+  std::printf("wrote %s/trials.csv, %s/trajectories.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str(),
+              o.out.c_str());
+  traj.close();
+  if (cli::RunPlotScript("campaign", "campaign_plot.py", {o.out})) {
+    std::printf("figure: %s/fig8_trajectories.png\n", o.out.c_str());
+  }
   return 0;
 }
 
@@ -315,6 +356,11 @@ const cli::Registrar kCampaign{
       app.add_option("--approach-offset-x", o->approach_offset_x_m, "x_rb the approach stops at (m)")
           ->capture_default_str();
       app.add_option("--rock-x", o->rock_x_m, "nominal rock x (m), jittered +-2 cm per trial (default: the pit's)");
+      app.add_option("--r-s", o->capture_radius_m, "capture radius r_S (m): the scoop starts once r_R < r_S")
+          ->check(CLI::PositiveNumber)
+          ->capture_default_str();
+      app.add_option("--optimizer-arg", o->optimizer_args,
+                     "extra rockex-optimizer flag (repeat; --optimizer-arg=--phi-min=-0.5)");
       app.add_flag("--record", o->record, "also run the recorder (MCAP under OUT/recordings)");
       app.add_option("--cache-dir", o->cache_dir, "settled-soil cache directory for rig_sim");
       app.add_flag("--no-spawn", o->no_spawn, "use services already running on this domain/rig");
