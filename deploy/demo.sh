@@ -37,6 +37,7 @@ echo "== 2/4 extracting the dataset"
 echo "== 3/4 training the GP (3 outputs, 8-D ARD)"
 "$bin/rockex" train --data "$out/dataset.csv" --out models/demo.pb --restarts 2
 "$bin/rockex" model-info --model models/demo.pb
+"$bin/rockex" control-map --model models/demo.pb --out "$out/fig7"
 echo "== 4/4 capture campaigns ($trials trials each), GP controller and scripted baseline"
 for ctl in gp scripted; do
   "$bin/rockex" campaign --condition train-rocks-flat --trials "$trials" --model models/demo.pb \
@@ -55,4 +56,6 @@ done
 echo
 echo "model:     models/demo.pb"
 echo "dataset:   $out/dataset.csv"
-echo "campaigns: $out/campaign-gp/, $out/campaign-scripted/ (trials.csv, summary.json, logs/)"
+echo "campaigns: $out/campaign-gp/, $out/campaign-scripted/ (trials.csv, trajectories.csv, summary.json, logs/)"
+echo "figures:   $out/fig7/control_map.png (Fig. 7), $out/campaign-gp/fig8_trajectories.png and"
+echo "           $out/campaign-scripted/fig8_trajectories.png (Fig. 8)"

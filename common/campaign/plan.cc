@@ -1,5 +1,6 @@
 #include "campaign/plan.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -65,7 +66,11 @@ Interval Wilson95(int successes, int trials) {
   const double denom = 1 + z * z / n;
   const double centre = (p + z * z / (2 * n)) / denom;
   const double half = z * std::sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / denom;
-  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+  // The interval always holds p; at p = 0 (p = 1) its lower (upper) end is
+  // exactly 0 (1), which roundoff in centre - half would miss by ~1e-17.
+  const double low = successes == 0 ? 0.0 : std::clamp(centre - half, 0.0, p);
+  const double high = successes == trials ? 1.0 : std::clamp(centre + half, p, 1.0);
+  return {low, high};
 }
 
 }  // namespace rockex::campaign

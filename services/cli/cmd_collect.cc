@@ -51,7 +51,11 @@ struct CollectOptions {
   std::vector<double> rock_lengths;  // --manual-reset only
   std::string out;
   uint64_t seed = 1;
-  std::string limits = "0.02,0.01,0.05";
+  // dz up to 0.02 m, so the data covers the forward half-disc of commands
+  // (phi in [-pi/2, pi/2], dL_b <= 0.02 m) the capture optimizer searches:
+  // with 0.01 m, steep directions at full length were never seen and the
+  // optimizer exploited the GP's extrapolation there.
+  std::string limits = "0.02,0.02,0.05";
   std::string offset_x = "0.0,0.04";
   std::string soil = "flat";
   double step_s = 1.0;

@@ -57,6 +57,17 @@ TEST(CampaignPlan, WilsonIntervalMatchesWorkedValues) {
   EXPECT_DOUBLE_EQ(c.low, 0.0);
   EXPECT_NEAR(c.high, 0.1611, 1e-4);
   EXPECT_THROW(Wilson95(3, 2), std::invalid_argument);
+  // The interval holds the observed rate, with exact ends at 0/n and n/n
+  // (0/3 gave a lower end of 5.6e-17 before, above the rate itself).
+  for (int n = 1; n <= 60; ++n) {
+    EXPECT_EQ(Wilson95(0, n).low, 0.0) << n;
+    EXPECT_EQ(Wilson95(n, n).high, 1.0) << n;
+    for (int k = 0; k <= n; ++k) {
+      const auto w = Wilson95(k, n);
+      EXPECT_LE(w.low, static_cast<double>(k) / n) << k << "/" << n;
+      EXPECT_GE(w.high, static_cast<double>(k) / n) << k << "/" << n;
+    }
+  }
 }
 
 }  // namespace
