@@ -21,3 +21,23 @@ add_test(NAME deploy_netns_system_test
   WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
 set_tests_properties(deploy_netns_system_test PROPERTIES
   LABELS "system;deploy" TIMEOUT 400 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+
+# Failover (root, network namespaces): two model-server replicas, SIGKILL of
+# the one in use mid-campaign; clients on the survivor within 3 s, no step
+# moves on a stale estimate or a missing prediction, verdicts, the restarted
+# replica ready again. About 75 s.
+add_test(NAME deploy_netns_failover_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_failover_test.sh
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy_netns_failover_test PROPERTIES
+  LABELS "system;deploy" TIMEOUT 400 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+
+# Faults (root, network namespaces): SIGKILL and restart of the estimator, the
+# optimizer and the mocap bridge during trials; the arm at rest within one
+# step, the rig runs its next trials with verdicts, the recorder loses
+# nothing. About 70 s.
+add_test(NAME deploy_netns_fault_test
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_fault_test.sh
+  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy_netns_fault_test PROPERTIES
+  LABELS "system;deploy" TIMEOUT 400 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")

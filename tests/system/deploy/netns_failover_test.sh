@@ -1,0 +1,174 @@
+#!/usr/bin/env bash
+# Model-server failover on network namespaces (deploy/netns, --replicas 2):
+# replicas in nodes `compute` and `compute2`, rig1 runs a 2-trial GP
+# campaign (`rockex campaign --no-spawn`) against them. Early in trial 1's
+# ENGAGE the replica the rig is using (the one whose ModelStatus
+# requests_served grows) gets SIGKILL. Asserts:
+#  1. failover within BOUND_S = 3 s of the kill: the estimator publishes a
+#     non-stale estimate (it needs a prediction, which only the survivor can
+#     give) and the optimizer issues an ENGAGE move from a prediction. Why
+#     3 s: the first call to the dead replica times out after
+#     --predict-timeout-ms (1 s, both clients); the estimate of that step is
+#     stale, the optimizer holds (STOP, a no-op the arm completes at once),
+#     and the next step's calls go to the survivor: 1 s timeout + one hold
+#     step (well under 1 s) + the next step's estimate and optimisation
+#     (< 0.5 s on this machine) = about 2.2 s measured, 3 s with margin for
+#     the 2 shared cores;
+#  2. no control step acts on a stale estimate or a missing prediction:
+#     every ControllerState whose reason says stale (or an optimizer/model
+#     error) has zero motion and no RELATIVE command; every RELATIVE
+#     BucketCommand the optimizer sent belongs to an ENGAGE decision with
+#     model round trips and a finite, positive predicted variance, or to an
+#     APPROACH move (no model involved);
+#  3. both trials end with a verdict (trials.csv), the campaign exits 0;
+#  4. the killed replica, restarted with its own command line, publishes a
+#     ready ModelStatus again within 15 s.
+# Needs root and `ip netns` (exit 77 otherwise). About 60-90 s.
+set -euo pipefail
+here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
+# shellcheck source=netns_lib.sh
+. "$here/netns_lib.sh"
+netns_prereqs
+netns_model
+BOUND_S=${ROCKEX_FAILOVER_BOUND_S:-3}
+
+tmp=$(mktemp -d "$cache/failover.XXXXXX")
+id=$(printf 'f%x%03x' "$$" $((RANDOM % 4096))); id=${id:0:8}
+t0=$SECONDS
+hold_start "$id" "$tmp" --replicas 2 --rigs rig1 "${MODEL_ARGS[@]}" --controller gp --max-steps 25 \
+  --cache-dir "$cache/soil"
+[ -n "$model" ] || { cp "$tmp/compute/train/model.pb" "$cache/model.pb"; model=$cache/model.pb; }
+
+nbg cs rig1 "$bin/rockex" --rig rig1 --log-level warn echo ControllerState --volatile
+nbg cmd rig1 "$bin/rockex" --rig rig1 --log-level warn echo BucketCommand --volatile
+nbg ms compute "$bin/rockex" --log-level warn echo ModelStatus --volatile
+sleep 1
+mkdir -p "$tmp/rig1/campaign"
+"$runner" exec "$id" rig1 "$bin/rockex" --rig rig1 campaign --no-spawn --controller gp --small --trials 2 \
+  --trial-timeout 90 --out "$tmp/rig1/campaign" >"$tmp/rig1/campaign.log" 2>&1 &
+camp=$!
+
+# Trial 1 reaches ENGAGE with a model round trip.
+deadline=$((SECONDS + 120))
+until grep -q '"stage":"STAGE_ENGAGE".*' "$tmp/cs.out" 2>/dev/null &&
+      "$py" -c 'import json,sys; sys.exit(0 if any(json.loads(l).get("stage")=="STAGE_ENGAGE" and json.loads(l).get("round_trips",0)>0 for l in open(sys.argv[1]) if l.strip()) else 1)' "$tmp/cs.out"; do
+  kill -0 "$camp" 2>/dev/null || { cat "$tmp/rig1/campaign.log"; fail "campaign ended before ENGAGE"; }
+  [ $SECONDS -lt $deadline ] || fail "no ENGAGE step within 120 s"
+  sleep 0.2
+done
+# Which replica is in use: requests_served grows over the last status period.
+sleep 1.2
+victim=$("$py" - "$tmp/ms.out" <<'EOF'
+import json, sys
+first, last = {}, {}
+for l in open(sys.argv[1]):
+    try: s = json.loads(l)
+    except ValueError: continue
+    first.setdefault(s["server_id"], s["requests_served"]); last[s["server_id"]] = s["requests_served"]
+grow = {k: last[k] - first[k] for k in last}
+print(max(grow, key=lambda k: (grow[k], last[k])))
+EOF
+)
+case $victim in compute|compute2) ;; *) fail "could not tell which replica is in use ($victim)";; esac
+survivor=compute; [ "$victim" = compute2 ] && survivor=compute2 && true
+[ "$victim" = compute ] && survivor=compute2
+kill9 "$victim" model_server
+t_kill=$KILL_T
+echo "SIGKILL model server '$victim' at $t_kill (survivor '$survivor')"
+
+rc=0
+timeout 240 tail --pid="$camp" -f /dev/null || true
+wait "$camp" || rc=$?
+cat "$tmp/rig1/campaign.log"
+[ "$rc" -eq 0 ] || fail "campaign exited $rc"
+
+# Restart the killed replica; it must say ready again.
+restart "$victim" model_server
+t_restart=$RESTART_T
+nbg ms2 "$survivor" "$bin/rockex" --log-level warn echo ModelStatus --volatile --timeout 15
+ready_after=""
+for _ in $(seq 1 150); do
+  ready_after=$("$py" - "$tmp/ms2.out" "$victim" "$t_restart" <<'EOF'
+import json, sys
+for l in open(sys.argv[1]):
+    try: s = json.loads(l)
+    except ValueError: continue
+    if s["server_id"] == sys.argv[2] and s["ready"] and s["stamp_ns"] * 1e-9 > float(sys.argv[3]):
+        print(f"{s['stamp_ns'] * 1e-9 - float(sys.argv[3]):.2f}"); break
+EOF
+) || true
+  [ -z "$ready_after" ] || break
+  sleep 0.1
+done
+[ -n "$ready_after" ] || fail "restarted replica '$victim' published no ready ModelStatus within 15 s"
+ok "restarted replica '$victim' is ready again ${ready_after} s after its process started"
+
+"$py" - "$tmp" "$t_kill" "$BOUND_S" "$victim" <<'EOF'
+import csv, json, math, os, re, sys, datetime
+d, t_kill, bound, victim = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+errors = []
+def stamp(line):
+    m = re.match(r"\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d{3})\]", line)
+    return datetime.datetime.strptime(m.group(1), "%Y-%m-%d %H:%M:%S.%f").timestamp() if m else None
+logs = os.path.join(d, "rig1", "logs")
+# 1. Failover times from the services' logs (wall clock, ms).
+est_stale = est_ok = None
+for l in open(os.path.join(logs, "estimator.log")):
+    t = stamp(l)
+    if t is None or t < t_kill or " step " not in l: continue
+    if "[STALE]" in l:
+        est_stale = est_stale or t
+    elif est_ok is None:
+        est_ok = t
+opt_hold = opt_ok = None
+for l in open(os.path.join(logs, "optimizer.log")):
+    t = stamp(l)
+    if t is None or t < t_kill: continue
+    if " ENGAGE:" in l and "argmin J" in l and opt_ok is None: opt_ok = t
+    elif " ENGAGE:" in l and opt_hold is None: opt_hold = t
+fmt = lambda t: f"{t - t_kill:.2f} s" if t else "never"
+print(f"after the kill: estimator stale estimate {fmt(est_stale)}, estimator back (non-stale) {fmt(est_ok)}, "
+      f"optimizer hold {fmt(opt_hold)}, optimizer ENGAGE move from a prediction {fmt(opt_ok)}")
+if est_ok is None or est_ok - t_kill > bound: errors.append(f"estimator did not fail over within {bound} s ({fmt(est_ok)})")
+if opt_ok is None or opt_ok - t_kill > bound: errors.append(f"optimizer did not fail over within {bound} s ({fmt(opt_ok)})")
+# 2. Nothing acts on a stale estimate or a missing prediction.
+states = [json.loads(l) for l in open(os.path.join(d, "cs.out")) if l.strip()]
+cmds = {c["command_id"]: c for c in (json.loads(l) for l in open(os.path.join(d, "cmd.out")) if l.strip())
+        if c.get("source") == "optimizer"}
+by_cmd = {s["command_id"]: s for s in states if s["command_id"]}
+held = 0
+for s in states:
+    r = s["reason"]
+    bad = "stale" in r or r.startswith("optimizer:") or "timeout" in r or "model" in r and "error" in r
+    if bad:
+        held += 1
+        print(f"  hold: episode {s['episode']} step {s['step']} {s['stage']}: {r}")
+        c = cmds.get(s["command_id"])
+        if s["dl_m"] != 0 or s["dtheta_rad"] != 0 or (c and c["kind"] == "COMMAND_RELATIVE" and (c["dx_m"] or c["dz_m"] or c["dtheta_rad"])):
+            errors.append(f"episode {s['episode']} step {s['step']} moved on '{r}': dL {s['dl_m']} dtheta {s['dtheta_rad']} cmd {c}")
+moves = 0
+for cid, c in cmds.items():
+    if c["kind"] != "COMMAND_RELATIVE" or not (c["dx_m"] or c["dz_m"] or c["dtheta_rad"]): continue
+    moves += 1
+    s = by_cmd.get(cid)
+    if s is None: errors.append(f"RELATIVE command {cid} has no ControllerState"); continue
+    if s["stage"] == "STAGE_ENGAGE":
+        v = s["predicted_variance"]
+        if s["round_trips"] < 1 or not all(math.isfinite(x) and x > 0 for x in v) or "argmin" not in s["reason"]:
+            errors.append(f"command {cid} moved the arm without a prediction: {s}")
+print(f"{len(states)} ControllerState, {held} of them holds on stale/missing inputs (all zero motion), "
+      f"{moves} moving RELATIVE commands, each from a prediction")
+if held < 1: errors.append("no step was held: the kill did not reach the control loop?")
+# 3. Verdicts.
+rows = list(csv.DictReader(open(os.path.join(d, "rig1", "campaign", "trials.csv"))))
+if len(rows) != 2: errors.append(f"{len(rows)} trials in trials.csv, want 2")
+for r in rows:
+    if r["success"] not in ("0", "1") or not r["reason"]: errors.append(f"trial {r['trial']} has no verdict: {r}")
+print("trials: " + "; ".join(f"{r['rock_id']} {r['final_stage']} success={r['success']} ({r['reason']})" for r in rows))
+if errors:
+    print("\n".join("FAIL: " + e for e in errors), file=sys.stderr); sys.exit(1)
+print(f"ok: failover within {bound} s, no stale or missing-prediction step moved the arm, every trial has a verdict")
+EOF
+hold_stop
+echo "failover test: $((SECONDS - t0)) s"
+[ -n "${ROCKEX_KEEP_TMP:-}" ] || rm -rf "$tmp"
