@@ -44,16 +44,20 @@ struct Options {
 
 // The model's state domain from a ModelStatus (the training range of the
 // first five inputs of xi); nullopt when the status carries none (an older
-// server publishes zeros) or it is malformed.
+// server publishes all zeros) or it is malformed (non-finite, min > max).
 std::optional<control::StateDomain> DomainOf(const rockex_ModelStatus& s) {
   control::StateDomain d;
+  bool all_zero = true;
   for (int i = 0; i < ukf::kStateDim; ++i) {
-    if (!std::isfinite(s.input_min[i]) || !std::isfinite(s.input_max[i]) || !(s.input_max[i] > s.input_min[i])) {
+    // min == max is a constant training input (one rock length, say): a valid clamp.
+    if (!std::isfinite(s.input_min[i]) || !std::isfinite(s.input_max[i]) || !(s.input_max[i] >= s.input_min[i])) {
       return std::nullopt;
     }
+    all_zero = all_zero && s.input_min[i] == 0.0 && s.input_max[i] == 0.0;
     d.min(i) = s.input_min[i];
     d.max(i) = s.input_max[i];
   }
+  if (all_zero) return std::nullopt;
   return d;
 }
 
