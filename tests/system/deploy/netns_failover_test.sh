@@ -7,13 +7,13 @@
 #  1. failover within BOUND_S = 3 s of the kill: the estimator publishes a
 #     non-stale estimate (it needs a prediction, which only the survivor can
 #     give) and the optimizer issues an ENGAGE move from a prediction. Why
-#     3 s: the first call to the dead replica times out after
-#     --predict-timeout-ms (1 s, both clients); the estimate of that step is
-#     stale, the optimizer holds (STOP, a no-op the arm completes at once),
-#     and the next step's calls go to the survivor: 1 s timeout + one hold
-#     step (well under 1 s) + the next step's estimate and optimisation
-#     (< 0.5 s on this machine) = about 2.2 s measured, 3 s with margin for
-#     the 2 shared cores;
+#     3 s: each client learns of the death from its own call timing out
+#     after --predict-timeout-ms (1 s, estimator and optimizer alike), and
+#     the control loop is lock-step, so in the worst case the two timeouts
+#     come one after the other (2 s; the steps in between are holds, a STOP
+#     the arm completes at once); then one step's estimate and optimisation
+#     on the survivor (< 0.6 s here). Measured: 2.1-2.6 s for the optimizer's
+#     first move from a prediction, 1.0-2.6 s for the estimator.
 #  2. no control step acts on a stale estimate or a missing prediction:
 #     every ControllerState whose reason says stale (or an optimizer/model
 #     error) has zero motion and no RELATIVE command; every RELATIVE
@@ -70,8 +70,7 @@ print(max(grow, key=lambda k: (grow[k], last[k])))
 EOF
 )
 case $victim in compute|compute2) ;; *) fail "could not tell which replica is in use ($victim)";; esac
-survivor=compute; [ "$victim" = compute2 ] && survivor=compute2 && true
-[ "$victim" = compute ] && survivor=compute2
+survivor=compute2; [ "$victim" = compute ] || survivor=compute
 kill9 "$victim" model_server
 t_kill=$KILL_T
 echo "SIGKILL model server '$victim' at $t_kill (survivor '$survivor')"
