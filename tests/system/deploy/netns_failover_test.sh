@@ -135,12 +135,13 @@ states = [json.loads(l) for l in open(os.path.join(d, "cs.out")) if l.strip()]
 cmds = {c["command_id"]: c for c in (json.loads(l) for l in open(os.path.join(d, "cmd.out")) if l.strip())
         if c.get("source") == "optimizer"}
 by_cmd = {s["command_id"]: s for s in states if s["command_id"]}
-held = 0
+held = from_kill = 0
 for s in states:
     r = s["reason"]
     bad = "stale" in r or r.startswith("optimizer:") or "timeout" in r or "model" in r and "error" in r
     if bad:
         held += 1
+        from_kill += "predict failed" in r or "prediction failed" in r
         print(f"  hold: episode {s['episode']} step {s['step']} {s['stage']}: {r}")
         c = cmds.get(s["command_id"])
         if s["dl_m"] != 0 or s["dtheta_rad"] != 0 or (c and c["kind"] == "COMMAND_RELATIVE" and (c["dx_m"] or c["dz_m"] or c["dtheta_rad"])):
@@ -157,7 +158,7 @@ for cid, c in cmds.items():
             errors.append(f"command {cid} moved the arm without a prediction: {s}")
 print(f"{len(states)} ControllerState, {held} of them holds on stale/missing inputs (all zero motion), "
       f"{moves} moving RELATIVE commands, each from a prediction")
-if held < 1: errors.append("no step was held: the kill did not reach the control loop?")
+if from_kill < 1: errors.append("no step was held for a failed prediction: the kill did not reach the control loop?")
 # 3. Verdicts.
 rows = list(csv.DictReader(open(os.path.join(d, "rig1", "campaign", "trials.csv"))))
 if len(rows) != 2: errors.append(f"{len(rows)} trials in trials.csv, want 2")
