@@ -47,6 +47,7 @@ sim::Scenario RigCore::ToScenario(const ResetRequest& r) const {
 ResetOutcome RigCore::Reset(const ResetRequest& request) {
   ResetOutcome out;
   sim::Scenario scenario;
+  const std::optional<sim::Pose2> before = has_scene_ ? std::optional<sim::Pose2>(world_.State().bucket) : std::nullopt;
   try {
     scenario = ToScenario(request);
     out.result = world_.Reset(scenario);  // validates before it changes anything
@@ -56,6 +57,7 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
     return out;
   }
   has_scene_ = true;
+  pre_reset_pose_ = before;
   ++counters_.resets;
   if (!out.result.settled) {
     out.status = kResetNotSettled;
@@ -113,6 +115,17 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
   }
   const double jump_m = std::hypot(s.target.x_m - now.x_m, s.target.z_m - now.z_m);
   const double jump_rad = std::abs(s.target.theta_rad - now.theta_rad);
+  if (pre_reset_pose_) {
+    const bool jump = !(jump_m <= config_.max_step_m) || !(jump_rad <= config_.max_step_rad);
+    const sim::Pose2& old = *pre_reset_pose_;
+    const bool continues_old = std::hypot(s.target.x_m - old.x_m, s.target.z_m - old.z_m) <= config_.max_step_m &&
+                               std::abs(s.target.theta_rad - old.theta_rad) <= config_.max_step_rad;
+    if (jump && continues_old) {
+      out.feedback = PoseReport();  // in flight across the reset: tell the driver again where the bucket is
+      return out;
+    }
+    pre_reset_pose_.reset();
+  }
   std::string refusal;
   if (!(jump_m <= config_.max_step_m)) {
     refusal = Fmt("refused setpoint %llu: jump %.4f m > max step %.4f m", static_cast<unsigned long long>(s.seq), jump_m,

@@ -21,7 +21,11 @@
 //  - Reset: the bucket jumps to its start pose (the one allowed jump); the
 //    outcome carries an unsolicited seq 0 Feedback with the new pose, which
 //    the service publishes so an idle driver adopts it (a moving driver
-//    treats it as a fault and holds: do not reset mid-command).
+//    treats it as a fault and holds: do not reset mid-command). Until the
+//    driver has adopted it, a setpoint that continues the pre-reset pose
+//    (within max_step of it, but a jump from the new one) was in flight
+//    across the reset: it is answered with PoseReport() again (seq 0, no
+//    step, no fault) instead of being refused as a jump.
 //
 // Rig clock: int64 ns, starts at 0, advances only with steps; a reset does
 // not advance it (World time restarts at 0 on Reset, the rig clock does
@@ -180,6 +184,7 @@ class RigCore {
   sim::World world_;
   MocapStream mocap_;
   bool has_scene_ = false;
+  std::optional<sim::Pose2> pre_reset_pose_;  // the bucket before the last reset, until a setpoint is accepted
   int64_t clock_ns_ = 0;
   uint32_t episode_ = 0;
   EpisodeBegin begin_;

@@ -138,6 +138,43 @@ TEST(RigCore, RefusesJumpsAndNonFiniteSetpointsWithAFault) {
   EXPECT_EQ(rig.counters().faults, 4u);
 }
 
+// A setpoint sent before the driver saw a reset's pose report continues the
+// old pose: it gets the pose report again, not a jump fault; once a setpoint
+// is accepted, jumps are refused as before.
+TEST(RigCore, SetpointInFlightAcrossAResetGetsThePoseAgain) {
+  RigConfig c = SmallRig();
+  c.max_step_m = 0.01;
+  c.max_step_rad = 0.05;
+  RigCore rig(c);
+  ASSERT_EQ(rig.Reset(SmallRequest()).status, kResetOk);
+  StepOutcome s = rig.OnSetpoint(SetpointIn{1, rig.PoseReport().pose, kDt});
+  ASSERT_FALSE(s.feedback.fault) << s.feedback.reason;
+  const sim::Pose2 old = s.feedback.pose;
+  ResetRequest moved = SmallRequest();
+  moved.bucket_x_m = old.x_m + 0.05;  // the next episode starts the bucket 5 cm further on
+  moved.bucket_z_m = old.z_m;
+  moved.bucket_theta_rad = old.theta_rad;
+  const ResetOutcome r = rig.Reset(moved);
+  ASSERT_EQ(r.status, kResetOk) << r.error;
+  const sim::Pose2 start = r.result.bucket_start;
+  ASSERT_GT(std::hypot(start.x_m - old.x_m, start.z_m - old.z_m), 0.02);
+  const int64_t clock = rig.clock_ns();
+
+  s = rig.OnSetpoint(SetpointIn{2, old, kDt});  // the driver still holds the old pose
+  EXPECT_FALSE(s.feedback.fault) << s.feedback.reason;
+  EXPECT_EQ(s.feedback.seq, 0u);
+  EXPECT_NEAR(s.feedback.pose.x_m, start.x_m, 1e-6);
+  EXPECT_EQ(rig.clock_ns(), clock);  // nothing stepped
+  EXPECT_EQ(rig.counters().faults, 0u);
+
+  s = rig.OnSetpoint(SetpointIn{3, start, kDt});  // adopted
+  EXPECT_FALSE(s.feedback.fault) << s.feedback.reason;
+  EXPECT_EQ(s.feedback.seq, 3u);
+  s = rig.OnSetpoint(SetpointIn{4, old, kDt});  // now a jump like any other
+  EXPECT_TRUE(s.feedback.fault);
+  EXPECT_EQ(s.feedback.seq, 4u);
+}
+
 TEST(RigCore, BadResetChangesNothingAndResetKeepsTheRigClock) {
   RigCore rig(SmallRig());
   ASSERT_EQ(rig.Reset(SmallRequest(3, 1)).status, kResetOk);
