@@ -13,6 +13,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/bench_stats.h"
 #include "cli/command.h"
 #include "control/optimizer.h"
 #include "gp/model_file.h"
@@ -29,11 +30,7 @@ struct Options {
   bool json = false;
 };
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
-}
+using cli::Percentile;
 
 struct Side {
   std::vector<double> ms;

@@ -35,6 +35,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/bench_stats.h"
 #include "cli/command.h"
 #include "gp/model_file.h"
 #include "gp/rock_motion_model.h"
@@ -65,11 +66,7 @@ struct Options {
   bool keep_going = false;
 };
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
-}
+using cli::Percentile;
 
 // utime + stime of a process, in seconds (0 when unreadable).
 double CpuSeconds(pid_t pid) {

@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/bench_stats.h"
 #include "cli/command.h"
 #include "gp/model_file.h"
 #include "model_client/remote_predictor.h"
@@ -28,11 +29,7 @@ struct Options {
   bool json = false;
 };
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5))];
-}
+using cli::Percentile;
 
 int Run(const Options& o, const util::CommonOptions& common) {
   const gp::LoadedModel loaded = gp::LoadModelFile(o.model);

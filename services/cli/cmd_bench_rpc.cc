@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/bench_stats.h"
 #include "cli/command.h"
 #include "dds/rpc.h"
 #include "dds/waitset.h"
@@ -37,12 +38,7 @@ struct BenchOptions {
   bool json = false;
 };
 
-double Percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * (v.size() - 1) + 0.5));
-  return v[i];
-}
+using cli::Percentile;
 
 int Serve(const util::CommonOptions& common) {
   dds::Shutdown::Install();
