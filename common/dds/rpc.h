@@ -19,6 +19,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -46,6 +47,14 @@ struct RpcOptions {
   Dispatch dispatch = Dispatch::kListener;
   // Client side: how long Wait spins before sleeping (0: never spins).
   std::chrono::microseconds spin{100};
+  // Server side: how many handlers run at once. 1 serves on the dispatch
+  // thread itself; more hands requests to a pool of that many threads (the
+  // handler must then be thread-safe), in arrival order.
+  unsigned workers = 1;
+  // With workers > 1: requests waiting for a worker beyond this many are
+  // answered at once with an error ("server busy") instead of queueing
+  // behind work their clients will have given up on.
+  std::size_t max_queued = 1024;
 };
 
 enum class RpcStatus { kOk, kTimeout, kNoServer, kServerError };
@@ -329,6 +338,10 @@ class RpcServer {
   RpcServer& operator=(const RpcServer&) = delete;
 
   void Start() {
+    if (options_.workers > 1 && workers_.empty()) {
+      stopping_ = false;
+      for (unsigned i = 0; i < options_.workers; ++i) workers_.emplace_back([this] { Work(); });
+    }
     if (options_.dispatch == RpcOptions::Dispatch::kListener) {
       if (listener_ == nullptr) {
         listener_ = dds_create_listener(this);
@@ -347,10 +360,20 @@ class RpcServer {
       stop_.Trigger();
       thread_.join();
     }
+    if (!workers_.empty()) {
+      {
+        std::lock_guard lock(queue_mutex_);
+        stopping_ = true;
+      }
+      queue_cv_.notify_all();
+      for (auto& w : workers_) w.join();
+      workers_.clear();
+    }
   }
   const std::string& server_id() const { return server_id_; }
   uint64_t served() const { return served_.load(); }
   uint64_t handler_errors() const { return handler_errors_.load(); }
+  uint64_t refused_busy() const { return busy_.load(); }  // answered "server busy" (workers > 1)
 
  private:
   static void OnData(dds_entity_t, void* arg) { static_cast<RpcServer*>(arg)->Drain(); }
@@ -361,9 +384,52 @@ class RpcServer {
       auto batch = reader_->Take(8);
       if (batch.empty()) break;
       for (auto& r : batch) {
-        if (r.valid()) Serve(*r);
+        if (!r.valid()) continue;
+        if (workers_.empty()) {
+          Serve(*r);
+        } else {
+          Enqueue(std::move(r));
+        }
       }
     }
+  }
+
+  void Enqueue(Received<Req>&& r) {
+    {
+      std::lock_guard lock(queue_mutex_);
+      if (queue_.size() < options_.max_queued) {
+        queue_.push_back(std::move(r));
+        queue_cv_.notify_one();
+        return;
+      }
+    }
+    ++busy_;
+    Refuse(*r, "server busy: " + std::to_string(options_.max_queued) + " requests already queued");
+  }
+
+  void Work() {
+    for (;;) {
+      std::optional<Received<Req>> r;
+      {
+        std::unique_lock lock(queue_mutex_);
+        queue_cv_.wait(lock, [&] { return stopping_ || !queue_.empty(); });
+        if (stopping_) return;
+        r.emplace(std::move(queue_.front()));
+        queue_.pop_front();
+      }
+      Serve(**r);
+    }
+  }
+
+  void Refuse(const Req& request, const std::string& why) {
+    Owned<Rep> reply;
+    reply->client_id = request.client_id;
+    reply->seq = request.seq;
+    CopyString(reply->server_id, server_id_);
+    reply->status = -1;
+    CopyString(reply->error, why);
+    EnsureClientMatched(request.client_id);
+    writer_->Write(*reply);
   }
 
   void Loop() {
@@ -396,13 +462,23 @@ class RpcServer {
     ++served_;
   }
 
+  // Safe from several workers: the known set is looked up and replaced under
+  // its mutex, the wait for a match runs outside it.
   void EnsureClientMatched(uint64_t client_id) {
     const std::string id = rpc_detail::ClientIdText(client_id);
-    if (known_clients_.count(id) != 0) return;
+    {
+      std::lock_guard lock(clients_mutex_);
+      if (known_clients_.count(id) != 0) return;
+    }
     const auto deadline = std::chrono::steady_clock::now() + options_.match_timeout;
     for (;;) {
-      known_clients_ = rpc_detail::MatchedIds(writer_->get(), true, "client");
-      if (known_clients_.count(id) != 0) return;
+      std::set<std::string> matched = rpc_detail::MatchedIds(writer_->get(), true, "client");
+      const bool found = matched.count(id) != 0;
+      {
+        std::lock_guard lock(clients_mutex_);
+        known_clients_ = std::move(matched);
+      }
+      if (found) return;
       const auto left = deadline - std::chrono::steady_clock::now();
       if (left <= std::chrono::nanoseconds::zero()) return;
       detail::WaitForMatches(writer_->get(), true, detail::CurrentMatches(writer_->get(), true) + 1,
@@ -422,8 +498,13 @@ class RpcServer {
   dds_listener_t* listener_ = nullptr;
   std::mutex serve_mutex_;
   std::atomic<bool> stopping_{false};
+  std::mutex clients_mutex_;
   std::set<std::string> known_clients_;
-  std::atomic<uint64_t> served_{0}, handler_errors_{0};
+  std::vector<std::thread> workers_;
+  std::mutex queue_mutex_;
+  std::condition_variable queue_cv_;
+  std::deque<Received<Req>> queue_;
+  std::atomic<uint64_t> served_{0}, handler_errors_{0}, busy_{0};
 };
 
 }  // namespace rockex::dds

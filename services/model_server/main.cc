@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
+#include <thread>
 #include <iostream>
 
 #include <spdlog/spdlog.h>
@@ -33,7 +35,8 @@ std::string DefaultServerId() {
 }
 
 int Run(const util::CommonOptions& common, const std::string& model_path, std::string server_id,
-        const model_server::PredictLimits& limits, double status_period_s, const std::string& dispatch) {
+        const model_server::PredictLimits& limits, double status_period_s, const std::string& dispatch,
+        unsigned workers) {
   model_server::ModelHolder holder;
   model_server::ServedModel served;
   try {
@@ -48,6 +51,7 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
   dds::Participant p(common.domain, common.dds_config);
   dds::RpcOptions opts;
   opts.dispatch = dispatch == "thread" ? dds::RpcOptions::Dispatch::kThread : dds::RpcOptions::Dispatch::kListener;
+  opts.workers = workers;
   std::atomic<uint64_t> served_requests{0}, refused{0};
   dds::RpcServer<rockex_PredictRequest, rockex_PredictReply> predict(
       p, dds::kModelPartition, server_id,
@@ -114,7 +118,8 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
   predict.Start();
   reloader.Start();
   publish_status(true, 0);
-  spdlog::info("serving Predict as '{}' (max batch {}, dispatch {})", server_id, limits.max_batch, dispatch);
+  spdlog::info("serving Predict as '{}' (max batch {}, dispatch {}, {} worker(s))", server_id, limits.max_batch,
+               dispatch, workers);
 
   dds::ShutdownGuard guard(p);
   dds::WaitSet ws(p);
@@ -134,7 +139,8 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
   publish_status(false, 0);
   predict.Stop();
   reloader.Stop();
-  spdlog::info("stopped after {} requests ({} refused)", served_requests.load(), refused.load());
+  spdlog::info("stopped after {} requests ({} refused, {} answered busy)", served_requests.load(), refused.load(),
+               predict.refused_busy());
   return 0;
 }
 }  // namespace
@@ -147,6 +153,9 @@ int main(int argc, char** argv) {
   std::string model_path, server_id = DefaultServerId(), dispatch = "listener";
   model_server::PredictLimits limits;
   double status_period_s = 1.0;
+  // One prediction per core at once: a compute node serving many rigs uses
+  // all of its cores (predictions are read-only on the shared model).
+  unsigned workers = std::max(1u, std::thread::hardware_concurrency());
   app.add_option("--model", model_path, "trained model file (rockex train)")->required()->check(CLI::ExistingFile);
   app.add_option("--server-id", server_id, "this replica's id (default <host>-<pid>)")->capture_default_str();
   app.add_option("--max-batch", limits.max_batch, "points per request")->capture_default_str()->check(CLI::Range(1u, 1u << 20));
@@ -156,10 +165,14 @@ int main(int argc, char** argv) {
   app.add_option("--dispatch", dispatch, "where predictions run: listener (lowest latency) or thread")
       ->check(CLI::IsMember({"listener", "thread"}))
       ->capture_default_str();
+  app.add_option("--workers", workers,
+                 "predictions run at once (default: one per core; 1 serves on the dispatch thread itself)")
+      ->capture_default_str()
+      ->check(CLI::Range(1u, 256u));
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("model_server", "-", common.log_level);
   try {
-    return Run(common, model_path, server_id, limits, status_period_s, dispatch);
+    return Run(common, model_path, server_id, limits, status_period_s, dispatch, workers);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return util::ExitCodeFor(e);

@@ -210,13 +210,29 @@ TEST_F(ControlLoopTest, StepsOneCommandAtATimeToDoneThenStopsWhenTheModelServerD
   std::printf("episode 1: %zu commands, %zu estimates in %.2f s wall\n", cmds_.size(), ests_.size(), episode1_s);
 
   EXPECT_EQ(ctl_.back().stage, rockex_STAGE_DONE) << ctl_.back().reason;
-  // Commands strictly increasing; each one (after the sync STOP) follows the
+  // Commands strictly increasing. The episode opens with sync STOPs until
+  // the estimator answers one: at start-up the estimator may not yet have
+  // discovered the optimizer's commands (a STOP completes within a servo
+  // tick), and the optimizer then syncs again instead of acting without an
+  // estimate. From the first answered sync on, each command follows the
   // estimate of the previous one.
   for (std::size_t i = 1; i < cmds_.size(); ++i) EXPECT_GT(cmds_[i].command_id, cmds_[i - 1].command_id);
+  std::size_t first_answered = cmds_.size();
+  for (std::size_t i = 0; i < cmds_.size() && first_answered == cmds_.size(); ++i) {
+    for (const auto& e : ests_) {
+      if (e.command_id == cmds_[i].command_id) first_answered = i;
+    }
+  }
+  ASSERT_LT(first_answered, cmds_.size()) << "no command got an estimate";
+  EXPECT_LE(first_answered, 3u) << "the estimator answered only sync " << first_answered + 1;
+  for (std::size_t i = 0; i <= first_answered; ++i) {
+    EXPECT_EQ(cmds_[i].kind, rockex_COMMAND_STOP) << "command " << cmds_[i].command_id << " moved before any estimate";
+  }
+  if (first_answered > 0) std::printf("the estimator answered sync %zu\n", first_answered + 1);
   std::map<uint64_t, bool> estimated;
   for (const Seen& s : order_) {
     if (s.kind == Seen::kEstimate) estimated[ests_[s.index].command_id] = true;
-    if (s.kind == Seen::kCommand && s.index > 0) {
+    if (s.kind == Seen::kCommand && s.index > first_answered) {
       EXPECT_TRUE(estimated[cmds_[s.index - 1].command_id])
           << "command " << cmds_[s.index].command_id << " issued before the estimate of "
           << cmds_[s.index - 1].command_id;
@@ -225,8 +241,10 @@ TEST_F(ControlLoopTest, StepsOneCommandAtATimeToDoneThenStopsWhenTheModelServerD
   for (const auto& b : bucket_states_) {
     EXPECT_EQ(b.last_rejected_command_id, 0u) << "the arm refused a command: " << b.reason;
   }
-  // One fresh estimate per completed command, from the model server.
-  for (const auto& c : cmds_) {
+  // One fresh estimate per completed command from the first answered sync
+  // on, from the model server.
+  for (std::size_t i = first_answered; i < cmds_.size(); ++i) {
+    const auto& c = cmds_[i];
     int n = 0;
     for (const auto& e : ests_) {
       if (e.command_id != c.command_id) continue;

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -155,6 +156,13 @@ TEST(CampaignSystem, ThreeTrialsEachEndWithAVerdict) {
   EXPECT_NE(ss.str().find("model round trips"), std::string::npos) << ss.str().substr(0, 2000);
   EXPECT_EQ(ss.str().find("(0 model round trips)"), std::string::npos) << "the optimizer never called the model";
   std::printf("campaign system test: %d/3 captured\n", successes);
+  if (::testing::Test::HasFailure()) {
+    // What a person needs to see why: every trial's row, and where the logs are.
+    std::ifstream rows(camp / "trials.csv");
+    std::printf("%s\nlogs kept in %s\n", std::string(std::istreambuf_iterator<char>(rows), {}).c_str(),
+                (camp / "logs").c_str());
+    return;
+  }
   fs::remove_all(dir);
 }
 

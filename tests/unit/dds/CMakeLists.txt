@@ -1,1 +1,2 @@
 rockex_test(NAME dds_raw_test SOURCES raw_test.cc DEPS rockex_dds)
+rockex_test(NAME dds_rpc_workers_test SOURCES rpc_workers_test.cc DEPS rockex_dds)
