@@ -126,13 +126,15 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
   Eigen::MatrixXd inputs;
   gp::BatchPrediction pred;
   // Evaluates the commands in `us` (rows) in one batched call.
-  auto evaluate = [&](const Eigen::MatrixXd& us, std::vector<Point>& out) -> bool {
+  // With `gradient` false the points get cost, mean and variance only (no
+  // gradient, no Gauss-Newton Hessian): half the model's work per point.
+  auto evaluate = [&](const Eigen::MatrixXd& us, std::vector<Point>& out, bool gradient) -> bool {
     inputs.resize(us.rows(), gp::kInputDim);
     for (Eigen::Index i = 0; i < us.rows(); ++i) inputs.row(i) << x_query.transpose(), us.row(i);
     ++result.predict_calls;
     ++total_predict_calls_;
     result.evaluations += static_cast<int>(us.rows());
-    const gp::PredictStatus st = predictor_.Predict(inputs, /*want_gradient=*/true, pred);
+    const gp::PredictStatus st = predictor_.Predict(inputs, gradient, pred);
     if (!st.ok) {
       result.error = "predict failed: " + st.error;
       return false;
@@ -140,13 +142,14 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
     const Eigen::Index n = us.rows();
     const int g = gp::kOutputDim * gp::kInputDim;
     if (pred.mean.rows() != n || pred.mean.cols() != 3 || pred.variance.rows() != n || pred.variance.cols() != 3 ||
-        pred.mean_gradient.rows() != n || pred.mean_gradient.cols() != g || pred.variance_gradient.rows() != n ||
-        pred.variance_gradient.cols() != g) {
-      result.error = "predict returned a reply of the wrong shape (gradients requested)";
+        (gradient && (pred.mean_gradient.rows() != n || pred.mean_gradient.cols() != g ||
+                      pred.variance_gradient.rows() != n || pred.variance_gradient.cols() != g))) {
+      result.error = gradient ? "predict returned a reply of the wrong shape (gradients requested)"
+                              : "predict returned a reply of the wrong shape";
       return false;
     }
-    if (!pred.mean.allFinite() || !pred.variance.allFinite() || !pred.mean_gradient.allFinite() ||
-        !pred.variance_gradient.allFinite()) {
+    if (!pred.mean.allFinite() || !pred.variance.allFinite() ||
+        (gradient && (!pred.mean_gradient.allFinite() || !pred.variance_gradient.allFinite()))) {
       result.error = "predict returned non-finite values";
       return false;
     }
@@ -157,6 +160,7 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
       p.mean = pred.mean.row(i).transpose();
       p.variance = pred.variance.row(i).transpose();
       p.cost = CaptureCost(x_rb, z_rb, p.mean, p.variance);
+      if (!gradient) continue;
       // J = s^2 + |r|^2 with s = sqrt(Var dx + Var dz): Gauss-Newton Hessian of
       // the sum of squares, so the variance term has curvature too.
       const Eigen::Vector2d r(x_rb + p.mean(0), z_rb + p.mean(1));
@@ -176,7 +180,7 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
                           .cwiseMax(lower(2))
                           .cwiseMin(upper(2));
   std::vector<Point> evaluated;
-  if (!evaluate(candidates, evaluated)) return result;
+  if (!evaluate(candidates, evaluated, /*gradient=*/false)) return result;
   std::vector<int> order(evaluated.size());
   for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return evaluated[a].cost < evaluated[b].cost; });
@@ -195,6 +199,21 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
     s.at = evaluated[idx];
     s.radius = config_.initial_trust_radius;
     starts.push_back(s);
+  }
+  // The starts' gradients, in one small call: only they need them, and
+  // asking the model for gradients at every candidate would double the
+  // screening's cost (it is the step's largest batch).
+  if (!starts.empty() && result.predict_calls < config_.max_predict_calls) {
+    Eigen::MatrixXd at(static_cast<Eigen::Index>(starts.size()), 3);
+    for (std::size_t i = 0; i < starts.size(); ++i) at.row(static_cast<Eigen::Index>(i)) = starts[i].at.u.transpose();
+    std::vector<Point> with_gradient;
+    if (!evaluate(at, with_gradient, /*gradient=*/true)) {
+      result.ok = false;
+      return result;
+    }
+    for (std::size_t i = 0; i < starts.size(); ++i) starts[i].at = with_gradient[i];
+  } else {
+    starts.clear();  // no budget left to refine
   }
 
   nlopt::opt sub(nlopt::LD_SLSQP, 3);
@@ -235,7 +254,7 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
       }
     }
     if (rows == 0) break;
-    if (!evaluate(us.topRows(rows), trials)) {
+    if (!evaluate(us.topRows(rows), trials, /*gradient=*/true)) {
       result.ok = false;
       return result;
     }

@@ -3,12 +3,16 @@
 //        0 <= dL_b <= dL_max,  dtheta_min <= dtheta_b <= dtheta_max,
 // with J from cost.h. Designed for few model round trips (each Predict may be
 // a DDS request to model_server):
-//   1. ONE batched Predict (with input gradients) over a fixed candidate set:
+//   1. ONE batched Predict (mean and variance, no gradients) over a fixed
+//      candidate set:
 //      16 directions at dL_max (the Fig. 7 observation: the optimum is mostly
 //      at dL_max) plus a Halton (bases 2, 3, 5) set filling the box; the zero
 //      move is always included.
 //   2. The `refine_starts` best candidates, at least `start_separation` apart
-//      (box-normalised units) so they come from different basins, are refined
+//      (box-normalised units) so they come from different basins, get their
+//      input gradients in ONE small Predict (gradients cost a second
+//      triangular solve per point: asking them for all candidates would
+//      double the step's largest batch), and are refined
 //      together by a bound-constrained trust-region method. Each start's
 //      model is q(d) = g d + 1/2 d^T (H_GN + M) d with g = dJ/du (exact, from
 //      the GP input gradients), H_GN = 2 (g_s^T g_s + A^T A) the Gauss-Newton
@@ -21,7 +25,8 @@
 //      start moves to its best trial if it lowers J, and its radius follows.
 //   3. The result is the best point ever evaluated, so it is never worse than
 //      the best candidate.
-// Predict calls per Optimize <= max_predict_calls (default 5: 1 + 4 rounds).
+// Predict calls per Optimize <= max_predict_calls (default 5: screening,
+// starts' gradients, 3 rounds).
 #pragma once
 
 #include <Eigen/Core>

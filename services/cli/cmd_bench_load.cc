@@ -6,9 +6,10 @@
 // RemotePredictors (its estimator's and its optimizer's, as a real rig has),
 // each rig replaying at --rate-hz (1 Hz) one control step's request
 // pattern: the estimator's 11-point batch without gradients (the UKF's sigma
-// points), then the optimizer's batches with gradients, sequentially (each
-// of the optimizer's requests waits for the previous reply, as NLopt does):
-// 128 points, then 4 x 24 points. Rigs start at random phases. At each
+// points), then the optimizer's batches, sequentially (each waits for the
+// previous reply, as control::CaptureOptimizer does): 128 candidates without
+// gradients, the 4 refine starts with gradients, then 3 refine rounds of 24
+// points with gradients. Rigs start at random phases. At each
 // level (--levels) it measures --seconds after --warmup-s and reports the
 // p50/p99 Predict round trip over every call of that window (a timeout
 // counts as --timeout-ms), calls/s, the servers' CPU (utime+stime from
@@ -59,9 +60,11 @@ struct Options {
   int estimator_points = 11;
   int optimizer_first_points = 128;
   int optimizer_points = 24;
-  int optimizer_requests = 5;  // the first plus (n - 1) small ones
+  int optimizer_starts = 4;    // the second batch: the refine starts, with gradients
+  int optimizer_requests = 5;  // screening, starts, then (n - 2) refine rounds
   std::string dispatch = "listener";
   int replicas = 1;  // model servers started; rig i uses replica i % replicas
+  int workers = 0;   // the started servers' --workers (0: their default, one per core)
   bool json = false;
   bool keep_going = false;
 };
@@ -116,7 +119,7 @@ class Rig {
   // One step's requests, in process.
   void PredictLocally(const gp::RockMotionModel& model, gp::BatchPrediction& out) const {
     model.PredictBatch(x_est_, false, out);
-    for (int k = 0; k < o_.optimizer_requests; ++k) model.PredictBatch(k == 0 ? x_opt_first_ : x_opt_, true, out);
+    for (int k = 0; k < o_.optimizer_requests; ++k) model.PredictBatch(OptimizerBatch(k), k > 0, out);
   }
 
  private:
@@ -132,7 +135,12 @@ class Rig {
     };
     fill(x_est_, o_.estimator_points);
     fill(x_opt_first_, o_.optimizer_first_points);
+    fill(x_opt_starts_, o_.optimizer_starts);
     fill(x_opt_, o_.optimizer_points);
+  }
+  // The optimizer's k-th request of a step (k = 0: screening, no gradients).
+  const Eigen::MatrixXd& OptimizerBatch(int k) const {
+    return k == 0 ? x_opt_first_ : (k == 1 && o_.optimizer_starts > 0 ? x_opt_starts_ : x_opt_);
   }
 
  public:
@@ -176,7 +184,7 @@ class Rig {
       if (stop.load()) break;
       next += period;
       Call(*estimator_, x_est_, false);
-      for (int k = 0; k < o_.optimizer_requests; ++k) Call(*optimizer_, k == 0 ? x_opt_first_ : x_opt_, true);
+      for (int k = 0; k < o_.optimizer_requests; ++k) Call(*optimizer_, OptimizerBatch(k), k > 0);
       if (Clock::now() > next) next = Clock::now();  // overrun: no burst to catch up
     }
   }
@@ -184,7 +192,7 @@ class Rig {
   const Options& o_;
   std::unique_ptr<model_client::RemotePredictor> estimator_, optimizer_;
   std::mt19937 rng_;
-  Eigen::MatrixXd x_est_, x_opt_first_, x_opt_;
+  Eigen::MatrixXd x_est_, x_opt_first_, x_opt_starts_, x_opt_;
   gp::BatchPrediction out_;
   std::thread thread_;
   std::mutex mutex_;
@@ -213,9 +221,14 @@ int Run(const Options& o, const util::CommonOptions& common) {
     const std::string server_bin =
         (std::filesystem::canonical("/proc/self/exe").parent_path() / "rockex-model_server").string();
     for (int k = 0; k < o.replicas; ++k) {
-      servers.push_back(std::make_unique<util::Process>(std::vector<std::string>{
-          server_bin, "--model", o.model, "--server-id", "bench-load-" + std::to_string(k), "--domain",
-          std::to_string(common.domain), "--log-level", "warn", "--dispatch", o.dispatch}));
+      std::vector<std::string> argv{server_bin, "--model", o.model, "--server-id", "bench-load-" + std::to_string(k),
+                                    "--domain", std::to_string(common.domain), "--log-level", "warn", "--dispatch",
+                                    o.dispatch};
+      if (o.workers > 0) {
+        argv.push_back("--workers");
+        argv.push_back(std::to_string(o.workers));
+      }
+      servers.push_back(std::make_unique<util::Process>(argv));
     }
   }
   auto server_cpu_s = [&] {
@@ -231,9 +244,12 @@ int Run(const Options& o, const util::CommonOptions& common) {
   int held = 0;
   const int ncpu = static_cast<int>(std::thread::hardware_concurrency());
   if (!o.json) {
-    std::printf("bench-load: N=%lld, %d cores, %d model server(s), each rig at %.2f Hz: %d pts (estimator) + %d pts then %d x %d pts "
-                "with gradients (optimizer); p99 bound %.0f ms, %.0f s per level\n",
-                n_train, ncpu, o.server_id.empty() ? o.replicas : 1, o.rate_hz, o.estimator_points, o.optimizer_first_points, o.optimizer_requests - 1,
+    const std::string workers = o.workers > 0 ? std::to_string(o.workers) : "default";
+    std::printf("bench-load: N=%lld, %d cores, %d model server(s) with %s worker(s), each rig at %.2f Hz: %d pts "
+                "(estimator) + %d pts, then %d starts and %d x %d pts with gradients (optimizer); p99 bound %.0f ms, "
+                "%.0f s per level\n",
+                n_train, ncpu, o.server_id.empty() ? o.replicas : 1, workers.c_str(), o.rate_hz, o.estimator_points,
+                o.optimizer_first_points, o.optimizer_starts, std::max(0, o.optimizer_requests - 2),
                 o.optimizer_points, o.p99_ms, o.seconds);
     std::printf("in process, one rig step's predictions take %.2f ms (p50): one fully busy core per replica "
                 "could serve at most %.0f rigs\n",
@@ -291,7 +307,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
   }
   if (o.json) {
-    std::printf("%s\n", nlohmann::json{{"training_size", n_train}, {"cores", ncpu}, {"replicas", o.replicas}, {"p99_bound_ms", o.p99_ms},
+    std::printf("%s\n", nlohmann::json{{"training_size", n_train}, {"cores", ncpu}, {"replicas", o.replicas}, {"workers", o.workers}, {"p99_bound_ms", o.p99_ms},
                                        {"rigs_held", held}, {"step_in_process_ms", step_ms},
                                        {"one_core_capacity_rigs", step_ms > 0 ? 1000.0 / step_ms * o.rate_hz : 0.0},
                                        {"levels", table}}
@@ -326,8 +342,13 @@ const cli::Registrar kBenchLoad{
       app.add_option("--estimator-points", o->estimator_points, "estimator batch")->capture_default_str();
       app.add_option("--optimizer-first-points", o->optimizer_first_points, "optimizer's first batch")
           ->capture_default_str();
-      app.add_option("--optimizer-points", o->optimizer_points, "optimizer's later batches")->capture_default_str();
-      app.add_option("--optimizer-requests", o->optimizer_requests, "optimizer requests per step")
+      app.add_option("--optimizer-starts", o->optimizer_starts,
+                     "optimizer's second batch: its refine starts, with gradients (0: a refine batch instead)")
+          ->check(CLI::Range(0, 4096))
+          ->capture_default_str();
+      app.add_option("--optimizer-points", o->optimizer_points, "optimizer's refine batches")->capture_default_str();
+      app.add_option("--optimizer-requests", o->optimizer_requests,
+                     "optimizer requests per step (screening, starts, then refine rounds)")
           ->capture_default_str();
       app.add_option("--dispatch", o->dispatch, "the started server's --dispatch")
           ->check(CLI::IsMember({"listener", "thread"}))
@@ -335,6 +356,9 @@ const cli::Registrar kBenchLoad{
       app.add_option("--replicas", o->replicas, "model servers to start; rig i uses replica i % replicas "
                                                 "(server CPU is their sum)")
           ->check(CLI::Range(1, 16))
+          ->capture_default_str();
+      app.add_option("--workers", o->workers, "the started servers' --workers (0: their default, one per core)")
+          ->check(CLI::Range(0, 256))
           ->capture_default_str();
       app.add_flag("--keep-going", o->keep_going, "measure every level even after one fails");
       app.add_flag("--json", o->json, "print JSON");
