@@ -101,12 +101,28 @@ bool QuiesceRig(uint32_t episode, dds::Writer<rockex_EpisodeEvent>& events, dds:
     commands.Write(*c);
   };
   std::this_thread::sleep_for(100ms);  // let the optimizer see END before the arm is stopped
+  // At rest means idle for a settle window: a move the optimizer decided
+  // before END reached it can still land after our STOP (under load, or at
+  // start-up while discovery settles); it is stopped again.
+  constexpr auto kSettle = 300ms;
   bool stop_sent = false, clear_sent = false;
+  bool idle = false;
+  auto idle_since = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() < deadline) {
-    bucket.WaitForData(100ms);
+    bucket.WaitForData(50ms);
     refresh();
     if (!have_state) continue;
-    if (mode == rockex_BUCKET_IDLE && stop_sent) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (mode == rockex_BUCKET_IDLE && stop_sent) {
+      if (!idle) idle_since = now;
+      idle = true;
+      if (now - idle_since >= kSettle) return true;
+      continue;
+    }
+    if (idle) {  // moving again after it was stopped
+      idle = false;
+      stop_sent = clear_sent = false;
+    }
     if (!stop_sent) {
       send(rockex_COMMAND_STOP);
       stop_sent = true;

@@ -36,6 +36,10 @@ OptimizerCore::OptimizerCore(std::unique_ptr<control::CaptureController> control
 }
 
 void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns) {
+  // One writer (the rig) sends the BEGINs in order: once one starts, an
+  // earlier episode's late BEGIN cannot follow, and episode numbers may be
+  // reused by the next campaign.
+  ended_early_.clear();
   controller_->Reset();
   active_ = true;
   started_any_ = true;
@@ -48,10 +52,17 @@ void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns) {
 
 void OptimizerCore::OnEpisodeEvent(const estimator::EpisodeEventSample& event, int64_t now_ns) {
   if (event.begin) {
+    if (ended_early_.count(event.episode) != 0) return;  // ended before it began here
     if (!started_any_ || event.episode != episode_) StartEpisode(event.episode, now_ns);
     return;
   }
-  if (!active_ || event.episode != episode_) return;
+  if (!active_ || event.episode != episode_) {
+    if (!started_any_ || event.episode != episode_) {
+      ended_early_.insert(event.episode);
+      while (ended_early_.size() > 64) ended_early_.erase(ended_early_.begin());
+    }
+    return;
+  }
   active_ = false;
   in_flight_ = 0;
   ControllerReport r;

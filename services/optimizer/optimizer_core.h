@@ -31,6 +31,7 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -97,6 +98,10 @@ class OptimizerCore {
   bool started_any_ = false;
   bool sync_pending_ = false;
   uint32_t episode_ = 0;
+  // Episodes whose END came before (or without) their BEGIN: EpisodeEvents
+  // from different writers (rig_sim's BEGIN, a campaign's END) may arrive
+  // in either order, and a late BEGIN of an ended episode must not start it.
+  std::set<uint32_t> ended_early_;
   uint64_t next_id_;
   uint64_t in_flight_ = 0;
   int64_t sent_ns_ = 0;

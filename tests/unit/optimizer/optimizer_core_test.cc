@@ -245,6 +245,27 @@ TEST_F(OptimizerCoreTest, EpisodeEndStopsIssuingAndABeginRestartsWithASync) {
   EXPECT_EQ(core_.episode(), 3u);
 }
 
+// A campaign's END of episode k can overtake the rig's BEGIN of k (two
+// writers): the late BEGIN must not start k, or the optimizer moves the arm
+// while the campaign resets the rig. The next BEGIN starts normally, and an
+// episode number may be used again after that.
+TEST_F(OptimizerCoreTest, ABeginAfterItsEpisodesEndDoesNotStartIt) {
+  core_.OnBucketState(Bucket(0), now_);
+  core_.OnEpisodeEvent({0, false, rig_ns_}, now_);  // END 0 first
+  core_.OnEpisodeEvent({0, true, rig_ns_}, now_);   // then the late BEGIN 0
+  EXPECT_FALSE(core_.active());
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  core_.OnEpisodeEvent({1, true, rig_ns_}, now_);
+  EXPECT_TRUE(core_.active());
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  core_.OnEpisodeEvent({1, false, rig_ns_}, now_);
+  core_.OnEpisodeEvent({0, true, rig_ns_}, now_);  // a later campaign's episode 0
+  EXPECT_TRUE(core_.active());
+  EXPECT_EQ(core_.episode(), 0u);
+}
+
 TEST(OptimizerCore, RejectsBadConfig) {
   control::testing::StillRockPredictor m;
   control::CaptureOptimizer opt(m, {});
