@@ -77,7 +77,7 @@ for rig, body, other, other_body in (("rig1", 1, "rig2", 2), ("rig2", 2, "rig1",
             errors.append(f"{rig}: trial {r['trial']} has no verdict: {r}")
         if not r["length_estimate_m"] or not math.isfinite(float(r["length_estimate_m"])):
             errors.append(f"{rig}: trial {r['trial']} has no lambda estimate (estimator silent)")
-        if int(r["steps"]) < 1: errors.append(f"{rig}: trial {r['trial']} ran no control step")
+        if int(r["steps"]) < 1: errors.append(f"{rig}: trial {r['trial']} ran no control step ({r['final_stage']}: {r['reason']})")
     print(f"ok: {rig}: {len(rows)} trials with verdicts: " +
           ", ".join(f"{r['rock_id']} {r['final_stage']} success={r['success']}" for r in rows))
     est = open(os.path.join(d, "logs", "estimator.log")).read()
