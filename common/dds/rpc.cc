@@ -14,6 +14,7 @@ const char* ToString(RpcStatus s) {
     case RpcStatus::kTimeout: return "timeout";
     case RpcStatus::kNoServer: return "no server";
     case RpcStatus::kServerError: return "server error";
+    case RpcStatus::kBusy: return "server busy";
   }
   return "?";
 }

@@ -57,7 +57,9 @@ struct RpcOptions {
   std::size_t max_queued = 1024;
 };
 
-enum class RpcStatus { kOk, kTimeout, kNoServer, kServerError };
+// kBusy: the server had too many requests queued and did not look at this
+// one (another replica may take it); kServerError: it looked and refused.
+enum class RpcStatus { kOk, kTimeout, kNoServer, kServerError, kBusy };
 const char* ToString(RpcStatus s);
 
 template <class Rep>
@@ -78,6 +80,8 @@ uint64_t NewClientId();
 // ("server" or "client").
 std::set<std::string> MatchedIds(dds_entity_t entity, bool is_writer, const std::string& role);
 std::string ClientIdText(uint64_t client_id);
+// The reply status of a request refused unread because the server was busy.
+constexpr int32_t kBusyStatus = -503;
 }  // namespace rpc_detail
 
 template <class Req, class Rep>
@@ -229,7 +233,7 @@ class RpcClient {
     result.reply = std::move(*p.reply);
     result.server_id = result.reply->server_id;
     if (result.reply->status != 0) {
-      result.status = RpcStatus::kServerError;
+      result.status = result.reply->status == rpc_detail::kBusyStatus ? RpcStatus::kBusy : RpcStatus::kServerError;
       result.error = result.reply->error;
     } else {
       result.status = RpcStatus::kOk;
@@ -426,7 +430,7 @@ class RpcServer {
     reply->client_id = request.client_id;
     reply->seq = request.seq;
     CopyString(reply->server_id, server_id_);
-    reply->status = -1;
+    reply->status = rpc_detail::kBusyStatus;
     CopyString(reply->error, why);
     EnsureClientMatched(request.client_id);
     writer_->Write(*reply);

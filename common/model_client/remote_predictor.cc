@@ -1,6 +1,9 @@
 #include "model_client/remote_predictor.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 #include "dds/types.h"
@@ -46,9 +49,16 @@ bool ReplyToPrediction(const rockex_PredictReply& reply, std::size_t n, bool wan
 }
 
 RemotePredictor::RemotePredictor(const dds::Participant& participant, RemotePredictorOptions options)
-    : options_(std::move(options)), client_(std::make_unique<Client>(participant, dds::kModelPartition)) {}
+    : options_(std::move(options)), client_(std::make_unique<Client>(participant, dds::kModelPartition)) {
+  if (!(options_.first_attempt_share > 0.0 && options_.first_attempt_share <= 1.0) ||
+      options_.timeout <= std::chrono::milliseconds::zero()) {
+    throw std::invalid_argument("RemotePredictor: timeout must be > 0 and first_attempt_share in (0, 1]");
+  }
+}
 
 RemotePredictor::~RemotePredictor() = default;
+
+std::vector<std::string> RemotePredictor::Servers() const { return client_->Servers(); }
 
 bool RemotePredictor::WaitForServer(std::chrono::nanoseconds timeout) {
   return client_->WaitForServer(timeout, options_.server);
@@ -76,19 +86,39 @@ gp::PredictStatus RemotePredictor::Predict(const Eigen::MatrixXd& inputs, bool w
     ~Unborrow() { r.inputs = {}; }
   } unborrow{*rq};
 
-  const auto deadline = std::chrono::steady_clock::now() + options_.timeout;
-  std::string first_error;
-  for (int attempt = 0; attempt < (options_.retry_on_other_server ? 2 : 1); ++attempt) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto deadline = start + options_.timeout;
+  // Another server to fail over to: the first attempt leaves time for it.
+  const bool can_retry = options_.retry_on_other_server && options_.server.empty() && client_->Servers().size() > 1;
+  const auto first_timeout =
+      can_retry ? std::chrono::duration_cast<std::chrono::nanoseconds>(options_.timeout * options_.first_attempt_share)
+                : std::chrono::duration_cast<std::chrono::nanoseconds>(options_.timeout);
+  std::string first_error, first_server;
+  for (int attempt = 0; attempt < (can_retry ? 2 : 1); ++attempt) {
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
-    if (attempt > 0 && (left <= std::chrono::nanoseconds::zero() || !options_.server.empty() ||
-                        client_->Servers().empty())) {
-      break;
-    }
+    if (attempt > 0 && left <= std::chrono::nanoseconds::zero()) break;
     ++round_trips_;
-    auto r = client_->Call(*rq, attempt == 0 ? options_.timeout : left, options_.server);
+    // The retry goes to the preferred server, which is no longer the one that
+    // failed: a timeout marks it suspect (rpc.h), a busy one is skipped here.
+    std::string target = options_.server;
+    if (attempt > 0) {
+      for (const auto& s : client_->Servers()) {
+        if (s != first_server) {
+          target = s;
+          if (s == client_->PreferredServer()) break;
+        }
+      }
+    }
+    auto r = client_->Call(*rq, attempt == 0 ? first_timeout : left, target);
     if (r.status == dds::RpcStatus::kOk) {
       std::string error;
       if (!ReplyToPrediction(*r.reply, n, want_gradient, out, error)) return {false, "model server " + r.server_id + ": " + error};
+      if (attempt > 0) {
+        ++failovers_;
+        spdlog::warn("model server '{}' failed a call ({}); '{}' answered it {:.0f} ms after the call began",
+                     first_server, first_error, r.server_id,
+                     std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+      }
       std::lock_guard lock(mutex_);
       last_server_ = r.server_id;
       last_model_id_ = r.reply->model_id;
@@ -99,7 +129,10 @@ gp::PredictStatus RemotePredictor::Predict(const Eigen::MatrixXd& inputs, bool w
       // The server looked at the request and refused it: another replica would too.
       return {false, "model server " + r.server_id + ": " + r.error};
     }
-    if (first_error.empty()) first_error = std::string(dds::ToString(r.status)) + ": " + r.error;
+    if (first_error.empty()) {
+      first_error = std::string(dds::ToString(r.status)) + ": " + r.error;
+      first_server = r.server_id;
+    }
   }
   return {false, first_error.empty() ? "no model server" : first_error};
 }

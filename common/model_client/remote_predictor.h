@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "dds/participant.h"
 #include "dds/rpc.h"
@@ -18,10 +19,13 @@ namespace rockex::model_client {
 struct RemotePredictorOptions {
   std::chrono::milliseconds timeout{1000};  // per round trip
   std::string server;                       // "" = any live server (sticky, fails over)
-  // After a timeout, retry once on another live server when one exists and
-  // time remains: a control step should not go without a prediction because
-  // one replica died.
+  // After a timeout (or a "server busy"), retry once on another live server
+  // when one exists: a control step should not go without a prediction
+  // because one replica died. With another server to go to, the first
+  // attempt gets `first_attempt_share` of `timeout` and the retry the rest,
+  // so a call never takes longer than `timeout` either way.
   bool retry_on_other_server = true;
+  double first_attempt_share = 0.5;  // in (0, 1]
 };
 
 class RemotePredictor final : public gp::BatchPredictor {
@@ -31,6 +35,8 @@ class RemotePredictor final : public gp::BatchPredictor {
 
   // Waits until a model server is matched on both rpc paths.
   bool WaitForServer(std::chrono::nanoseconds timeout);
+  // The servers matched on both rpc paths now.
+  std::vector<std::string> Servers() const;
 
   // One round trip (two on failover). !ok with the reason on timeout, no
   // server, a server error (NaN input, batch too large, ...) or a malformed
@@ -43,6 +49,8 @@ class RemotePredictor final : public gp::BatchPredictor {
   uint32_t last_model_version() const;
   // Round trips attempted so far (a failover counts two).
   uint64_t round_trips() const { return round_trips_.load(); }
+  // Calls answered by another server after the first one failed them.
+  uint64_t failovers() const { return failovers_.load(); }
 
  private:
   using Client = dds::RpcClient<rockex_PredictRequest, rockex_PredictReply>;
@@ -51,7 +59,7 @@ class RemotePredictor final : public gp::BatchPredictor {
   mutable std::mutex mutex_;
   std::string last_server_, last_model_id_;
   uint32_t last_model_version_ = 0;
-  std::atomic<uint64_t> round_trips_{0};
+  std::atomic<uint64_t> round_trips_{0}, failovers_{0};
 };
 
 // Converts a reply into a BatchPrediction; false with `error` when its sizes

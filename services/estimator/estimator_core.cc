@@ -99,7 +99,14 @@ void EstimatorCore::OnEpisodeEvent(const EpisodeEventSample& event, int64_t /*no
   episode_ = event.episode;
   initialized_ = false;
   pending_.reset();
-  poses_.Clear();
+  // The rig's first frame of the new episode (stamped at the reset, like the
+  // BEGIN) may have arrived before the BEGIN did: it comes by another path
+  // (mocap bridge). It is kept; everything older belongs to the last episode.
+  if (event.stamp_ns > 0) {
+    poses_.DropBefore(event.stamp_ns);
+  } else {
+    poses_.Clear();
+  }
   step_ = 0;
 }
 

@@ -19,6 +19,10 @@ void PoseBuffer::Add(const RockPoseSample& pose) {
   while (!poses_.empty() && poses_.front().stamp_ns < oldest) poses_.pop_front();
 }
 
+void PoseBuffer::DropBefore(int64_t t_ns) {
+  while (!poses_.empty() && poses_.front().stamp_ns < t_ns) poses_.pop_front();
+}
+
 bool PoseBuffer::HasAtOrAfter(int64_t t_ns) const { return !poses_.empty() && poses_.back().stamp_ns >= t_ns; }
 
 PoseSelection SelectStepEndPose(const PoseBuffer& buffer, int64_t t_ns, int64_t tolerance_ns) {

@@ -25,6 +25,8 @@ class PoseBuffer {
   explicit PoseBuffer(int64_t window_ns);
   void Add(const RockPoseSample& pose);  // any arrival order
   void Clear() { poses_.clear(); }
+  // Drops the poses stamped before t_ns (keeps those at or after it).
+  void DropBefore(int64_t t_ns);
   const std::deque<RockPoseSample>& poses() const { return poses_; }
   // A pose stamped at or after t_ns has arrived.
   bool HasAtOrAfter(int64_t t_ns) const;

@@ -7,7 +7,10 @@
 #  1. failover within BOUND_S = 3 s (or 2 timeouts + one measured control
 #     step + 0.5 s when steps are slower under load) of the first model call
 #     after the kill (a kill inside a 4 s approach move is noticed only at
-#     the next call): the estimator publishes a
+#     the next call). With two replicas live a call fails over within itself
+#     (model_client: the first attempt gets half the 1 s budget, the
+#     survivor the rest), so usually no step is lost at all; the bound is
+#     for the worst case below. The estimator publishes a
 #     non-stale estimate (it needs a prediction, which only the survivor can
 #     give) and the optimizer issues an ENGAGE move from a prediction. Why
 #     3 s: each client learns of the death from its own call timing out
@@ -129,6 +132,17 @@ for l in open(os.path.join(logs, "optimizer.log")):
     if " ENGAGE:" in l and "argmin J" in l and opt_ok is None: opt_ok = t
     elif " ENGAGE:" in l and opt_hold is None: opt_hold = t
 fmt = lambda t: f"{t - t_kill:.2f} s" if t else "never"
+# In-call failovers (model_client: the survivor answered a call the dead
+# replica failed): "... answered it N ms after the call began".
+failover_calls = []
+for name in ("estimator.log", "optimizer.log"):
+    for l in open(os.path.join(logs, name)):
+        t = stamp(l)
+        m = re.search(r"failed a call .* answered it (\d+) ms after the call began", l)
+        if t is not None and m and t >= t_kill:
+            failover_calls.append((t - int(m.group(1)) / 1000.0, name.split(".")[0], int(m.group(1))))
+for t0, who, ms in sorted(failover_calls)[:4]:
+    print(f"  in-call failover: {who} call at {fmt(t0)} answered by the survivor after {ms} ms")
 # The bound is the two back-to-back predict timeouts plus one control step on
 # the survivor. The step is measured in this run (median wall time between
 # ENGAGE steps before the kill): on a loaded machine the simulator runs
@@ -146,7 +160,8 @@ print(f"after the kill: estimator stale estimate {fmt(est_stale)}, estimator bac
 # The clock starts at the first call after the kill, i.e. one predict
 # timeout before the first stale estimate or held step it produced.
 first = [t for t in (est_stale, opt_hold) if t is not None]
-t_ref = max(t_kill, min(first) - 1.0) if first else t_kill
+first = [t - 1.0 for t in first] + [t0 for t0, _, _ in failover_calls]
+t_ref = max(t_kill, min(first)) if first else t_kill
 print(f"first model call after the kill: {t_ref - t_kill:.2f} s after it")
 if est_ok is None or est_ok - t_ref > bound: errors.append(f"estimator did not fail over within {bound:.2f} s of its first call after the kill ({fmt(est_ok)} after the kill)")
 if opt_ok is None or opt_ok - t_ref > bound: errors.append(f"optimizer did not fail over within {bound:.2f} s of its first call after the kill ({fmt(opt_ok)} after the kill)")
@@ -178,7 +193,9 @@ for cid, c in cmds.items():
             errors.append(f"command {cid} moved the arm without a prediction: {s}")
 print(f"{len(states)} ControllerState, {held} of them holds on stale/missing inputs (all zero motion), "
       f"{moves} moving RELATIVE commands, each from a prediction")
-if from_kill < 1: errors.append("no step was held for a failed prediction: the kill did not reach the control loop?")
+if from_kill < 1 and not failover_calls:
+    errors.append("no step was held for a failed prediction and no call failed over: the kill did not reach the control loop?")
+print(f"{from_kill} steps held for a failed prediction, {len(failover_calls)} calls failed over within the call")
 # 3. Verdicts.
 rows = list(csv.DictReader(open(os.path.join(d, "rig1", "campaign", "trials.csv"))))
 if len(rows) != 2: errors.append(f"{len(rows)} trials in trials.csv, want 2")

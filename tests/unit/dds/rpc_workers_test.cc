@@ -60,7 +60,7 @@ Outcome Burst(const Participant& p, const std::string& part, int clients, int pe
       if (r.ok()) {
         ++o.ok;
         o.values[value] = r.reply->value;
-      } else if (r.status == RpcStatus::kServerError && r.error.find("server busy") != std::string::npos) {
+      } else if (r.status == RpcStatus::kBusy && r.error.find("server busy") != std::string::npos) {
         ++o.busy;
       } else {
         ++o.other;

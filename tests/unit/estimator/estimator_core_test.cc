@@ -270,6 +270,25 @@ TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
   EXPECT_NEAR(es[0].mean(4), 0.15, 1e-12);
 }
 
+// The reset's mocap frame (stamped at the reset, as the BEGIN is) can reach
+// the estimator before the BEGIN: it must survive the re-initialisation, or
+// the episode's sync step (a STOP: the idle simulator makes no new frame)
+// never finds its pose. Older frames are the last episode's and go.
+TEST_F(EstimatorCoreTest, AFrameOfTheNewEpisodeThatCameBeforeItsBeginIsKept) {
+  Initialise();
+  Pose(2400 * kMs);                 // the old episode's last frame
+  bx_ = 0.1, rx_ = 0.7, rt_ = -0.2;  // the rig was reset at 2.5 s
+  Pose(2500 * kMs);                 // its first frame, before the BEGIN
+  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
+  Step(CommandKind::kStop, 0, 0, 0, 2500 * kMs);  // the sync step ends at once
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].stale) << es[0].reason;
+  EXPECT_EQ(es[0].reason, "initialised from the measurement");
+  EXPECT_NEAR(es[0].mean(0), 0.6, 1e-12);
+  EXPECT_NEAR(es[0].mean(2), -0.2, 1e-12);
+}
+
 TEST_F(EstimatorCoreTest, WithoutAnyPoseTheFirstStepIsStaleNotInitialised) {
   core_.OnBucketState(Bucket(0, 0), now_);
   Step(CommandKind::kStop, 0, 0, 0, 1000 * kMs);

@@ -1,0 +1,1 @@
+rockex_test(NAME model_client_failover_test SOURCES remote_predictor_test.cc DEPS rockex_model_client)
