@@ -18,8 +18,10 @@
 #     the control loop is lock-step, so in the worst case the two timeouts
 #     come one after the other (2 s; the steps in between are holds, a STOP
 #     the arm completes at once); then one step's estimate and optimisation
-#     on the survivor (< 0.6 s here). Measured: 2.1-2.6 s for the optimizer's
-#     first move from a prediction, 1.0-2.6 s for the estimator.
+#     on the survivor (< 0.6 s here). Measured before in-call failover:
+#     2.1-2.6 s for the optimizer's first move from a prediction, 1.0-2.6 s
+#     for the estimator; with it, calls answered by the survivor ~0.5 s after
+#     they began and no step held.
 #  2. no control step acts on a stale estimate or a missing prediction:
 #     every ControllerState whose reason says stale (or an optimizer/model
 #     error) has zero motion and no RELATIVE command; every RELATIVE
