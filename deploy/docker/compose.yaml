@@ -116,10 +116,10 @@ services:
   rig1-optimizer:
     <<: *rockex
     profiles: [rig1]
-    # The approach and push that `rockex campaign` gives the optimizer it spawns.
+    # The approach, push and r_S that `rockex campaign` gives the optimizer it spawns.
     command: >-
       rockex-optimizer --controller ${ROCKEX_CONTROLLER:-gp}
-      --approach-offset-x 0.25 --push-distance 0.22
+      --approach-offset-x 0.25 --push-distance 0.22 --r-s 0.13
     environment: *rig1-env
     healthcheck:
       <<: *health
@@ -179,7 +179,7 @@ services:
     profiles: [rig2]
     command: >-
       rockex-optimizer --controller ${ROCKEX_CONTROLLER:-gp}
-      --approach-offset-x 0.25 --push-distance 0.22
+      --approach-offset-x 0.25 --push-distance 0.22 --r-s 0.13
     environment: *rig2-env
     healthcheck:
       <<: *health

@@ -270,7 +270,7 @@ start_rig() {
   # What campaign gives the optimizer it spawns (approach just behind the
   # rock; the scripted push to the capture radius).
   start "$rig" optimizer "$bin/rockex-optimizer" "${common[@]}" --controller "$controller" \
-    --approach-offset-x 0.25 --push-distance 0.22 --max-steps "$max_steps"
+    --approach-offset-x 0.25 --push-distance 0.22 --r-s 0.13 --max-steps "$max_steps"
   wait_log "$rig" rig_sim "started:" 60
   [ -z "$model" ] || wait_log "$rig" estimator "started" 60
 }

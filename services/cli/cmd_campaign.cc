@@ -41,11 +41,15 @@ struct CampaignOptions {
   double rock_x_m = std::numeric_limits<double>::quiet_NaN();  // nominal; NaN: the pit's default
   double approach_offset_x_m = 0.25;
   // r_S: the rock counts as "in" the bucket (Fig. 3c) once its centre is this
-  // close to the capture point. For the simulator's bucket the cutting edge is
-  // 0.16 m ahead of the capture point, so 0.07 m puts the largest training
-  // rock (0.18 m long) wholly behind the edge; the bucket fills with soil, so
-  // a rock rarely gets much closer than ~0.06 m.
-  double capture_radius_m = 0.07;
+  // close to the capture point (the paper gives no value). For the
+  // simulator's bucket the cutting edge is 0.16 m ahead of the capture point.
+  // The scripted scoop captures rocks whose centre is 0.09-0.16 m from the
+  // capture point when it starts (the baseline's own successful scoops, full
+  // demo), and a rock pushed through soil rarely gets closer than ~0.1 m: the
+  // soil it pushes ahead of it moves it on as fast as the bucket closes (with
+  // r_S = 0.07 the GP controller stalled at r_R 0.09-0.12 m in 8 of 10 demo
+  // trials until the step limit). 0.13 m: inside the range the scoop takes.
+  double capture_radius_m = 0.13;
   std::vector<std::string> optimizer_args;  // passed through to rockex-optimizer
 };
 
