@@ -427,13 +427,18 @@ class RpcServer {
 
   void Refuse(const Req& request, const std::string& why) {
     Owned<Rep> reply;
-    reply->client_id = request.client_id;
-    reply->seq = request.seq;
-    CopyString(reply->server_id, server_id_);
     reply->status = rpc_detail::kBusyStatus;
     CopyString(reply->error, why);
+    Answer(request, *reply);
+  }
+
+  // Addresses `reply` to the caller of `request` and writes it.
+  void Answer(const Req& request, Rep& reply) {
+    reply.client_id = request.client_id;
+    reply.seq = request.seq;
+    CopyString(reply.server_id, server_id_);
     EnsureClientMatched(request.client_id);
-    writer_->Write(*reply);
+    writer_->Write(reply);
   }
 
   void Loop() {
@@ -458,11 +463,7 @@ class RpcServer {
       reply->status = -1;
       CopyString(reply->error, std::string("server error: ") + e.what());
     }
-    reply->client_id = request.client_id;
-    reply->seq = request.seq;
-    CopyString(reply->server_id, server_id_);
-    EnsureClientMatched(request.client_id);
-    writer_->Write(*reply);
+    Answer(request, *reply);
     ++served_;
   }
 

@@ -98,14 +98,18 @@ gp::PredictStatus RemotePredictor::Predict(const Eigen::MatrixXd& inputs, bool w
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - std::chrono::steady_clock::now());
     if (attempt > 0 && left <= std::chrono::nanoseconds::zero()) break;
     ++round_trips_;
-    // The retry goes to the preferred server, which is no longer the one that
-    // failed: a timeout marks it suspect (rpc.h), a busy one is skipped here.
+    // The retry goes to the preferred server, which after a timeout is no
+    // longer the one that failed (it is marked suspect, rpc.h); a busy one
+    // may still be preferred, so then another live one.
     std::string target = options_.server;
     if (attempt > 0) {
-      for (const auto& s : client_->Servers()) {
-        if (s != first_server) {
-          target = s;
-          if (s == client_->PreferredServer()) break;
+      target = client_->PreferredServer();
+      if (target == first_server) {
+        for (const auto& s : client_->Servers()) {
+          if (s != first_server) {
+            target = s;
+            break;
+          }
         }
       }
     }

@@ -107,12 +107,15 @@ class Rig {
  public:
   Rig(const dds::Participant& p, const Options& o, const gp::LoadedModel& m, int index)
       : o_(o),
-        estimator_(std::make_unique<model_client::RemotePredictor>(
-            p, model_client::RemotePredictorOptions{std::chrono::milliseconds(o.timeout_ms), ServerId(o, index), false})),
-        optimizer_(std::make_unique<model_client::RemotePredictor>(
-            p, model_client::RemotePredictorOptions{std::chrono::milliseconds(o.timeout_ms), ServerId(o, index), false})),
+        estimator_(Client(p, o, index)),
+        optimizer_(Client(p, o, index)),
         rng_(1000 + index) {
     Fill(m);
+  }
+  // A rig's model client, pinned to its replica (no failover: a bench of one server).
+  static std::unique_ptr<model_client::RemotePredictor> Client(const dds::Participant& p, const Options& o, int index) {
+    return std::make_unique<model_client::RemotePredictor>(
+        p, model_client::RemotePredictorOptions{std::chrono::milliseconds(o.timeout_ms), ServerId(o, index), false});
   }
   // The inputs only (no model clients): for PredictLocally.
   Rig(const Options& o, const gp::LoadedModel& m, int index) : o_(o), rng_(1000 + index) { Fill(m); }
@@ -216,6 +219,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
     step_ms = Percentile(v, 0.5);
   }
+  // Rigs one fully busy core serves at that cost.
+  const double one_core_rigs = step_ms > 0 ? 1000.0 / step_ms * o.rate_hz : 0.0;
   std::vector<std::unique_ptr<util::Process>> servers;
   if (o.server_id.empty()) {
     const std::string server_bin =
@@ -253,7 +258,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
                 o.optimizer_points, o.p99_ms, o.seconds);
     std::printf("in process, one rig step's predictions take %.2f ms (p50): one fully busy core per replica "
                 "could serve at most %.0f rigs\n",
-                step_ms, step_ms > 0 ? 1000.0 / step_ms * o.rate_hz : 0.0);
+                step_ms, one_core_rigs);
     std::printf("%6s %9s %9s %9s %9s %7s %11s %11s %10s\n", "rigs", "calls/s", "p50 ms", "p99 ms", "max ms", "failed",
                 "server %cpu", "client %cpu", "other %cpu");
   }
@@ -309,14 +314,14 @@ int Run(const Options& o, const util::CommonOptions& common) {
   if (o.json) {
     std::printf("%s\n", nlohmann::json{{"training_size", n_train}, {"cores", ncpu}, {"replicas", o.replicas}, {"workers", o.workers}, {"p99_bound_ms", o.p99_ms},
                                        {"rigs_held", held}, {"step_in_process_ms", step_ms},
-                                       {"one_core_capacity_rigs", step_ms > 0 ? 1000.0 / step_ms * o.rate_hz : 0.0},
+                                       {"one_core_capacity_rigs", one_core_rigs},
                                        {"levels", table}}
                             .dump()
                             .c_str());
   } else {
     std::printf("largest number of rigs held (p99 < %.0f ms, no failure): %d at N=%lld (%.2f of %d replica(s) x the "
                 "one-core capacity)\n",
-                o.p99_ms, held, n_train, step_ms > 0 ? held / (o.replicas * 1000.0 / step_ms * o.rate_hz) : 0.0,
+                o.p99_ms, held, n_train, one_core_rigs > 0 ? held / (o.replicas * one_core_rigs) : 0.0,
                 o.replicas);
   }
   return exit_code;

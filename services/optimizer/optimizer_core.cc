@@ -56,13 +56,13 @@ void OptimizerCore::OnEpisodeEvent(const estimator::EpisodeEventSample& event, i
     if (!started_any_ || event.episode != episode_) StartEpisode(event.episode, now_ns);
     return;
   }
-  if (!active_ || event.episode != episode_) {
-    if (!started_any_ || event.episode != episode_) {
-      ended_early_.insert(event.episode);
-      while (ended_early_.size() > 64) ended_early_.erase(ended_early_.begin());
-    }
+  const bool current = started_any_ && event.episode == episode_;
+  if (!current) {  // an END before (or without) its BEGIN
+    ended_early_.insert(event.episode);
+    while (ended_early_.size() > 64) ended_early_.erase(ended_early_.begin());
     return;
   }
+  if (!active_) return;
   active_ = false;
   in_flight_ = 0;
   ControllerReport r;

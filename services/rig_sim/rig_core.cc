@@ -113,14 +113,15 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
     out.feedback = Refuse(s, Fmt("refused setpoint %llu: non-finite pose", static_cast<unsigned long long>(s.seq)));
     return out;
   }
+  // Within one servo step of `from` (false for NaN).
+  auto within_step = [&](const sim::Pose2& from) {
+    return std::hypot(s.target.x_m - from.x_m, s.target.z_m - from.z_m) <= config_.max_step_m &&
+           std::abs(s.target.theta_rad - from.theta_rad) <= config_.max_step_rad;
+  };
   const double jump_m = std::hypot(s.target.x_m - now.x_m, s.target.z_m - now.z_m);
   const double jump_rad = std::abs(s.target.theta_rad - now.theta_rad);
   if (pre_reset_pose_) {
-    const bool jump = !(jump_m <= config_.max_step_m) || !(jump_rad <= config_.max_step_rad);
-    const sim::Pose2& old = *pre_reset_pose_;
-    const bool continues_old = std::hypot(s.target.x_m - old.x_m, s.target.z_m - old.z_m) <= config_.max_step_m &&
-                               std::abs(s.target.theta_rad - old.theta_rad) <= config_.max_step_rad;
-    if (jump && continues_old) {
+    if (!within_step(now) && within_step(*pre_reset_pose_)) {
       out.feedback = PoseReport();  // in flight across the reset: tell the driver again where the bucket is
       return out;
     }

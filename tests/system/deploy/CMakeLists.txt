@@ -4,40 +4,31 @@
 # docker-compose not installed, or not root / no `ip netns`.
 set(_deploy_env "ROCKEX_BIN=${CMAKE_BINARY_DIR}/bin;ROCKEX_SOURCE=${CMAKE_SOURCE_DIR};ROCKEX_TEST_TMP=${CMAKE_BINARY_DIR}/tests/deploy")
 
+# rockex_deploy_test(NAME SCRIPT LABELS TIMEOUT): one shell-script test.
+function(rockex_deploy_test name script labels timeout)
+  add_test(NAME ${name} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/${script} WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+  set_tests_properties(${name} PROPERTIES
+    LABELS "${labels}" TIMEOUT ${timeout} SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+endfunction()
+
 # Static: docker-compose config (both variants), Cyclone accepts the XML,
 # Dockerfile package lists against ldd and deploy/setup.sh. About 10 s.
-add_test(NAME deploy_compose_config_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/compose_config_test.sh
-  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-set_tests_properties(deploy_compose_config_test PROPERTIES
-  LABELS "integration;deploy" TIMEOUT 120 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+rockex_deploy_test(deploy_compose_config_test compose_config_test.sh "integration;deploy" 120)
 
 # For real on network namespaces (root): one model server, two rigs' campaigns
 # concurrently, partition isolation, unicast discovery, teardown on SIGINT,
 # cleanup of stale runs. About 90 s (a minute more on the first run, which
 # trains the model it caches in build/tests/deploy).
-add_test(NAME deploy_netns_system_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_system_test.sh
-  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-set_tests_properties(deploy_netns_system_test PROPERTIES
-  LABELS "system;deploy" TIMEOUT 400 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+rockex_deploy_test(deploy_netns_system_test netns_system_test.sh "system;deploy" 400)
 
 # Failover (root, network namespaces): two model-server replicas, SIGKILL of
 # the one in use mid-campaign; clients on the survivor within 3 s, no step
 # moves on a stale estimate or a missing prediction, verdicts, the restarted
 # replica ready again. About 75 s.
-add_test(NAME deploy_netns_failover_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_failover_test.sh
-  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-set_tests_properties(deploy_netns_failover_test PROPERTIES
-  LABELS "system;deploy" TIMEOUT 400 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+rockex_deploy_test(deploy_netns_failover_test netns_failover_test.sh "system;deploy" 400)
 
 # Faults (root, network namespaces): SIGKILL and restart of the estimator, the
 # optimizer and the mocap bridge during trials; the arm at rest within one
 # step, the rig runs its next trials with verdicts, the recorder loses
 # nothing. About 70 s.
-add_test(NAME deploy_netns_fault_test
-  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_fault_test.sh
-  WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
-set_tests_properties(deploy_netns_fault_test PROPERTIES
-  LABELS "system;deploy" TIMEOUT 400 SKIP_RETURN_CODE 77 ENVIRONMENT "${_deploy_env}")
+rockex_deploy_test(deploy_netns_fault_test netns_fault_test.sh "system;deploy" 400)

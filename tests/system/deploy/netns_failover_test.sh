@@ -41,11 +41,10 @@ netns_model
 BOUND_S=${ROCKEX_FAILOVER_BOUND_S:-3}
 
 tmp=$(mktemp -d "$cache/failover.XXXXXX")
-id=$(printf 'f%x%03x' "$$" $((RANDOM % 4096))); id=${id:0:8}
+id=$(netns_run_id f)
 t0=$SECONDS
 hold_start "$id" "$tmp" --replicas 2 --rigs rig1 "${MODEL_ARGS[@]}" --controller gp --max-steps 25 \
   --cache-dir "$cache/soil"
-[ -n "$model" ] || { cp "$tmp/compute/train/model.pb" "$cache/model.pb"; model=$cache/model.pb; }
 
 nbg cs rig1 "$bin/rockex" --rig rig1 --log-level warn echo ControllerState --volatile
 nbg cmd rig1 "$bin/rockex" --rig rig1 --log-level warn echo BucketCommand --volatile

@@ -36,11 +36,10 @@ MAX_LOST_STEPS=5   # rockex-optimizer --max-lost-steps default
 TRIALS=5
 
 tmp=$(mktemp -d "$cache/fault.XXXXXX")
-id=$(printf 'k%x%03x' "$$" $((RANDOM % 4096))); id=${id:0:8}
+id=$(netns_run_id k)
 t0=$SECONDS
 hold_start "$id" "$tmp" --rigs rig1 "${MODEL_ARGS[@]}" --controller gp --max-steps 25 --record \
   --cache-dir "$cache/soil"
-[ -n "$model" ] || { cp "$tmp/compute/train/model.pb" "$cache/model.pb"; model=$cache/model.pb; }
 
 # Receive-time stamped monitors (wall s), so stop times are on the kill's clock.
 stamped() {  # stamped NAME CMD...: CMD's stdout lines prefixed with the wall time

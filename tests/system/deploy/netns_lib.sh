@@ -4,7 +4,9 @@
 # teardown that runs on every exit path.
 #   netns_prereqs                  skip (77) unless root with a working `ip netns`
 #   netns_model                    MODEL_ARGS (--model M, or --train)
-#   hold_start ID OUT ARGS...      start the runner with --hold, wait for "all services up"
+#   netns_run_id PREFIX            a fresh 8-character run id starting with PREFIX
+#   hold_start ID OUT ARGS...      start the runner with --hold, wait for "all services up";
+#                                  a model it trained (no model yet) is cached for later tests
 #   hold_stop                      SIGTERM the runner, wait, assert nothing of the run is left
 #   nexec NODE CMD...              run CMD in NODE (foreground)
 #   nbg NAME NODE CMD...           run CMD in NODE in the background (stdout OUT/NAME.out), remembered
@@ -40,6 +42,8 @@ netns_model() {
   [ -z "$model" ] || MODEL_ARGS=(--model "$model")
 }
 
+netns_run_id() { local i; i=$(printf '%s%x%03x' "$1" "$$" $((RANDOM % 4096))); echo "${i:0:8}"; }
+
 hold_id="" hold_pid="" hold_out="" bg_pids=()
 declare -A saved_cmd=() saved_env=() restarted_pid=()
 
@@ -67,6 +71,7 @@ hold_start() {
     sleep 0.2
   done
   grep "all services up" "$hold_out/runner.log"
+  [ -n "$model" ] || { cp "$hold_out/compute/train/model.pb" "$cache/model.pb"; model=$cache/model.pb; }
 }
 
 hold_stop() {

@@ -71,67 +71,65 @@ Outcome Burst(const Participant& p, const std::string& part, int clients, int pe
   return o;
 }
 
+RpcOptions Pool(RpcOptions::Dispatch dispatch, unsigned workers, std::size_t max_queued = 1024) {
+  RpcOptions o;
+  o.dispatch = dispatch;
+  o.workers = workers;
+  o.max_queued = max_queued;
+  return o;
+}
+
+// A started server on `part` whose handler is `h`.
+std::unique_ptr<EchoServer> Serving(const Participant& p, const std::string& part, Concurrency& h, RpcOptions opts) {
+  auto server = std::make_unique<EchoServer>(p, part, part, [&h](const auto& rq, auto& rp) { h.Handle(rq, rp); }, opts);
+  server->Start();
+  return server;
+}
+
 TEST(RpcWorkers, TwoWorkersRunTwoHandlersAtOnceAndAnswerEveryRequest) {
   Participant p(Domain());
   Concurrency h;
-  RpcOptions opts;
-  opts.dispatch = RpcOptions::Dispatch::kListener;
-  opts.workers = 2;
-  EchoServer server(p, "rpc/workers2", "w2", [&](const auto& rq, auto& rp) { h.Handle(rq, rp); }, opts);
-  server.Start();
+  auto server = Serving(p, "rpc/workers2", h, Pool(RpcOptions::Dispatch::kListener, 2));
   const Outcome o = Burst(p, "rpc/workers2", 3, 8);
   EXPECT_EQ(o.ok, 24);
   EXPECT_EQ(o.busy, 0);
   EXPECT_EQ(h.calls.load(), 24);
   EXPECT_EQ(h.peak.load(), 2) << "24 requests waiting, 2 workers";
   for (const auto& [v, r] : o.values) EXPECT_EQ(r, 2 * v) << "reply to " << v;
-  server.Stop();
+  server->Stop();
 }
 
 TEST(RpcWorkers, OneWorkerServesOneAtATime) {
   Participant p(Domain());
   Concurrency h;
-  RpcOptions opts;
-  opts.dispatch = RpcOptions::Dispatch::kThread;
-  opts.workers = 1;
-  EchoServer server(p, "rpc/workers1", "w1", [&](const auto& rq, auto& rp) { h.Handle(rq, rp); }, opts);
-  server.Start();
+  auto server = Serving(p, "rpc/workers1", h, Pool(RpcOptions::Dispatch::kThread, 1));
   const Outcome o = Burst(p, "rpc/workers1", 2, 5);
   EXPECT_EQ(o.ok, 10);
   EXPECT_EQ(h.peak.load(), 1);
-  server.Stop();
+  server->Stop();
 }
 
 TEST(RpcWorkers, BeyondTheQueueLimitRequestsAreAnsweredBusyNotLost) {
   Participant p(Domain());
   Concurrency h;
   h.hold = 150ms;
-  RpcOptions opts;
-  opts.dispatch = RpcOptions::Dispatch::kThread;
-  opts.workers = 2;
-  opts.max_queued = 2;
-  EchoServer server(p, "rpc/busy", "busy", [&](const auto& rq, auto& rp) { h.Handle(rq, rp); }, opts);
-  server.Start();
+  auto server = Serving(p, "rpc/busy", h, Pool(RpcOptions::Dispatch::kThread, 2, 2));
   const Outcome o = Burst(p, "rpc/busy", 1, 12);
   // Every request got an answer: served or refused as busy, none timed out.
   EXPECT_EQ(o.ok + o.busy, 12);
   EXPECT_EQ(o.other, 0);
   EXPECT_GT(o.busy, 0) << "12 requests at once, 2 workers and 2 queue places";
   EXPECT_GE(o.ok, 2);
-  EXPECT_EQ(server.refused_busy(), static_cast<uint64_t>(o.busy));
+  EXPECT_EQ(server->refused_busy(), static_cast<uint64_t>(o.busy));
   EXPECT_EQ(h.calls.load(), o.ok);
-  server.Stop();
+  server->Stop();
 }
 
 TEST(RpcWorkers, StopWithRequestsQueuedReturns) {
   Participant p(Domain());
   Concurrency h;
   h.hold = 100ms;
-  RpcOptions opts;
-  opts.workers = 2;
-  auto server = std::make_unique<EchoServer>(p, "rpc/stop", "stop",
-                                             [&](const auto& rq, auto& rp) { h.Handle(rq, rp); }, opts);
-  server->Start();
+  auto server = Serving(p, "rpc/stop", h, Pool(RpcOptions::Dispatch::kListener, 2));
   EchoClient c(p, "rpc/stop");
   ASSERT_TRUE(c.WaitForServer(10s));
   for (int k = 0; k < 10; ++k) {
