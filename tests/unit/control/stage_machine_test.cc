@@ -109,6 +109,29 @@ TEST_F(StageMachineTest, StaleBucketStops) {
   EXPECT_EQ(d.command.kind, MoveKind::kAbsolute);
 }
 
+// Within r_S on a predict-only estimate: no scoop (a blind scripted move) and
+// no motion; the scoop starts once the rock is measured there, and tracking
+// that stays lost fails the episode as usual.
+TEST_F(StageMachineTest, NoScoopOnAPredictOnlyEstimate) {
+  auto sm = Make();
+  sm->Next(Inputs(0.25, 0.0));
+  sm->Next(Inputs(0.085, 0.0));  // engaging
+  ControllerInputs in = Inputs(0.02, 0.0);
+  in.estimate_updated = false;
+  Decision d = sm->Next(in);
+  EXPECT_EQ(d.stage, Stage::kEngage);
+  EXPECT_EQ(d.command.kind, MoveKind::kStop);
+  EXPECT_NE(d.reason.find("predict-only"), std::string::npos) << d.reason;
+  d = sm->Next(Inputs(0.02, 0.0));
+  EXPECT_EQ(d.stage, Stage::kScoop);
+  auto lost = Make();
+  lost->Next(Inputs(0.25, 0.0));
+  lost->Next(Inputs(0.085, 0.0));
+  for (int i = 0; i <= config_.max_lost_steps + 1 && d.stage != Stage::kFailed; ++i) d = lost->Next(in);
+  EXPECT_EQ(d.stage, Stage::kFailed);
+  EXPECT_NE(d.command.kind, MoveKind::kRelative);
+}
+
 // Tracking lost: engage continues on the coasting estimate, then FAILED ("rock lost").
 TEST_F(StageMachineTest, TrackingLostTooLongFails) {
   auto sm = Make();
