@@ -81,6 +81,9 @@ Decision StageMachine::Next(const ControllerInputs& in) {
   if (steps_ >= config_.max_steps) return Fail("step limit reached", r_r);
   ++steps_;
   if (!in.has_bucket || in.bucket_stale) return Stop("bucket state stale", r_r);
+  if (!std::isfinite(in.bucket.x_m) || !std::isfinite(in.bucket.z_m) || !std::isfinite(in.bucket.theta_rad)) {
+    return Stop("bucket state not finite", r_r);
+  }
 
   const bool needs_estimate =
       stage_ == Stage::kIdle || stage_ == Stage::kApproach || (stage_ == Stage::kEngage && policy_->NeedsEstimate());
@@ -136,7 +139,10 @@ Decision StageMachine::Next(const ControllerInputs& in) {
 
   // SCOOP.
   if (scoop_index_ >= config_.scoop_moves.size()) return Make(Stage::kDone, {}, "scoop complete", r_r);
-  const BucketMove move = config_.scoop_moves[scoop_index_];
+  BucketMove move = config_.scoop_moves[scoop_index_];
+  if (scoop_index_ == 0 && config_.scoop_from_approach_attitude) {
+    move.dtheta_rad += config_.approach.theta_b_rad - in.bucket.theta_rad;
+  }
   ++scoop_index_;
   return Make(Stage::kScoop, move, "scoop move " + std::to_string(scoop_index_), r_r);
 }

@@ -38,6 +38,14 @@ struct StageMachineConfig {
       {MoveKind::kRelative, 0.00, 0.05, 0.35, 2.0},
       {MoveKind::kRelative, 0.00, 0.10, 0.20, 2.0},
   };
+  // The scoop's rotations are written for a bucket at the approach angle
+  // (approach.theta_b_rad). ENGAGE may leave it tilted (the paper's u_b
+  // includes dtheta_b), and a relative curl from a tilted bucket ends that
+  // much short of closed: the rock stays on the lip. When set, the first
+  // scoop move also turns the bucket by (approach.theta_b_rad - theta_b at
+  // the scoop's start, from the bucket state), so every scoop ends at the
+  // same absolute attitude.
+  bool scoop_from_approach_attitude = true;
   int max_steps = 80;        // all stages together, before FAILED
   int max_lost_steps = 5;    // consecutive steps on a predict-only estimate
   int max_stale_steps = 3;   // consecutive STOPs for stale inputs / failed optimisation

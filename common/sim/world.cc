@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <stdexcept>
 
@@ -117,6 +118,7 @@ struct World::Impl {
   std::vector<b2Body*> grains;
   b2Body* rock = nullptr;
   b2Body* bucket = nullptr;
+  b2Body* pit = nullptr;
   RockSpec rock_spec;
   double commanded_time_s = 0.0;
   std::uint64_t substeps = 0;
@@ -125,11 +127,12 @@ struct World::Impl {
     grains.clear();
     rock = nullptr;
     bucket = nullptr;
+    pit = nullptr;
     world = std::make_unique<b2World>(b2Vec2(0.0f, static_cast<float>(-kGravity_mps2 * kU)));
     world->SetAllowSleeping(true);
     world->SetContinuousPhysics(config.solver.continuous_collision);
     b2BodyDef def;
-    b2Body* pit = world->CreateBody(&def);
+    pit = world->CreateBody(&def);
     b2FixtureDef fd;
     fd.friction = static_cast<float>(config.material.pit_friction);
     const double L = config.pit.length_m, H = config.pit.wall_height_m, t = kWallThickness_m;
@@ -160,7 +163,35 @@ struct World::Impl {
     fd.friction = static_cast<float>(config.soil.friction);
     fd.restitution = 0.0f;
     body->CreateFixture(&fd);
+    body->GetUserData().pointer = grains.size() + 1;  // 1-based index into grains (0: not a grain)
     grains.push_back(body);
+  }
+
+  // Grains the pit holds up: those touching the pit (floor, walls), and
+  // grains touching those, and so on, through grain-grain contacts only (not
+  // through the bucket or the rock). Soil a lifted bucket carries, heaped
+  // past its mouth line and so outside BucketInteriorWorld, is not among
+  // them; soil still connected to the pit's soil (a bucket still in the
+  // ground) is.
+  std::vector<char> PitSupportedGrains() const {
+    std::vector<char> held(grains.size(), 0);
+    std::vector<std::size_t> frontier;
+    auto visit = [&](const b2ContactEdge* e) {
+      for (; e; e = e->next) {
+        if (!e->contact->IsTouching()) continue;
+        const std::uintptr_t id = e->other->GetUserData().pointer;
+        if (id == 0 || id > grains.size() || e->other != grains[id - 1] || held[id - 1]) continue;
+        held[id - 1] = 1;
+        frontier.push_back(id - 1);
+      }
+    };
+    visit(pit->GetContactList());
+    while (!frontier.empty()) {
+      const std::size_t i = frontier.back();
+      frontier.pop_back();
+      visit(grains[i]->GetContactList());
+    }
+    return held;
   }
 
   void AddRock(const Pose2& pose) {
@@ -441,7 +472,10 @@ GroundTruthState World::State() const {
     zmin = std::min(zmin, p[1]);
   }
   double surface = 0.0;
-  for (const b2Body* g : w.grains) {
+  const std::vector<char> held = w.PitSupportedGrains();
+  for (std::size_t i = 0; i < w.grains.size(); ++i) {
+    if (!held[i]) continue;  // carried by the bucket (or the rock), not soil beneath it
+    const b2Body* g = w.grains[i];
     const b2Vec2 p = g->GetPosition();
     const Point2 c{M(p.x), M(p.y)};
     const double r = M(g->GetFixtureList()->GetShape()->m_radius);

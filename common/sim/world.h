@@ -47,9 +47,11 @@ struct GroundTruthState {
   bool rock_in_bucket = false;  // rock centroid inside the bucket's interior polygon
   // Rock's lowest point minus the soil surface beneath it: the highest grain
   // top among grains that overlap the rock's x-extent, lie below the rock's
-  // lower boundary and are not inside the bucket's interior (the pit floor,
-  // z = 0, when there are none). Negative while the rock is partly buried;
-  // > 0 once it is lifted clear of the soil.
+  // lower boundary, are not inside the bucket's interior and rest on the pit
+  // (a chain of touching grains to its floor or walls; soil a lifted bucket
+  // carries, heaped past its mouth line, is not soil beneath the rock); the
+  // pit floor, z = 0, when there are none. Negative while the rock is partly
+  // buried; > 0 once it is lifted clear of the soil.
   double rock_clearance_m = 0.0;
 };
 

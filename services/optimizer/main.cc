@@ -263,6 +263,9 @@ int main(int argc, char** argv) {
   app.add_option("--approach-offset-z", o.stages.approach.offset_z_m, "approach target z_rb (m)")->capture_default_str();
   app.add_option("--approach-duration-s", o.stages.approach.duration_s, "per approach move (s)")->capture_default_str();
   app.add_option("--push-distance", o.baseline.push_distance_m, "scripted: total push (m)")->capture_default_str();
+  app.add_flag("!--scoop-as-written", o.stages.scoop_from_approach_attitude,
+               "send the scoop's relative moves as written (default: the first also turns the bucket back to the "
+               "approach angle, so the scoop ends at the same attitude whatever ENGAGE left)");
   app.add_option("--max-estimate-age-s", o.core.max_estimate_age_s, "older estimates (rig clock) are stale")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

@@ -211,6 +211,39 @@ TEST_F(StageMachineTest, ScoopIgnoresStaleEstimate) {
   EXPECT_EQ(d.command.kind, MoveKind::kRelative);
 }
 
+// ENGAGE may leave the bucket tilted (u_b includes dtheta_b). The first scoop
+// move turns it back to the approach angle on top of its own curl, so the
+// scoop ends at the same absolute attitude; later moves are unchanged. With
+// the correction off, the scripted moves go out as written.
+TEST_F(StageMachineTest, ScoopStartsFromTheApproachAttitude) {
+  config_.approach.offset_x_m = 0.02;
+  for (const bool correct : {true, false}) {
+    config_.scoop_from_approach_attitude = correct;
+    auto sm = Make();
+    sm->Next(Inputs(0.25, 0.0));
+    ControllerInputs in = Inputs(0.02, 0.0);
+    in.bucket.theta_rad = -0.22;  // tilted by ENGAGE
+    Decision d = sm->Next(in);
+    ASSERT_EQ(d.stage, Stage::kScoop);
+    EXPECT_NEAR(d.command.dtheta_rad, config_.scoop_moves[0].dtheta_rad + (correct ? 0.22 : 0.0), 1e-12);
+    EXPECT_NEAR(d.command.dx_m, config_.scoop_moves[0].dx_m, 0.0);
+    in.bucket.theta_rad = -0.22 + d.command.dtheta_rad;
+    d = sm->Next(in);
+    ASSERT_EQ(d.stage, Stage::kScoop);
+    EXPECT_NEAR(d.command.dtheta_rad, config_.scoop_moves[1].dtheta_rad, 0.0);
+  }
+}
+
+// A bucket state with a NaN pose is never acted on.
+TEST_F(StageMachineTest, NonFiniteBucketStateStops) {
+  auto sm = Make();
+  ControllerInputs in = Inputs(0.25, 0.0);
+  in.bucket.theta_rad = std::nan("");
+  Decision d = sm->Next(in);
+  EXPECT_EQ(d.command.kind, MoveKind::kStop);
+  EXPECT_EQ(d.reason, "bucket state not finite");
+}
+
 TEST(StageMachineConfigTest, InvalidConfigThrows) {
   testing::StillRockPredictor model;
   CaptureOptimizer opt(model, {});

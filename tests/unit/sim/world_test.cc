@@ -253,6 +253,48 @@ TEST(World, RockCarriedInALiftedBucketIsInItAndClearOfTheSoil) {
   EXPECT_GT(s.rock_clearance_m, 0.08);
 }
 
+// A deep dive (capture point ~6 cm under the surface, as the GP controller
+// goes) and the campaign's scoop (curl to 0.9 rad, lift 0.15 m): the bucket
+// comes up full, soil heaped past its mouth line under the rock. That soil is
+// carried, not soil beneath the rock: every rock that ends in the bucket is
+// clear of the pit's soil (its lowest point 3 cm above the undisturbed surface).
+// Counting every grain outside the interior polygon gave -0.062 m for seed 6.
+TEST(World, SoilCarriedInTheBucketIsNotSoilBeneathTheRock) {
+  World w(SmallTestConfig());
+  int captured = 0;
+  for (std::uint64_t seed = 4; seed <= 8; ++seed) {
+    Scenario sc = SmallScenario(seed);
+    sc.rock_id = seed % 2 ? "train_small" : "train_large";
+    const double surface_z = w.Reset(sc).soil_surface_z_m;
+    Pose2 p{sc.rock_x_m - 0.25, surface_z + 0.03, 0.0};
+    sc.bucket_start = p;
+    w.Reset(sc);
+    auto move = [&](double dx, double dz, double dtheta, double duration_s) {
+      const int n = static_cast<int>(std::lround(duration_s / kDt_s));
+      for (int i = 0; i < n; ++i) {
+        p.x_m += dx / n;
+        p.z_m += dz / n;
+        p.theta_rad += dtheta / n;
+        w.Step(p, kDt_s);
+      }
+    };
+    for (int k = 0; k < 6; ++k) move(0.02 * std::cos(-0.8), 0.02 * std::sin(-0.8), -0.04, 1.0);
+    move(0.02, 0.0, 0.0, 1.0);
+    move(0.02, 0.0, 0.35 - p.theta_rad, 2.0);
+    move(0.0, 0.05, 0.35, 2.0);
+    move(0.0, 0.10, 0.20, 2.0);
+    for (int i = 0; i < 125; ++i) w.Step(p, kDt_s);
+    const GroundTruthState s = w.State();
+    if (!s.rock_in_bucket) continue;
+    ++captured;
+    double zmin = 1e9;
+    for (const Point2& q : w.RockPolygon()) zmin = std::min(zmin, q[1]);
+    ASSERT_GT(zmin, surface_z + 0.03) << "seed " << seed << ": the rock is lifted";
+    EXPECT_GT(s.rock_clearance_m, 0.03) << "seed " << seed;
+  }
+  EXPECT_GE(captured, 4);
+}
+
 TEST(World, BadInputThrows) {
   WorldConfig tiny;
   tiny.pit.length_m = 0.1;
