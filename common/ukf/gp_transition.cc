@@ -12,6 +12,9 @@ GpTransition::GpTransition(gp::BatchPredictor& predictor, GpTransitionConfig con
   if (!(config_.bucket_angle_variance >= 0.0) || !(config_.length_variance >= 0.0)) {
     throw std::invalid_argument("GpTransition: process variances must be >= 0");
   }
+  if (!config_.target_noise_variance.allFinite() || (config_.target_noise_variance.array() < 0.0).any()) {
+    throw std::invalid_argument("GpTransition: target_noise_variance must be finite and >= 0");
+  }
   if (!(config_.min_length_m > 0.0) || !(config_.max_length_m > config_.min_length_m) ||
       !std::isfinite(config_.max_length_m)) {
     throw std::invalid_argument("GpTransition: need 0 < min_length_m < max_length_m < inf");
@@ -54,6 +57,7 @@ FilterStatus GpTransition::Propagate(const Eigen::MatrixXd& sigma_points, const 
     v = (prediction_.variance.transpose() * mean_weights);
     v = v.cwiseMax(prediction_.variance.colwise().minCoeff().transpose());
   }
+  v = (v - config_.target_noise_variance).cwiseMax(0.25 * v);
   process_noise.setZero(kStateDim, kStateDim);
   process_noise.diagonal() << v, config_.bucket_angle_variance, config_.length_variance;
   return FilterStatus::Ok();

@@ -42,6 +42,15 @@ struct GpTransitionConfig {
   // trained on two lengths, only reverts to its prior mean.
   double min_length_m = 0.05;
   double max_length_m = 0.22;
+  // Measurement noise inside each GP training target (dx_rb, dz_rb,
+  // dtheta_r), subtracted from v: a target is the difference of two mocap
+  // poses, so the GP's noise variance holds 2R of mocap noise besides the
+  // process noise. In the filter the old pose's error is already in the
+  // state covariance and the new one's is R at the update, so counting it in
+  // Q too makes the filter conservative. v never drops below a quarter of
+  // the GP variance (a model whose noise variance is under 2R). GpUkf sets
+  // this to 2R with GpUkfConfig::subtract_target_noise (off by default).
+  Eigen::Vector3d target_noise_variance = Eigen::Vector3d::Zero();
 };
 
 class GpTransition final : public TransitionModel {

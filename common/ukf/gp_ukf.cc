@@ -14,11 +14,16 @@ UkfConfig MakeUkfConfig(const SigmaPointParams& sigma) {
   c.measurement_angle_indices = {kThetaR};
   return c;
 }
+GpTransitionConfig WithTargetNoise(const GpUkfConfig& c) {
+  GpTransitionConfig t = c.transition;
+  if (c.subtract_target_noise) t.target_noise_variance = 2.0 * c.measurement_variance;
+  return t;
+}
 }  // namespace
 
 GpUkf::GpUkf(gp::BatchPredictor& predictor, GpUkfConfig config)
     : config_(config),
-      transition_(predictor, config.transition),
+      transition_(predictor, WithTargetNoise(config)),
       measurement_(config.measurement_variance),
       filter_(kStateDim, MakeUkfConfig(config.sigma)) {}
 

@@ -40,6 +40,13 @@ struct GpUkfConfig {
   // R = diag of these (eq. 18), from the sensor spec: OptiTrack Flex3 rigid
   // body, ~1 mm position and ~0.01 rad orientation (1 sigma).
   Eigen::Vector3d measurement_variance = Eigen::Vector3d(1e-6, 1e-6, 1e-4);
+  // Sets transition.target_noise_variance = 2 R: the GP's training targets
+  // are differences of two mocap poses (see GpTransitionConfig). Off by
+  // default: measured with `rockex lambda-study --target-noise` (3 models x
+  // 2 seeds of 60 trials) it brings the bulk of the NIS closer to chi2 (median
+  // +12-15 %) but the time-averaged NIS, dominated by ~1 % of steps far in
+  // the tail, moved further outside its bounds in 4 of the 6 runs.
+  bool subtract_target_noise = false;
 };
 
 struct GpUkfStepResult {

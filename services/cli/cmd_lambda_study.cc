@@ -52,10 +52,30 @@ struct StudyOptions {
   std::string soil = "flat";
   std::string length_range = "config";  // config | model
   std::string noise_mode = "weighted-mean";
+  std::string target_noise = "keep";
   bool no_plot = false;
   std::vector<std::string> collect_args;
   estimator::EstimatorConfig config;
 };
+
+struct NisShape {
+  double median = 0.0, chi2_median = 0.0;
+  double above_95 = 0.0, above_9999 = 0.0;  // fractions above the chi2 0.95 and 0.9999 quantiles
+};
+
+NisShape ShapeOf(std::vector<double> nis, int dof) {
+  std::erase_if(nis, [](double v) { return !std::isfinite(v) || v < 0.0; });
+  NisShape s;
+  s.chi2_median = ukf::ChiSquareQuantile(0.5, dof);
+  if (nis.empty()) return s;
+  std::sort(nis.begin(), nis.end());
+  const std::size_t n = nis.size();
+  s.median = n % 2 ? nis[n / 2] : 0.5 * (nis[n / 2 - 1] + nis[n / 2]);
+  const double q95 = ukf::ChiSquareQuantile(0.95, dof), q9999 = ukf::ChiSquareQuantile(0.9999, dof);
+  s.above_95 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q95; })) / n;
+  s.above_9999 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q9999; })) / n;
+  return s;
+}
 
 std::string SelfPath() {
   std::error_code ec;
@@ -123,6 +143,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   estimator::EstimatorConfig config = o.config;
   config.ukf.transition.noise_mode =
       o.noise_mode == "mean-point" ? ukf::ProcessNoiseMode::kAtMeanPoint : ukf::ProcessNoiseMode::kWeightedMean;
+  config.ukf.subtract_target_noise = o.target_noise == "subtract";
   if (o.length_range == "model") {
     // The GP knows lambda_r only over its training range: outside it the
     // prediction reverts to the prior mean, which "explains" a still rock.
@@ -132,10 +153,10 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
                                          config.ukf.transition.max_length_m);
   }
   std::printf("lambda-study: model %s (lambda_r trained on [%.3f, %.3f] m), filter range [%.3f, %.3f] m, "
-              "prior %.3f m (sd %.3f m), process noise %s\n",
+              "prior %.3f m (sd %.3f m), process noise %s, target noise %s\n",
               loaded.file_hash.c_str(), loaded.input_min(ukf::kLambdaR), loaded.input_max(ukf::kLambdaR),
               config.ukf.transition.min_length_m, config.ukf.transition.max_length_m, config.initial_length_m,
-              std::sqrt(config.initial_length_variance), o.noise_mode.c_str());
+              std::sqrt(config.initial_length_variance), o.noise_mode.c_str(), o.target_noise.c_str());
 
   std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(rec_dir)) {
@@ -195,7 +216,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
        << ",\n  \"prior_sd_m\": " << Num(std::sqrt(config.initial_length_variance))
        << ",\n  \"length_range_m\": [" << Num(config.ukf.transition.min_length_m) << ", "
        << Num(config.ukf.transition.max_length_m) << "],\n  \"process_noise\": \"" << o.noise_mode
-       << "\",\n  \"rocks\": [";
+       << "\",\n  \"target_noise\": \"" << o.target_noise << "\",\n  \"rocks\": [";
   bool first_rock = true;
   for (auto& [id, r] : rocks) {
     r.stats = estimator::LambdaStatsPerStep(r.trials);
@@ -228,13 +249,21 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   }
   steps_csv.close();
   const ukf::NisConsistency nis = ukf::AverageNisTest(all_nis, ukf::kMeasurementDim, 0.95);
+  // The shape beside the average: a filter conservative in the bulk with a
+  // heavy tail can average to m and still be wrong.
+  const NisShape shape = ShapeOf(all_nis, ukf::kMeasurementDim);
   json << "\n  ],\n  \"nis\": {\"samples\": " << nis.samples << ", \"average\": " << Num(nis.average_nis)
        << ", \"lower_95\": " << Num(nis.lower) << ", \"upper_95\": " << Num(nis.upper)
-       << ", \"within\": " << (nis.within ? "true" : "false") << "}\n}\n";
+       << ", \"within\": " << (nis.within ? "true" : "false") << ", \"median\": " << Num(shape.median)
+       << ", \"chi2_median\": " << Num(shape.chi2_median) << ", \"above_chi2_95\": " << Num(shape.above_95)
+       << ", \"above_chi2_9999\": " << Num(shape.above_9999) << "}\n}\n";
   std::ofstream(out / "summary.json", std::ios::trunc) << json.str();
   std::printf("time-averaged NIS %.3f over %ld updates; 95 %% bounds [%.3f, %.3f] (chi2 %d dof): %s\n",
               nis.average_nis, nis.samples, nis.lower, nis.upper, ukf::kMeasurementDim,
               nis.within ? "consistent" : "OUTSIDE");
+  std::printf("NIS shape: median %.2f (chi2 %.2f); above the chi2 95 %% point %.1f %% (5 %% expected), above the "
+              "99.99 %% point %.2f %% (0.01 %% expected)\n",
+              shape.median, shape.chi2_median, 100.0 * shape.above_95, 100.0 * shape.above_9999);
   if (!o.no_plot) cli::RunPlotScript("lambda-study", "lambda_study.py", {out.string()});
   std::printf("lambda-study: %d trials -> %s\n", trial, out.c_str());
   return 0;
@@ -266,6 +295,10 @@ const cli::Registrar kLambdaStudy{
       sub.add_option("--min-length-m", c.ukf.transition.min_length_m, "lambda_r range with --length-range config (m)")
           ->capture_default_str();
       sub.add_option("--max-length-m", c.ukf.transition.max_length_m, "lambda_r range with --length-range config (m)")
+          ->capture_default_str();
+      sub.add_option("--target-noise", o->target_noise,
+                     "keep (the estimator default) | subtract (take the GP targets' 2R of mocap noise out of Q)")
+          ->check(CLI::IsMember({"subtract", "keep"}))
           ->capture_default_str();
       sub.add_option("--process-noise", o->noise_mode, "weighted-mean (the estimator default) | mean-point (eq. 17 literally)")
           ->check(CLI::IsMember({"mean-point", "weighted-mean"}))

@@ -149,6 +149,28 @@ TEST(GpUkf, PredictFollowsEquations16And17) {
   EXPECT_NEAR(p(4, 4), 1e-14, 1e-15);
 }
 
+// subtract_target_noise: Q = max(GP var - 2R, GP var / 4) per output (the GP
+// targets hold the mocap noise of two poses).
+TEST(GpUkf, TargetNoiseIsTakenOutOfTheProcessNoise) {
+  const Eigen::Vector3d var(4e-6, 9e-6, 1e-4);
+  LinearInLengthPredictor model(2.0, 1.0, 0.5, var);
+  GpUkfConfig cfg = TestConfig();
+  cfg.measurement_variance = Eigen::Vector3d(1e-6, 4e-6, 1e-4);  // 2R: 2e-6, 8e-6, 2e-4
+  cfg.subtract_target_noise = true;
+  GpUkf ukf(model, cfg);
+  ukf.Initialize(RockState(0.1, -0.02, 0.3, 0.2, 0.15), RockCovariance::Identity() * 1e-14);
+  ASSERT_TRUE(ukf.Predict(Command(0.4, 0.02, 0.05)).ok());
+  const RockCovariance p = ukf.covariance();
+  EXPECT_NEAR(p(0, 0), 2e-6, 1e-12);         // 4e-6 - 2e-6
+  EXPECT_NEAR(p(1, 1), 9e-6 / 4.0, 1e-12);   // 9e-6 - 8e-6 < 9e-6 / 4: the floor
+  EXPECT_NEAR(p(2, 2), 1e-4 / 4.0, 1e-12);   // 1e-4 - 2e-4 < 0: the floor
+  cfg.subtract_target_noise = false;
+  GpUkf keep(model, cfg);
+  keep.Initialize(RockState(0.1, -0.02, 0.3, 0.2, 0.15), RockCovariance::Identity() * 1e-14);
+  ASSERT_TRUE(keep.Predict(Command(0.4, 0.02, 0.05)).ok());
+  EXPECT_NEAR(keep.covariance()(0, 0), 4e-6, 1e-12);
+}
+
 // Rock that does not move, with Var dx_rb = 1e-6 + 1e-3 x_rb^2 (quadratic, so the
 // unscented average is exact): Q_xx is 1e-6 + 1e-3 x0^2 at the mean point, and
 // 1e-6 + 1e-3 (x0^2 + P_xx) = E[Var] for the weighted mean.
