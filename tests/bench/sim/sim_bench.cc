@@ -83,6 +83,34 @@ void BM_Push(benchmark::State& state) {
 }
 BENCHMARK(BM_Push)->ArgNames({"speed_mm_s", "ccd"})->Args({0, 1})->Args({20, 1})->Args({50, 1})->Args({20, 0})->Unit(benchmark::kMillisecond)->Iterations(1)->UseRealTime();
 
+// World::State() (ground truth: rock-in-bucket, and the clearance, which
+// walks the pit-supported grains through their contacts) against one servo
+// step of a 20 mm/s push, in the same run: counter state_per_servo_step is
+// the ratio. rig_sim calls State() a few times per servo step.
+void BM_GroundTruth(benchmark::State& state) {
+  World world{WorldConfig{}};
+  const ResetResult r = world.Reset(Scenario{});
+  Pose2 target = r.bucket_start;
+  const auto w0 = std::chrono::steady_clock::now();
+  for (int k = 0; k < 250; ++k) {
+    target.x_m += 0.02 * kDt_s;
+    world.Step(target, kDt_s);
+  }
+  const double step_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count() / 250;
+  double wall = 0;
+  long calls = 0;
+  for (auto _ : state) {
+    const auto t0 = std::chrono::steady_clock::now();
+    benchmark::DoNotOptimize(world.State());
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    ++calls;
+  }
+  state.counters["us_per_state"] = 1e6 * wall / calls;
+  state.counters["us_per_servo_step"] = 1e6 * step_s;
+  state.counters["state_per_servo_step"] = (wall / calls) / step_s;
+}
+BENCHMARK(BM_GroundTruth)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 }  // namespace
 }  // namespace rockex::sim
 
