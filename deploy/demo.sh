@@ -30,6 +30,9 @@ else
 fi
 
 echo "== 1/4 collecting $episodes training episodes of 20 random bucket motions (two training rocks)"
+# The dataset is every recording in the directory: drop an earlier demo's
+# (another pit size, the same seed) so the model is trained on this run's only.
+rm -rf "$out/recordings"
 "$bin/rockex" collect --episodes "$episodes" --steps 20 --rocks train_small,train_large \
   --out "$out/recordings" --spawn-rig --sim-arg="--cache-dir=$cache" "${collect_small[@]}"
 echo "== 2/4 extracting the dataset"
