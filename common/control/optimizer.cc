@@ -65,7 +65,8 @@ constexpr int kTrialsPerStart = static_cast<int>(std::size(kRadiusFactors));
 CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfig config)
     : predictor_(predictor), config_(config) {
   const CommandBounds& b = config_.bounds;
-  if (!(b.phi_max_rad > b.phi_min_rad) || !(b.dl_max_m > 0.0) || !(b.dtheta_max_rad >= b.dtheta_min_rad) ||
+  if (!(b.phi_max_rad > b.phi_min_rad) || !(b.dl_max_m > 0.0) || !(b.dl_min_m >= 0.0) ||
+      !(b.dl_min_m <= b.dl_max_m) || !(b.dtheta_max_rad >= b.dtheta_min_rad) ||
       !std::isfinite(b.phi_min_rad) || !std::isfinite(b.phi_max_rad) || !std::isfinite(b.dl_max_m) ||
       !std::isfinite(b.dtheta_min_rad) || !std::isfinite(b.dtheta_max_rad)) {
     throw std::invalid_argument("CaptureOptimizer: invalid command bounds");
@@ -76,7 +77,7 @@ CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfi
     throw std::invalid_argument("CaptureOptimizer: invalid optimizer settings");
   }
   set_domain(config_.domain);
-  lower_ << b.phi_min_rad, 0.0, b.dtheta_min_rad;
+  lower_ << b.phi_min_rad, b.dl_min_m, b.dtheta_min_rad;
   upper_ << b.phi_max_rad, b.dl_max_m, b.dtheta_max_rad;
   const Eigen::Vector3d span = upper_ - lower_;
   candidates_.resize(config_.candidate_count, 3);
@@ -85,10 +86,10 @@ CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfi
   for (int i = 0; i < kDirections; ++i) {
     candidates_.row(i) << lower_(0) + span(0) * (i + 0.5) / kDirections, b.dl_max_m, dtheta_mid;
   }
-  candidates_.row(kDirections) << std::clamp(0.0, lower_(0), upper_(0)), 0.0, dtheta_mid;
+  candidates_.row(kDirections) << std::clamp(0.0, lower_(0), upper_(0)), b.dl_min_m, dtheta_mid;
   for (int i = kDirections + 1; i < config_.candidate_count; ++i) {
     const int h = i - kDirections;  // Halton index >= 1
-    candidates_.row(i) << lower_(0) + span(0) * Halton(h, 2), span(1) * Halton(h, 3),
+    candidates_.row(i) << lower_(0) + span(0) * Halton(h, 2), lower_(1) + span(1) * Halton(h, 3),
         lower_(2) + span(2) * Halton(h, 5);
   }
 }

@@ -46,7 +46,12 @@ namespace rockex::control {
 struct CommandBounds {
   double phi_min_rad = -std::numbers::pi / 2;  // direction of motion, atan2(dz_b, dx_b)
   double phi_max_rad = std::numbers::pi / 2;
-  double dl_max_m = 0.02;                  // 0 <= dL_b <= dl_max_m (paper: 0.02 m)
+  double dl_max_m = 0.02;                  // dl_min_m <= dL_b <= dl_max_m (paper: 0.02 m)
+  // Paper: 0. Above 0 the bucket always advances: where every forward move
+  // is uncertain and the GP gives the still bucket a small drift of the rock
+  // toward it, argmin J with dL_b >= 0 can be the zero move step after step
+  // (a stall at r_R just outside r_S until the step limit).
+  double dl_min_m = 0.0;
   double dtheta_min_rad = -0.05;           // bucket rotation per step
   double dtheta_max_rad = 0.05;
 };

@@ -253,6 +253,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-lost-steps", o.stages.max_lost_steps, "consecutive predict-only estimates before FAILED")
       ->capture_default_str();
   app.add_option("--dl-max", b.dl_max_m, "dL_max (m) per step")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--dl-min", b.dl_min_m, "dL_b lower bound (m) per step (paper: 0; > 0: the bucket always advances)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--phi-min", b.phi_min_rad, "direction of motion lower bound (rad; atan2(dz_b, dx_b))")
       ->capture_default_str();
   app.add_option("--phi-max", b.phi_max_rad, "direction of motion upper bound (rad)")->capture_default_str();

@@ -2,7 +2,9 @@
 // gradients, for the control tests and benchmarks.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "gp/predictor.h"
 
@@ -22,6 +24,7 @@ class RowPredictor : public gp::BatchPredictor {
     out.variance_gradient.setZero(want_gradient ? n : 0, 24);
     Eigen::Matrix<double, 1, 24> gm, gv;
     for (Eigen::Index i = 0; i < n; ++i) {
+      min_dl_seen = std::min(min_dl_seen, in(i, 6));
       Eigen::Vector3d m, v;
       gm.setZero();
       gv.setZero();
@@ -40,6 +43,7 @@ class RowPredictor : public gp::BatchPredictor {
   int calls = 0;
   long rows = 0;
   bool fail = false;
+  double min_dl_seen = std::numeric_limits<double>::infinity();  // smallest dL_b asked about
 };
 
 // The rock stays put: the relative position changes by minus the bucket

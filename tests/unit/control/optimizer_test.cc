@@ -64,6 +64,22 @@ TEST(CaptureOptimizer, InteriorOptimumWhenCloserThanMaxStep) {
   EXPECT_EQ(model.calls, r.predict_calls);
 }
 
+// dl_min_m > 0: the bucket always advances. The unconstrained optimum
+// (dL = r_R = 0.01) is below the bound, so the optimum is dL = dl_min on the
+// same direction; every command evaluated respects the bound.
+TEST(CaptureOptimizer, MinimumStepIsABound) {
+  StillRockPredictor model(1e-6);
+  OptimizerConfig cfg;
+  cfg.bounds.dl_min_m = 0.015;
+  CaptureOptimizer opt(model, cfg);
+  const OptimizeResult r = opt.Optimize(RockState(0.008, -0.006, 0.0, 0.0, 0.15));
+  ASSERT_TRUE(r.ok);
+  EXPECT_NEAR(r.u(1), 0.015, 1e-9);
+  EXPECT_NEAR(r.u(0), std::atan2(-0.006, 0.008), 2e-3);
+  EXPECT_NEAR(r.cost, 0.005 * 0.005 + 2e-6, 1e-9);
+  EXPECT_GE(model.min_dl_seen, 0.015 - 1e-12);
+}
+
 double DoubleWellCost(const std::vector<double>& u, std::vector<double>& grad, void* data) {
   auto* model = static_cast<DoubleWellPredictor*>(data);
   Eigen::Matrix<double, 1, 8> xi;
@@ -193,6 +209,11 @@ TEST(CaptureOptimizer, BadConfigThrows) {
   EXPECT_THROW(CaptureOptimizer(model, cfg), std::invalid_argument);
   cfg = {};
   cfg.candidate_count = 4;
+  EXPECT_THROW(CaptureOptimizer(model, cfg), std::invalid_argument);
+  cfg = {};
+  cfg.bounds.dl_min_m = 0.03;  // above dl_max
+  EXPECT_THROW(CaptureOptimizer(model, cfg), std::invalid_argument);
+  cfg.bounds.dl_min_m = -0.01;
   EXPECT_THROW(CaptureOptimizer(model, cfg), std::invalid_argument);
   cfg = {};
   cfg.bounds.dtheta_min_rad = 1.0;
