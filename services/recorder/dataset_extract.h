@@ -10,8 +10,9 @@
 //    before any completion) give no row.
 //  - rock: the RockPose stamped nearest t0 and t1 (within max_pose_gap_s),
 //    among those recorded in the same episode as the command (after the same
-//    EpisodeEvent BEGIN): a reset does not advance the rig clock, so the
-//    frame at a reset carries the stamp of the previous episode's last step.
+//    EpisodeEvent BEGIN): a reset advances the rig clock by only 1 ms (a
+//    real rig's clock need not advance at all), so the previous episode's
+//    last frame is within max_pose_gap_s of the new episode's first step.
 //  - xi = [x_rb, z_rb, theta_r, theta_b, lambda_r, phi, dL_b, dtheta_b] with
 //    x_rb = x_rock(t0) - x_bucket(t0), z_rb likewise, theta_r = theta_rock(t0),
 //    theta_b = theta_bucket(t0), lambda_r the episode's rock length (the

@@ -64,6 +64,7 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
     out.error = "scene did not settle within settle_max_s";
   }
   episode_ = request.episode;
+  if (before) clock_ns_ += kResetClockStepNs;  // a scene is replaced: see rig_core.h
   steps_since_truth_ = 0;
   rock_path_.clear();
   bucket_path_.clear();

@@ -147,7 +147,15 @@ class RigCore {
 
   // Builds the scenario. Never throws for a bad request: status
   // kResetBadRequest with the reason (and the previous scene kept).
+  // A good reset that replaces a scene advances the rig clock by
+  // kResetClockStepNs before it stamps the BEGIN, the pose report and the
+  // first frame of the new scene, so every message of the new episode is
+  // newer than every one of the old:
+  // at one shared stamp, a reader could not tell the previous episode's last
+  // frame (the rock in the bucket) from the new scene's first, and the
+  // estimator initialised from whichever came last.
   ResetOutcome Reset(const ResetRequest& request);
+  static constexpr int64_t kResetClockStepNs = 1'000'000;
 
   // One ArmSetpoint (protocol above). Throws std::logic_error before the
   // first successful Reset.

@@ -194,7 +194,8 @@ TEST(RigCore, BadResetChangesNothingAndResetKeepsTheRigClock) {
   EXPECT_EQ(rig.episode(), 1u);
   EXPECT_NEAR(rig.PoseReport().pose.x_m, target.x_m, 1e-6);
 
-  // A good reset with an explicit placement: begins episode 2 at the same rig time.
+  // A good reset with an explicit placement: begins episode 2 1 ms later on
+  // the rig clock, so nothing of episode 2 shares a stamp with episode 1.
   ResetRequest q = SmallRequest(3, 2);
   q.rock_x_m = 0.35;
   q.bucket_x_m = 0.08;
@@ -203,17 +204,17 @@ TEST(RigCore, BadResetChangesNothingAndResetKeepsTheRigClock) {
   const ResetOutcome r = rig.Reset(q);
   ASSERT_EQ(r.status, kResetOk) << r.error;
   EXPECT_EQ(rig.episode(), 2u);
-  EXPECT_EQ(r.begin.stamp_ns, 80'000'000);
-  EXPECT_EQ(r.truth.stamp_ns, 80'000'000);
-  EXPECT_EQ(r.pose_report.stamp_ns, 80'000'000);
+  EXPECT_EQ(r.begin.stamp_ns, 80'000'000 + RigCore::kResetClockStepNs);
+  EXPECT_EQ(r.truth.stamp_ns, 80'000'000 + RigCore::kResetClockStepNs);
+  EXPECT_EQ(r.pose_report.stamp_ns, 80'000'000 + RigCore::kResetClockStepNs);
   EXPECT_NEAR(r.pose_report.pose.x_m, 0.08, 1e-6);
   EXPECT_NEAR(r.pose_report.pose.z_m, 0.10, 1e-6);
   EXPECT_NEAR(r.pose_report.pose.theta_rad, 0.1, 1e-6);
   EXPECT_NEAR(r.truth.rock.x_m, 0.35, 0.01);
   EXPECT_TRUE(r.result.soil_from_cache);  // same seed and soil: cached
-  // A frame of the new scene, although the 80 ms step already sent one at this stamp.
+  // A frame of the new scene, 1 ms after the 80 ms step's frame.
   ASSERT_TRUE(r.mocap);
-  EXPECT_EQ(r.mocap->timestamp_s, 0.08);
+  EXPECT_DOUBLE_EQ(r.mocap->timestamp_s, 0.081);
   EXPECT_EQ(rig.rock_trajectory().size(), 1u);  // the new episode's path starts at the reset
 }
 
