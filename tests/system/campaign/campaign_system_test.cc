@@ -155,6 +155,19 @@ TEST(CampaignSystem, ThreeTrialsEachEndWithAVerdict) {
   ss << log.rdbuf();
   EXPECT_NE(ss.str().find("model round trips"), std::string::npos) << ss.str().substr(0, 2000);
   EXPECT_EQ(ss.str().find("(0 model round trips)"), std::string::npos) << "the optimizer never called the model";
+  // Every episode's estimate starts from its own scene: the rock ~0.3 m ahead
+  // of the capture point, not the previous episode's rock in the bucket
+  // (x_rb < 0.1), whose last frame once shared the new BEGIN's rig stamp.
+  std::ifstream est_log(camp / "logs" / "estimator.log");
+  int inits = 0;
+  for (std::string line; std::getline(est_log, line);) {
+    if (line.find("initialised from the measurement") == std::string::npos) continue;
+    const std::size_t at = line.find("x_rb ");
+    ASSERT_NE(at, std::string::npos) << line;
+    ++inits;
+    EXPECT_GT(std::stod(line.substr(at + 5)), 0.1) << "initialised from a stale pose: " << line;
+  }
+  EXPECT_GE(inits, 3);
   std::printf("campaign system test: %d/3 captured\n", successes);
   if (::testing::Test::HasFailure()) {
     // What a person needs to see why: every trial's row, and where the logs are.
