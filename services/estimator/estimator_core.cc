@@ -102,6 +102,7 @@ void EstimatorCore::OnEpisodeEvent(const EpisodeEventSample& event, int64_t /*no
   // The rig's first frame of the new episode (stamped at the reset, like the
   // BEGIN) may have arrived before the BEGIN did: it comes by another path
   // (mocap bridge). It is kept; everything older belongs to the last episode.
+  episode_begin_ns_ = event.stamp_ns;
   if (event.stamp_ns > 0) {
     poses_.DropBefore(event.stamp_ns);
   } else {
@@ -170,6 +171,20 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   if (!initialized_) {
     if (!z) {
       Emit(step, stamp, false, true, no_innovation, 0.0, "not initialised: " + sel.reason);
+      return;
+    }
+    // The sync step after a reset can end before the arm driver has heard
+    // of the reset: its completion state is the old scene's bucket (the
+    // scoop's end, high above the soil) while the nearest frame is the new
+    // rock. That pair is no pose of either scene; wait for a state of this
+    // episode (the controller syncs again on a stale estimate).
+    if (end.stamp_ns < episode_begin_ns_) {
+      char why[200];
+      std::snprintf(why, sizeof why,
+                    "not initialised: the bucket state that ended step %llu (rig %.3f s) predates the episode's "
+                    "BEGIN (%.3f s)",
+                    static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episode_begin_ns_ * 1e-9);
+      Emit(step, stamp, false, true, no_innovation, 0.0, why);
       return;
     }
     Anchor(*z, end.theta_rad, config_.initial_length_m, config_.initial_length_variance);

@@ -133,6 +133,7 @@ class EstimatorCore {
   ukf::GpUkf ukf_;
   PoseBuffer poses_;
   std::map<uint64_t, CommandRecord> commands_;
+  int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)
   std::optional<BucketStateSample> bucket_;
   std::optional<Pose> last_end_;
   uint64_t last_completed_seen_ = 0;

@@ -289,6 +289,33 @@ TEST_F(EstimatorCoreTest, AFrameOfTheNewEpisodeThatCameBeforeItsBeginIsKept) {
   EXPECT_NEAR(es[0].mean(2), -0.2, 1e-12);
 }
 
+// The sync step after a reset completed before the arm driver saw the reset:
+// the completion state is the old bucket pose, stamped before the BEGIN, and
+// the nearest frame is the new rock. No estimate from that pair; the next
+// step, ended by a state of the new episode, initialises.
+TEST_F(EstimatorCoreTest, ABucketStateOlderThanTheBeginDoesNotInitialise) {
+  Initialise();
+  bx_ = 0.45, bz_ = 0.25;  // the old episode ended with the bucket lifted
+  core_.OnBucketState(Bucket(2499 * kMs, 1), now_);
+  rx_ = 0.7, rt_ = -0.2;   // the reset at 2.5 s: a new rock
+  Pose(2500 * kMs);
+  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
+  Step(CommandKind::kStop, 0, 0, 0, 2499 * kMs);  // completed on the old state's stamp
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_TRUE(es[0].stale);
+  EXPECT_NE(es[0].reason.find("predates the episode's BEGIN"), std::string::npos) << es[0].reason;
+  EXPECT_FALSE(core_.initialized());
+  bx_ = 0.1, bz_ = 0.0;  // the reset pose, now reported
+  Step(CommandKind::kStop, 0, 0, 0, 2500 * kMs);
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].stale) << es[0].reason;
+  EXPECT_EQ(es[0].reason, "initialised from the measurement");
+  EXPECT_NEAR(es[0].mean(0), 0.6, 1e-12);
+  EXPECT_NEAR(es[0].mean(1), 0.01, 1e-12);
+}
+
 TEST_F(EstimatorCoreTest, WithoutAnyPoseTheFirstStepIsStaleNotInitialised) {
   core_.OnBucketState(Bucket(0, 0), now_);
   Step(CommandKind::kStop, 0, 0, 0, 1000 * kMs);
