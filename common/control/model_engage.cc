@@ -19,17 +19,16 @@ EngageOutcome ModelEngagePolicy::Step(const ControllerInputs& in, int) {
   EngageOutcome out;
   const double r_r = std::hypot(in.estimate(ukf::kXrb), in.estimate(ukf::kZrb));
   char buf[96];
-  if (r_r < config_.capture_radius_m && !in.estimate_updated) {
+  if (r_r < config_.capture_radius_m) {
     // The scoop is scripted and blind: it starts only on a measured rock,
     // not on one the filter coasts through lost tracking with.
-    std::snprintf(buf, sizeof buf, "r_R %.4f m < r_S on a predict-only estimate: waiting for the rock pose", r_r);
-    out.kind = EngageOutcome::Kind::kStop;
-    out.reason = buf;
-    return out;
-  }
-  if (r_r < config_.capture_radius_m) {
-    std::snprintf(buf, sizeof buf, "captured: r_R %.4f m < r_S %.4f m", r_r, config_.capture_radius_m);
-    out.kind = EngageOutcome::Kind::kCaptured;
+    if (in.estimate_updated) {
+      std::snprintf(buf, sizeof buf, "captured: r_R %.4f m < r_S %.4f m", r_r, config_.capture_radius_m);
+      out.kind = EngageOutcome::Kind::kCaptured;
+    } else {
+      std::snprintf(buf, sizeof buf, "r_R %.4f m < r_S on a predict-only estimate: waiting for the rock pose", r_r);
+      out.kind = EngageOutcome::Kind::kStop;
+    }
     out.reason = buf;
     return out;
   }

@@ -180,7 +180,7 @@ struct World::Impl {
       for (; e; e = e->next) {
         if (!e->contact->IsTouching()) continue;
         const std::uintptr_t id = e->other->GetUserData().pointer;
-        if (id == 0 || id > grains.size() || e->other != grains[id - 1] || held[id - 1]) continue;
+        if (id == 0 || held[id - 1]) continue;  // 0: the rock or the bucket
         held[id - 1] = 1;
         frontier.push_back(id - 1);
       }
@@ -485,6 +485,16 @@ GroundTruthState World::State() const {
   }
   s.rock_clearance_m = zmin - surface;
   return s;
+}
+
+Pose2 World::BucketPose() const {
+  if (!impl_->world) throw std::logic_error("World::BucketPose before Reset");
+  return impl_->BodyPose(impl_->bucket);
+}
+
+Pose2 World::RockPose() const {
+  if (!impl_->world) throw std::logic_error("World::RockPose before Reset");
+  return impl_->BodyPose(impl_->rock);
 }
 
 double World::SurfaceHeightAt(double x_m, double half_width_m) const {

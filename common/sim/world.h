@@ -113,7 +113,13 @@ class World {
   void Step(const Pose2& bucket_target, double dt_s);
 
   // Ground truth now. Throws std::logic_error before the first Reset.
+  // Judging the rock (in the bucket, clearance) walks every grain; callers
+  // that need only where the bodies are use BucketPose / RockPose.
   GroundTruthState State() const;
+  // State().bucket and State().rock without the judgement. Throw
+  // std::logic_error before the first Reset.
+  Pose2 BucketPose() const;
+  Pose2 RockPose() const;
 
   // Soil surface height (m) at x_m: the highest grain top among grains whose
   // centre is within half_width_m of x_m, excluding grains inside the bucket

@@ -29,6 +29,7 @@
 #include <memory>
 #include <sstream>
 
+#include "cli/bench_stats.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 #include "estimator/estimator_core.h"
@@ -68,9 +69,8 @@ NisShape ShapeOf(std::vector<double> nis, int dof) {
   NisShape s;
   s.chi2_median = ukf::ChiSquareQuantile(0.5, dof);
   if (nis.empty()) return s;
-  std::sort(nis.begin(), nis.end());
-  const std::size_t n = nis.size();
-  s.median = n % 2 ? nis[n / 2] : 0.5 * (nis[n / 2 - 1] + nis[n / 2]);
+  const double n = static_cast<double>(nis.size());
+  s.median = cli::Percentile(nis, 0.5);
   const double q95 = ukf::ChiSquareQuantile(0.95, dof), q9999 = ukf::ChiSquareQuantile(0.9999, dof);
   s.above_95 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q95; })) / n;
   s.above_9999 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q9999; })) / n;

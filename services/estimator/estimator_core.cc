@@ -14,9 +14,10 @@ namespace {
 
 int64_t SecondsToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
 
-std::string Fmt(const char* fmt, double a) {
-  char buf[160];
-  std::snprintf(buf, sizeof buf, fmt, a);
+template <class... Args>
+std::string Fmt(const char* fmt, Args... args) {
+  char buf[200];
+  std::snprintf(buf, sizeof buf, fmt, args...);
   return buf;
 }
 
@@ -179,12 +180,10 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     // rock. That pair is no pose of either scene; wait for a state of this
     // episode (the controller syncs again on a stale estimate).
     if (end.stamp_ns < episode_begin_ns_) {
-      char why[200];
-      std::snprintf(why, sizeof why,
-                    "not initialised: the bucket state that ended step %llu (rig %.3f s) predates the episode's "
-                    "BEGIN (%.3f s)",
-                    static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episode_begin_ns_ * 1e-9);
-      Emit(step, stamp, false, true, no_innovation, 0.0, why);
+      Emit(step, stamp, false, true, no_innovation, 0.0,
+           Fmt("not initialised: the bucket state that ended step %llu (rig %.3f s) predates the episode's BEGIN "
+               "(%.3f s)",
+               static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episode_begin_ns_ * 1e-9));
       return;
     }
     Anchor(*z, end.theta_rad, config_.initial_length_m, config_.initial_length_variance);

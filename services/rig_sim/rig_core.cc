@@ -47,7 +47,7 @@ sim::Scenario RigCore::ToScenario(const ResetRequest& r) const {
 ResetOutcome RigCore::Reset(const ResetRequest& request) {
   ResetOutcome out;
   sim::Scenario scenario;
-  const std::optional<sim::Pose2> before = has_scene_ ? std::optional<sim::Pose2>(world_.State().bucket) : std::nullopt;
+  const std::optional<sim::Pose2> before = has_scene_ ? std::optional<sim::Pose2>(world_.BucketPose()) : std::nullopt;
   try {
     scenario = ToScenario(request);
     out.result = world_.Reset(scenario);  // validates before it changes anything
@@ -79,11 +79,10 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
 }
 
 FeedbackOut RigCore::PoseReport() const {
-  const sim::GroundTruthState s = world_.State();  // logic_error before the first Reset
   FeedbackOut f;
   f.seq = 0;
   f.stamp_ns = clock_ns_;
-  f.pose = s.bucket;
+  f.pose = world_.BucketPose();  // logic_error before the first Reset
   return f;
 }
 
@@ -92,7 +91,7 @@ FeedbackOut RigCore::Refuse(const SetpointIn& s, std::string reason) {
   FeedbackOut f;
   f.seq = s.seq;
   f.stamp_ns = clock_ns_;
-  f.pose = world_.State().bucket;
+  f.pose = world_.BucketPose();
   f.fault = true;
   f.reason = std::move(reason);
   return f;
@@ -105,7 +104,7 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
     out.feedback = PoseReport();
     return out;
   }
-  const sim::Pose2 now = world_.State().bucket;
+  const sim::Pose2 now = world_.BucketPose();
   if (!std::isfinite(s.dt_s) || !(s.dt_s > 0.0 && s.dt_s <= 1.0)) {
     out.feedback = Refuse(s, Fmt("refused setpoint %llu: dt_s %g outside (0, 1] s", static_cast<unsigned long long>(s.seq), s.dt_s));
     return out;
@@ -142,11 +141,10 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
   counters_.step_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   ++counters_.steps;
   clock_ns_ += std::llround(s.dt_s * 1e9);
-  const sim::GroundTruthState st = world_.State();
   if (refusal.empty()) {
     out.feedback.seq = s.seq;
     out.feedback.stamp_ns = clock_ns_;
-    out.feedback.pose = st.bucket;
+    out.feedback.pose = world_.BucketPose();
   } else {
     out.feedback = Refuse(s, std::move(refusal));
   }
@@ -154,13 +152,13 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
     steps_since_truth_ = 0;
     out.truth = Truth();
   }
-  out.mocap = mocap_.AfterStep(clock_ns_, st.rock);
+  out.mocap = mocap_.AfterStep(clock_ns_, world_.RockPose());
   return out;
 }
 
 std::optional<natnet::Frame> RigCore::FlushMocap() {
   if (!has_scene_) return std::nullopt;
-  return mocap_.Flush(clock_ns_, world_.State().rock);
+  return mocap_.Flush(clock_ns_, world_.RockPose());
 }
 
 TruthOut RigCore::Truth() {
