@@ -1,6 +1,6 @@
 # rockex_gp: the Gaussian-process rock-motion model (kernel, likelihood,
 # fitting, batched prediction) and its model file.
 rockex_library(NAME rockex_gp
-  SOURCES kernel.cc cholesky.cc marginal_likelihood.cc gaussian_process.cc training.cc
+  SOURCES kernel.cc cholesky.cc triangular.cc marginal_likelihood.cc gaussian_process.cc training.cc
           rock_motion_model.cc model_file.cc metrics.cc
   DEPS Eigen3::Eigen NLopt::nlopt rockex_proto)

@@ -55,6 +55,11 @@ void LowerGramInPlace(Eigen::Ref<Eigen::MatrixXd> m) {
 
 }  // namespace
 
+void InvertLowerTriangularInPlace(Eigen::Ref<Eigen::MatrixXd> m) {
+  if (m.rows() != m.cols()) throw std::invalid_argument("InvertLowerTriangularInPlace: matrix is not square");
+  InvertLowerInPlace(m);
+}
+
 void InverseFromCholeskyInPlace(Eigen::Ref<Eigen::MatrixXd> m) {
   InvertLowerInPlace(m);
   LowerGramInPlace(m);

@@ -35,6 +35,11 @@ CholeskyStatus FactorWithJitterInPlace(const Eigen::Ref<const Eigen::MatrixXd>& 
 // triangle used, non-singular.
 Eigen::MatrixXd InverseFromCholesky(const Eigen::MatrixXd& l);
 
+// L^-1 in place: the lower triangle of `m` holds L on entry and L^-1 on exit
+// (recursive blocked inversion, n^3/3 flops); the strict upper triangle is
+// not touched.
+void InvertLowerTriangularInPlace(Eigen::Ref<Eigen::MatrixXd> m);
+
 // The same in place: the lower triangle of `m` holds L on entry and that of
 // K^-1 on exit; its strict upper triangle is used as scratch (overwritten),
 // so no n x n temporary is allocated.

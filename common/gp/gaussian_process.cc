@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "gp/cholesky.h"
+#include "gp/triangular.h"
 
 namespace rockex::gp {
 
@@ -34,6 +35,7 @@ std::optional<GaussianProcess> GaussianProcess::Create(const Eigen::MatrixXd& in
   gp.jitter_ = chol.jitter;
   gp.alpha_ = llt.solve((outputs.array() - h.prior_mean).matrix());
   gp.l_ = llt.matrixL();
+  gp.l_inverse_ = PackedLowerInverse(gp.l_);
   return gp;
 }
 
@@ -43,6 +45,13 @@ void GaussianProcess::Predict(const Eigen::MatrixXd& queries, bool want_gradient
   Eigen::MatrixXd ks = ScaledKernelMatrix(u_, u_sq_, us, us_sq, h_.signal_variance);  // N x n
   out.mean = (ks.transpose() * alpha_).array() + h_.prior_mean;
 
+  if (!want_gradient && queries.rows() <= kPackedInverseMaxBatch) {
+    // |L^-1 k_*|^2 from the packed L^-1: one sequential pass (triangular.h).
+    Eigen::VectorXd quad;
+    l_inverse_.ColumnSquaredNorms(ks, quad);
+    out.variance = (h_.signal_variance - quad.array()).max(0.0) + h_.noise_variance;
+    return;
+  }
   Eigen::MatrixXd weighted_alpha;
   if (want_gradient) weighted_alpha = ks.array().colwise() * alpha_.array();
   Eigen::MatrixXd v = ks;
