@@ -49,6 +49,12 @@ std::string SerializeModel(const RockMotionModel& model, const ModelProvenance& 
     out->set_prior_mean(h.prior_mean);
     out->set_nll(provenance.nll[static_cast<std::size_t>(j)]);
     for (Eigen::Index i = 0; i < n; ++i) out->add_training_outputs(model.training_outputs()(i, j));
+    const VarianceCalibration& cal = model.output_gp(j).variance_calibration();
+    if (cal.enabled()) {
+      for (Eigen::Index i = 0; i < n; ++i) out->add_calibration_scores(cal.scores[i]);
+      out->set_calibration_prior_weight(cal.prior_weight);
+      out->set_calibration_bandwidth(cal.bandwidth);
+    }
   }
   const Eigen::VectorXd lo = model.input_min(), hi = model.input_max();
   for (int d = 0; d < kInputDim; ++d) {
@@ -154,6 +160,25 @@ LoadedModel ParseModel(std::string_view bytes) {
   std::string error;
   loaded.model = RockMotionModel::Create(x, y, hyp, &error);
   Require(loaded.model != nullptr, "model file covariance does not factorise: " + error);
+  int calibrated = 0;
+  for (int j = 0; j < kOutputDim; ++j) {
+    const auto& o = body.outputs(j);
+    if (o.calibration_scores_size() == 0) continue;
+    const std::string name(kOutputNames[static_cast<std::size_t>(j)]);
+    Require(o.calibration_scores_size() == n, "model file output " + name + " has the wrong number of calibration scores");
+    VarianceCalibration cal;
+    cal.scores.resize(n);
+    for (Eigen::Index i = 0; i < n; ++i) cal.scores[i] = o.calibration_scores(static_cast<int>(i));
+    cal.prior_weight = o.calibration_prior_weight();
+    cal.bandwidth = o.calibration_bandwidth();
+    try {
+      loaded.model->SetVarianceCalibration(j, std::move(cal));
+    } catch (const std::invalid_argument& e) {
+      throw ModelFileError("model file output " + name + ": " + e.what());
+    }
+    ++calibrated;
+  }
+  Require(calibrated == 0 || calibrated == kOutputDim, "model file has a variance calibration for some outputs only");
   loaded.provenance.dataset_hash = body.dataset_hash();
   loaded.provenance.created_unix_s = body.created_unix_s();
   loaded.provenance.tool_version = body.tool_version();

@@ -68,6 +68,21 @@ const GaussianProcess& RockMotionModel::output_gp(int output) const {
   return *gps_[static_cast<std::size_t>(output)];
 }
 
+std::array<VarianceCalibrationFit, kOutputDim> RockMotionModel::CalibrateVariances() {
+  std::array<VarianceCalibrationFit, kOutputDim> fits;
+  for (int j = 0; j < kOutputDim; ++j) {
+    auto& gp = *gps_[static_cast<std::size_t>(j)];
+    fits[static_cast<std::size_t>(j)] = gp.FitVarianceCalibration();
+    gp.SetVarianceCalibration(fits[static_cast<std::size_t>(j)].calibration);
+  }
+  return fits;
+}
+
+void RockMotionModel::SetVarianceCalibration(int output, VarianceCalibration calibration) {
+  if (output < 0 || output >= kOutputDim) throw std::out_of_range("RockMotionModel: output index out of range");
+  gps_[static_cast<std::size_t>(output)]->SetVarianceCalibration(std::move(calibration));
+}
+
 RockMotionFitResult FitRockMotionModel(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                        const FitOptions& options,
                                        const std::function<void(int output, const FitProgress&)>& output_progress) {

@@ -38,6 +38,13 @@ class RockMotionModel final : public BatchPredictor {
   Eigen::Index training_size() const { return inputs_.rows(); }
   const GpHyperparameters& hyperparameters(int output) const;  // output in [0, 3); throws std::out_of_range
   const GaussianProcess& output_gp(int output) const;           // likewise
+  // Fits and installs every output's variance calibration
+  // (gaussian_process.h: VarianceCalibration). Not thread-safe with Predict.
+  std::array<VarianceCalibrationFit, kOutputDim> CalibrateVariances();
+  // Installs (or, with empty scores, removes) one output's calibration;
+  // throws as GaussianProcess::SetVarianceCalibration or std::out_of_range.
+  void SetVarianceCalibration(int output, VarianceCalibration calibration);
+  bool variance_calibrated() const { return gps_[0]->variance_calibration().enabled(); }
   Eigen::VectorXd input_min() const { return inputs_.colwise().minCoeff().transpose(); }  // 8, training range
   Eigen::VectorXd input_max() const { return inputs_.colwise().maxCoeff().transpose(); }
 

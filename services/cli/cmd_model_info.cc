@@ -42,6 +42,15 @@ nlohmann::ordered_json Describe(const rockex::gp::LoadedModel& m) {
     out["length_scales"] = ls;
     out["nll"] = m.provenance.nll[static_cast<std::size_t>(o)];
     out["jitter"] = m.model->output_gp(o).jitter();
+    const VarianceCalibration& cal = m.model->output_gp(o).variance_calibration();
+    if (cal.enabled()) {
+      out["variance_calibration"] = {{"prior_weight", cal.prior_weight},
+                                     {"bandwidth", cal.bandwidth},
+                                     {"mean_score", cal.scores.mean()},
+                                     {"max_score", cal.scores.maxCoeff()}};
+    } else {
+      out["variance_calibration"] = nullptr;
+    }
     outputs.push_back(out);
   }
   j["outputs"] = outputs;
@@ -75,6 +84,12 @@ int RunInfo(const InfoArgs& a) {
       std::printf(" %s=%.6g", std::string(kInputNames[static_cast<std::size_t>(d)]).c_str(), h.length_scales[d]);
     }
     std::printf("\n");
+    const VarianceCalibration& cal = m.model->output_gp(o).variance_calibration();
+    if (cal.enabled()) {
+      std::printf("  variance calibration: prior weight c %.6g, bandwidth h %.6g, LOO z^2 mean %.4g, max %.4g "
+                  "(variance x (c + sum w z^2) / (c + sum w), w = (k / signal_variance)^(1/h^2))\n",
+                  cal.prior_weight, cal.bandwidth, cal.scores.mean(), cal.scores.maxCoeff());
+    }
   }
   return 0;
 }

@@ -23,6 +23,7 @@ struct TrainArgs {
   std::uint64_t seed = 1;
   int max_points = 0;
   int max_evaluations = 200;
+  bool calibrate_variance = false;
 };
 
 int RunTrain(const TrainArgs& a) {
@@ -63,6 +64,19 @@ int RunTrain(const TrainArgs& a) {
   };
   const gp::RockMotionFitResult fit = gp::FitRockMotionModel(x, y, options, progress);
   if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
+  if (a.calibrate_variance) {
+    std::cerr << "train: fitting the local variance calibration (leave-one-out residuals)\n";
+    const auto fits = fit.model->CalibrateVariances();
+    for (int j = 0; j < gp::kOutputDim; ++j) {
+      const auto& f = fits[static_cast<std::size_t>(j)];
+      const Eigen::VectorXd& z2 = f.calibration.scores;
+      std::printf("%-8s variance calibration: prior weight c %.3g, bandwidth h %.3g; LOO z^2 mean %.3f, max %.1f; "
+                  "LOO log likelihood %.1f (uncalibrated %.1f)\n",
+                  std::string(gp::kOutputNames[static_cast<std::size_t>(j)]).c_str(), f.calibration.prior_weight,
+                  f.calibration.bandwidth,
+                  z2.mean(), z2.maxCoeff(), f.loo_log_likelihood, f.uncalibrated_log_likelihood);
+    }
+  }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   gp::ModelProvenance provenance;
@@ -102,6 +116,9 @@ const rockex::cli::Registrar kTrain{
       sub.add_option("--max-points", args->max_points, "use at most this many (randomly chosen) rows; 0: all")
           ->check(CLI::Range(0, 1000000))
           ->capture_default_str();
+      sub.add_flag("--calibrate-variance", args->calibrate_variance,
+                   "scale the predictive variance by the local mean of the squared standardised leave-one-out "
+                   "residuals (a heteroscedastic correction; the mean is unchanged)");
       sub.add_option("--max-evaluations", args->max_evaluations, "NLL evaluations per restart")
           ->check(CLI::Range(1, 100000))
           ->capture_default_str();

@@ -10,6 +10,7 @@
 #include <cstring>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <string>
 
 #include "gp/marginal_likelihood.h"
@@ -134,6 +135,33 @@ void BM_PredictBatch(benchmark::State& state) {
 BENCHMARK(BM_PredictBatch)
     ->ArgsProduct({{250, 500, 1000, 2000}, {1, 11, 64, 1024}})
     ->Unit(benchmark::kMicrosecond);
+
+// The same batches with the local variance calibration installed
+// (`rockex train --calibrate-variance`): its cost is one more N x n kernel
+// power and two matrix-vector products; compare with BM_PredictBatch.
+void BM_PredictBatchCalibrated(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int batch = static_cast<int>(state.range(1));
+  static std::map<int, std::unique_ptr<RockMotionModel>> calibrated;
+  auto& model = calibrated[n];
+  if (!model) {
+    const RockMotionModel& plain = Model(n);
+    std::string error;
+    OutputHyperparameters h;
+    for (int j = 0; j < kOutputDim; ++j) h[static_cast<std::size_t>(j)] = plain.hyperparameters(j);
+    model = RockMotionModel::Create(plain.training_inputs(), plain.training_outputs(), h, &error);
+    model->CalibrateVariances();
+  }
+  const Eigen::MatrixXd& q = Queries(batch).inputs;
+  BatchPrediction p;
+  for (auto _ : state) {
+    const PredictStatus s = model->PredictBatch(q, false, p);
+    benchmark::DoNotOptimize(p.variance.data());
+    if (!s.ok) state.SkipWithError(s.error.c_str());
+  }
+  state.SetItemsProcessed(state.iterations() * batch);
+}
+BENCHMARK(BM_PredictBatchCalibrated)->ArgsProduct({{500, 1000}, {11}})->Unit(benchmark::kMicrosecond);
 
 // Baseline: the same 11 points predicted one call at a time.
 void BM_PredictPointwise11(benchmark::State& state) {

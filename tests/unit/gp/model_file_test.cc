@@ -132,6 +132,57 @@ TEST(ModelFileTest, InconsistentBodyIsAnError) {
   ExpectError(reseal(b), "8 length scales");
 }
 
+TEST(ModelFileTest, VarianceCalibrationRoundTripsAndIsChecked) {
+  const auto model = MakeModel();
+  ASSERT_TRUE(model);
+  model->CalibrateVariances();
+  ASSERT_TRUE(model->variance_calibrated());
+  const std::string bytes = SerializeModel(*model, Provenance());
+  const LoadedModel loaded = ParseModel(bytes);
+  ASSERT_TRUE(loaded.model->variance_calibrated());
+  for (int j = 0; j < 3; ++j) {
+    const VarianceCalibration& a = model->output_gp(j).variance_calibration();
+    const VarianceCalibration& b = loaded.model->output_gp(j).variance_calibration();
+    EXPECT_EQ(a.scores, b.scores);
+    EXPECT_EQ(a.prior_weight, b.prior_weight);
+    EXPECT_EQ(a.bandwidth, b.bandwidth);
+  }
+  const auto query = testing::MakeSyntheticData(5, 9);
+  BatchPrediction p, q;
+  ASSERT_TRUE(model->Predict(query.inputs, true, p).ok);
+  ASSERT_TRUE(loaded.model->Predict(query.inputs, true, q).ok);
+  EXPECT_EQ(p.variance, q.variance);
+  EXPECT_EQ(p.variance_gradient, q.variance_gradient);
+  // An uncalibrated model's variance differs: the calibration is really used.
+  BatchPrediction plain;
+  ASSERT_TRUE(MakeModel()->Predict(query.inputs, false, plain).ok);
+  EXPECT_NE(plain.variance, p.variance);
+  EXPECT_EQ(plain.mean, p.mean);
+
+  rockex::model::ModelFile file;
+  ASSERT_TRUE(file.ParseFromString(bytes));
+  rockex::model::ModelBody body;
+  ASSERT_TRUE(body.ParseFromString(file.body()));
+  auto reseal = [&](const rockex::model::ModelBody& b) {
+    rockex::model::ModelFile f = file;
+    f.set_body(b.SerializeAsString());
+    f.set_body_fnv1a64(Fnv1a64(f.body()));
+    return f.SerializeAsString();
+  };
+  rockex::model::ModelBody b = body;
+  b.mutable_outputs(0)->mutable_calibration_scores()->RemoveLast();
+  ExpectError(reseal(b), "wrong number of calibration scores");
+  b = body;
+  b.mutable_outputs(1)->set_calibration_scores(4, -2.0);
+  ExpectError(reseal(b), "variance calibration");
+  b = body;
+  b.mutable_outputs(2)->set_calibration_bandwidth(0.0);
+  ExpectError(reseal(b), "bandwidth");
+  b = body;
+  b.mutable_outputs(2)->clear_calibration_scores();
+  ExpectError(reseal(b), "some outputs only");
+}
+
 TEST(ModelFileTest, MissingFileIsAnError) {
   EXPECT_THROW(LoadModelFile("/nonexistent/dir/model.pb"), ModelFileError);
 }
