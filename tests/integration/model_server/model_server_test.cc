@@ -30,6 +30,8 @@ class ModelServerTest : public ::testing::Test {
     WriteInputs(dir_ / "x.csv", 3, 37);
     Train(dir_ / "d1.csv", dir_ / "m1.pb");
     Train(dir_ / "d2.csv", dir_ / "m2.pb");
+    Run({"train", "--data", (dir_ / "d1.csv").string(), "--out", (dir_ / "m1c.pb").string(), "--restarts", "1",
+         "--calibrate-variance"});
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -120,6 +122,22 @@ TEST_F(ModelServerTest, ThreeConcurrentClientsGetExactlyTheOfflinePrediction) {
     EXPECT_EQ(j["variance"].get<std::vector<double>>(), var);
     EXPECT_EQ(c->Wait(10s), 0);
   }
+}
+
+TEST_F(ModelServerTest, ACalibratedModelIsServedExactlyAsOffline) {
+  const auto [mean, var] = Offline(dir_ / "m1c.pb");
+  const auto [plain_mean, plain_var] = Offline(dir_ / "m1.pb");
+  EXPECT_EQ(mean, plain_mean);  // the calibration leaves the mean alone
+  EXPECT_NE(var, plain_var);    // and really changes the variance
+  auto server = Server(dir_ / "m1c.pb", "ms-cal");
+  Process client(Peer({"predict", "--input", (dir_ / "x.csv").string(), "--repeat", "5"}));
+  auto line = client.ReadLine(60s);
+  ASSERT_TRUE(line.has_value());
+  auto j = json::parse(*line);
+  ASSERT_TRUE(j["ok"].get<bool>()) << *line;
+  EXPECT_EQ(j["mean"].get<std::vector<double>>(), mean);
+  EXPECT_EQ(j["variance"].get<std::vector<double>>(), var);
+  EXPECT_EQ(client.Wait(10s), 0);
 }
 
 TEST_F(ModelServerTest, MalformedRequestsGetReasonsAndServerKeepsServing) {
