@@ -16,8 +16,9 @@
 // --calibrate-variance` (gp/gaussian_process.h, VarianceCalibration) gives
 // an input-dependent v, larger where the rock's response is erratic (the
 // cutting edge meeting it) and smaller elsewhere; with it the time-averaged
-// NIS on the simulator was inside its 95 % bounds on 4 of 4 held-out runs
-// (600- and 1000-row models, seeds 606 and 707), against 1 of 4 without.
+// NIS on the simulator was inside its 95 % bounds on 4 of 6 held-out runs
+// (600- and 1000-row models, seeds 606, 707, 808), against 1 of 6 without;
+// seed 808 is far outside either way (README: the tail of rock tumbles).
 // lambda_r in the GP input is clamped to [min_length_m, max_length_m]: a
 // sigma point may spread below zero, and the GP is only meaningful on its
 // training range. The propagated lambda_r itself is unchanged (eq. 16).
