@@ -24,9 +24,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <sstream>
 
 #include "cli/bench_stats.h"
@@ -62,6 +64,7 @@ struct StudyOptions {
 struct NisShape {
   double median = 0.0, chi2_median = 0.0;
   double above_95 = 0.0, above_9999 = 0.0;  // fractions above the chi2 0.95 and 0.9999 quantiles
+  double top_percent_share = 0.0;            // share of the NIS sum carried by the largest 1 % of updates
 };
 
 NisShape ShapeOf(std::vector<double> nis, int dof) {
@@ -74,6 +77,12 @@ NisShape ShapeOf(std::vector<double> nis, int dof) {
   const double q95 = ukf::ChiSquareQuantile(0.95, dof), q9999 = ukf::ChiSquareQuantile(0.9999, dof);
   s.above_95 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q95; })) / n;
   s.above_9999 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q9999; })) / n;
+  // For chi2(3) the largest 1 % carry 4.5 % of the sum; a tail of rare
+  // huge values (rock tumbles) makes the time average a few samples' verdict.
+  std::sort(nis.begin(), nis.end(), std::greater<>());
+  const std::size_t top = std::max<std::size_t>(1, nis.size() / 100);
+  const double total = std::accumulate(nis.begin(), nis.end(), 0.0);
+  if (total > 0.0) s.top_percent_share = std::accumulate(nis.begin(), nis.begin() + static_cast<long>(top), 0.0) / total;
   return s;
 }
 
@@ -256,14 +265,17 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
        << ", \"lower_95\": " << Num(nis.lower) << ", \"upper_95\": " << Num(nis.upper)
        << ", \"within\": " << (nis.within ? "true" : "false") << ", \"median\": " << Num(shape.median)
        << ", \"chi2_median\": " << Num(shape.chi2_median) << ", \"above_chi2_95\": " << Num(shape.above_95)
-       << ", \"above_chi2_9999\": " << Num(shape.above_9999) << "}\n}\n";
+       << ", \"above_chi2_9999\": " << Num(shape.above_9999)
+       << ", \"top_1_percent_share\": " << Num(shape.top_percent_share) << "}\n}\n";
   std::ofstream(out / "summary.json", std::ios::trunc) << json.str();
   std::printf("time-averaged NIS %.3f over %ld updates; 95 %% bounds [%.3f, %.3f] (chi2 %d dof): %s\n",
               nis.average_nis, nis.samples, nis.lower, nis.upper, ukf::kMeasurementDim,
               nis.within ? "consistent" : "OUTSIDE");
   std::printf("NIS shape: median %.2f (chi2 %.2f); above the chi2 95 %% point %.1f %% (5 %% expected), above the "
-              "99.99 %% point %.2f %% (0.01 %% expected)\n",
-              shape.median, shape.chi2_median, 100.0 * shape.above_95, 100.0 * shape.above_9999);
+              "99.99 %% point %.2f %% (0.01 %% expected); the largest 1 %% of updates carry %.0f %% of the sum "
+              "(4.5 %% for chi2)\n",
+              shape.median, shape.chi2_median, 100.0 * shape.above_95, 100.0 * shape.above_9999,
+              100.0 * shape.top_percent_share);
   if (!o.no_plot) cli::RunPlotScript("lambda-study", "lambda_study.py", {out.string()});
   std::printf("lambda-study: %d trials -> %s\n", trial, out.c_str());
   return 0;
