@@ -158,14 +158,20 @@ print(f"after the kill: estimator stale estimate {fmt(est_stale)}, estimator bac
       f"optimizer hold {fmt(opt_hold)}, optimizer ENGAGE move from a prediction {fmt(opt_ok)}")
 # A client only notices the dead replica at its next call: when the kill
 # lands inside a long move (a 4 s approach step) that call comes later.
-# The clock starts at the first call after the kill, i.e. one predict
-# timeout before the first stale estimate or held step it produced.
-first = [t for t in (est_stale, opt_hold) if t is not None]
-first = [t - 1.0 for t in first] + [t0 for t0, _, _ in failover_calls]
-t_ref = max(t_kill, min(first)) if first else t_kill
-print(f"first model call after the kill: {t_ref - t_kill:.2f} s after it")
-if est_ok is None or est_ok - t_ref > bound: errors.append(f"estimator did not fail over within {bound:.2f} s of its first call after the kill ({fmt(est_ok)} after the kill)")
-if opt_ok is None or opt_ok - t_ref > bound: errors.append(f"optimizer did not fail over within {bound:.2f} s of its first call after the kill ({fmt(opt_ok)} after the kill)")
+# Each client's clock starts at its own first call after the kill, i.e. one
+# predict timeout before the first stale estimate or held step it produced,
+# or the start of its first call the survivor answered. (One clock for both
+# failed a run where the estimator called 0.18 s after the kill and the
+# optimizer, whose next call came only 2.90 s after it, failed over in
+# 504 ms: its move at 3.40 s was "3.22 s after the first call".)
+def first_call(own_first_bad, who):
+    first = ([own_first_bad - 1.0] if own_first_bad is not None else []) + \
+            [t0 for t0, w, _ in failover_calls if w == who]
+    return max(t_kill, min(first)) if first else t_kill
+t_ref_est, t_ref_opt = first_call(est_stale, "estimator"), first_call(opt_hold, "optimizer")
+print(f"first model call after the kill: estimator {t_ref_est - t_kill:.2f} s, optimizer {t_ref_opt - t_kill:.2f} s after it")
+if est_ok is None or est_ok - t_ref_est > bound: errors.append(f"estimator did not fail over within {bound:.2f} s of its first call after the kill ({fmt(est_ok)} after the kill)")
+if opt_ok is None or opt_ok - t_ref_opt > bound: errors.append(f"optimizer did not fail over within {bound:.2f} s of its first call after the kill ({fmt(opt_ok)} after the kill)")
 # 2. Nothing acts on a stale estimate or a missing prediction.
 states = [json.loads(l) for l in open(os.path.join(d, "cs.out")) if l.strip()]
 cmds = {c["command_id"]: c for c in (json.loads(l) for l in open(os.path.join(d, "cmd.out")) if l.strip())
