@@ -133,10 +133,11 @@ void GaussianProcess::SetVarianceCalibration(VarianceCalibration calibration) {
 
 VarianceCalibrationFit GaussianProcess::FitVarianceCalibration() const {
   const Eigen::Index n = training_size();
-  // LOO (Rasmussen & Williams eq. 5.12): residual alpha_i / [K^-1]_ii, variance 1 / [K^-1]_ii.
-  const Eigen::MatrixXd k_inv = InverseFromCholesky(l_);
+  // LOO (Rasmussen & Williams eq. 5.12): residual alpha_i / [K^-1]_ii, variance 1 / [K^-1]_ii;
+  // diag K^-1 from the L^-1 kept for prediction.
+  const Eigen::VectorXd k_inv_diag = l_inverse_.InverseGramDiagonal();
   Eigen::VectorXd z2(n);
-  for (Eigen::Index i = 0; i < n; ++i) z2[i] = alpha_[i] * alpha_[i] / k_inv(i, i);
+  for (Eigen::Index i = 0; i < n; ++i) z2[i] = alpha_[i] * alpha_[i] / k_inv_diag[i];
   Eigen::MatrixXd w1 = ScaledKernelMatrix(u_, u_sq_, u_, u_sq_, 1.0);
   w1.diagonal().setZero();  // leave point i out of its own local mean
   VarianceCalibrationFit fit;

@@ -101,6 +101,19 @@ void PackedLowerInverse::ColumnSquaredNorms(const Eigen::MatrixXd& b, Eigen::Vec
   Columns(b, out.data(), nullptr, 0);
 }
 
+Eigen::VectorXd PackedLowerInverse::InverseGramDiagonal() const {
+  Eigen::VectorXd d = Eigen::VectorXd::Zero(n_);
+  const Eigen::Index strips = (n_ + kR - 1) / kR;
+  for (Eigen::Index s = 0; s < strips; ++s) {
+    const double* p = packed_.data() + StripOffset(s);
+    const Eigen::Index width = std::min<Eigen::Index>(kR * (s + 1), n_);
+    for (Eigen::Index k = 0; k < width; ++k) {
+      for (int r = 0; r < kR; ++r) d[k] += p[k * kR + r] * p[k * kR + r];
+    }
+  }
+  return d;
+}
+
 Eigen::MatrixXd PackedLowerInverse::Apply(const Eigen::MatrixXd& b) const {
   Eigen::MatrixXd v(n_, b.cols());
   Eigen::VectorXd sq(b.cols());

@@ -36,6 +36,8 @@ class PackedLowerInverse {
   // out(c) = |L^-1 b.col(c)|^2 for the columns of b (N x m, column-major).
   // Throws std::invalid_argument when b has the wrong number of rows.
   void ColumnSquaredNorms(const Eigen::MatrixXd& b, Eigen::VectorXd& out) const;
+  // The squared column norms of L^-1, i.e. the diagonal of (L L^T)^-1 (N).
+  Eigen::VectorXd InverseGramDiagonal() const;
   // L^-1 b (N x m), for tests and callers that need the vectors themselves.
   Eigen::MatrixXd Apply(const Eigen::MatrixXd& b) const;
 

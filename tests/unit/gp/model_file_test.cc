@@ -46,6 +46,23 @@ void ExpectError(const std::string& bytes, const std::string& what_part) {
   }
 }
 
+// A serialised model opened up: its body can be edited and sealed again
+// with a valid checksum, so that the loader's body checks are reached.
+struct Sealed {
+  rockex::model::ModelFile file;
+  rockex::model::ModelBody body;
+  explicit Sealed(const std::string& bytes) {
+    EXPECT_TRUE(file.ParseFromString(bytes));
+    EXPECT_TRUE(body.ParseFromString(file.body()));
+  }
+  std::string Reseal(const rockex::model::ModelBody& b) const {
+    rockex::model::ModelFile f = file;
+    f.set_body(b.SerializeAsString());
+    f.set_body_fnv1a64(Fnv1a64(f.body()));
+    return f.SerializeAsString();
+  }
+};
+
 TEST(ModelFileTest, RoundTripGivesIdenticalPredictions) {
   const auto model = MakeModel();
   ASSERT_TRUE(model);
@@ -108,16 +125,9 @@ TEST(ModelFileTest, WrongVersionAndMagicAreErrors) {
 }
 
 TEST(ModelFileTest, InconsistentBodyIsAnError) {
-  rockex::model::ModelFile file;
-  ASSERT_TRUE(file.ParseFromString(SerializeModel(*MakeModel(), Provenance())));
-  rockex::model::ModelBody body;
-  ASSERT_TRUE(body.ParseFromString(file.body()));
-  auto reseal = [&](const rockex::model::ModelBody& b) {
-    rockex::model::ModelFile f = file;
-    f.set_body(b.SerializeAsString());
-    f.set_body_fnv1a64(Fnv1a64(f.body()));
-    return f.SerializeAsString();
-  };
+  const Sealed sealed(SerializeModel(*MakeModel(), Provenance()));
+  const rockex::model::ModelBody& body = sealed.body;
+  auto reseal = [&](const rockex::model::ModelBody& b) { return sealed.Reseal(b); };
   rockex::model::ModelBody b = body;
   b.set_training_size(51);
   ExpectError(reseal(b), "training inputs have the wrong size");
@@ -159,16 +169,9 @@ TEST(ModelFileTest, VarianceCalibrationRoundTripsAndIsChecked) {
   EXPECT_NE(plain.variance, p.variance);
   EXPECT_EQ(plain.mean, p.mean);
 
-  rockex::model::ModelFile file;
-  ASSERT_TRUE(file.ParseFromString(bytes));
-  rockex::model::ModelBody body;
-  ASSERT_TRUE(body.ParseFromString(file.body()));
-  auto reseal = [&](const rockex::model::ModelBody& b) {
-    rockex::model::ModelFile f = file;
-    f.set_body(b.SerializeAsString());
-    f.set_body_fnv1a64(Fnv1a64(f.body()));
-    return f.SerializeAsString();
-  };
+  const Sealed sealed(bytes);
+  const rockex::model::ModelBody& body = sealed.body;
+  auto reseal = [&](const rockex::model::ModelBody& b) { return sealed.Reseal(b); };
   rockex::model::ModelBody b = body;
   b.mutable_outputs(0)->mutable_calibration_scores()->RemoveLast();
   ExpectError(reseal(b), "wrong number of calibration scores");
