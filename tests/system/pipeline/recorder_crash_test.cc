@@ -1,13 +1,23 @@
 // Crash test: rockex-recorder records a publisher process's RockPose stream;
-// it is SIGKILLed mid-episode (during a pause after the publisher's burst
-// was acknowledged by the recorder's reliable reader); Recover() of the open
-// file holds every message the publisher had sent before the kill, in
-// order, with contiguous channel sequence numbers.
+// it is SIGKILLed mid-episode, once the open file holds every message the
+// recorder's reliable reader had acknowledged; Recover() of the killed file
+// holds every one of them, in order, with contiguous channel sequence
+// numbers.
+//
+// A DDS acknowledgement means "in the reader's history cache", not "in the
+// file": the recorder's reader thread, queue and writer thread come after
+// it. So the kill waits until a recovery of the live file shows the
+// acknowledged messages (the test fails if they never arrive) instead of
+// sleeping a fixed time, which lost 55 of 1000 under a loaded CI run. The
+// acknowledgement-to-file latency is printed.
 #include <gtest/gtest.h>
 
 #include <csignal>
 #include <filesystem>
-#include <set>
+#include <algorithm>
+#include <cstdio>
+#include <stdexcept>
+#include <thread>
 
 #include "dds/raw.h"
 #include "dds/sample.h"
@@ -21,6 +31,43 @@ namespace rockex {
 namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+
+// RockPose frame numbers and channel sequences in a recovery of `file`.
+struct PoseRecord {
+  std::vector<uint64_t> frames;
+  std::vector<uint32_t> seqs;
+  uint64_t episode_events = 0;
+};
+
+PoseRecord RecoveredPoses(const fs::path& file, const fs::path& recovered, const std::string& rig) {
+  PoseRecord out;
+  recording::Recover(file.string(), recovered.string());
+  recording::McapReader reader(recovered.string());
+  const recording::Channel* ch = reader.FindChannel("/" + rig + "/RockPose");
+  if (ch == nullptr) return out;
+  recording::ReadOptions ro;
+  ro.topics = {ch->topic};
+  reader.ForEachMessage(ro, [&](const recording::MessageView& m) {
+    dds::Owned<rockex_RockPose> p;
+    std::string why;
+    if (!dds::DecodeCdr(m.data, p, &why)) throw std::runtime_error("undecodable RockPose: " + why);
+    out.frames.push_back(p->frame_number);
+    out.seqs.push_back(m.sequence);
+  });
+  if (const recording::Channel* ev = reader.FindChannel("/" + rig + "/EpisodeEvent")) {
+    out.episode_events = reader.statistics().channel_message_counts.at(ev->id);
+  }
+  return out;
+}
+
+fs::path NewestFile(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".mcap") files.push_back(e.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files.empty() ? fs::path{} : files.back();
+}
 
 TEST(RecorderCrash, SigkillMidEpisodeLosesNothingAcknowledged) {
   const int domain = test::TestDomain();
@@ -41,46 +88,49 @@ TEST(RecorderCrash, SigkillMidEpisodeLosesNothingAcknowledged) {
     ASSERT_TRUE(line);
     acked = std::stoull(line->substr(6));
   }
-  std::this_thread::sleep_for(150ms);  // inside the 400 ms pause: the recorder has taken the burst
+  const auto acked_at = std::chrono::steady_clock::now();
+  // Kill once the live file holds every acknowledged message.
+  const fs::path probe = dir / "probe.mcap.tmp";
+  fs::path open_file;
+  std::size_t in_file = 0;
+  while (std::chrono::steady_clock::now() - acked_at < 20s) {
+    open_file = NewestFile(dir);
+    if (!open_file.empty()) {
+      try {
+        in_file = RecoveredPoses(open_file, probe, rig).frames.size();
+      } catch (const std::exception&) {
+        in_file = 0;  // the file has no complete header yet
+      }
+      if (in_file >= acked) break;
+    }
+    std::this_thread::sleep_for(5ms);
+  }
+  const double latency_ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - acked_at).count();
+  std::printf("acknowledged %llu, in the file after %.1f ms (%zu messages)\n", static_cast<unsigned long long>(acked),
+              latency_ms, in_file);
+  ASSERT_GE(in_file, acked) << "acknowledged messages did not reach the file within 20 s";
   recorder.Signal(SIGKILL);
   ASSERT_EQ(recorder.Wait(10s), 128 + SIGKILL);
   publisher.Signal(SIGTERM);
   publisher.Wait(10s);
 
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path());
-  std::sort(files.begin(), files.end());
-  ASSERT_FALSE(files.empty());
-  const fs::path open_file = files.back();  // the episode 1 file
+  ASSERT_EQ(NewestFile(dir), open_file) << "no file begun after the one probed";
   EXPECT_NE(open_file.filename().string().find("_ep0001"), std::string::npos) << open_file;
   EXPECT_FALSE(recording::Validate(open_file.string()).ok()) << "a killed writer leaves no summary";
-  const std::string recovered = (dir / "recovered.mcap.tmp").string();
-  const recording::RecoveryReport rep = recording::Recover(open_file.string(), recovered);
+  const fs::path recovered = dir / "recovered.mcap.tmp";
+  const recording::RecoveryReport rep = recording::Recover(open_file.string(), recovered.string());
   EXPECT_FALSE(rep.input_complete);
-  EXPECT_TRUE(recording::Validate(recovered).ok());
+  EXPECT_TRUE(recording::Validate(recovered.string()).ok());
 
-  recording::McapReader reader(recovered);
-  const recording::Channel* ch = reader.FindChannel("/" + rig + "/RockPose");
-  ASSERT_NE(ch, nullptr);
-  recording::ReadOptions ro;
-  ro.topics = {ch->topic};
-  std::vector<uint64_t> frames;
-  std::vector<uint32_t> seqs;
-  reader.ForEachMessage(ro, [&](const recording::MessageView& m) {
-    dds::Owned<rockex_RockPose> p;
-    std::string why;
-    ASSERT_TRUE(dds::DecodeCdr(m.data, p, &why)) << why;
-    frames.push_back(p->frame_number);
-    seqs.push_back(m.sequence);
-  });
-  ASSERT_GE(frames.size(), acked) << "messages acknowledged before the kill are missing";
-  for (uint64_t i = 0; i < frames.size(); ++i) {
-    ASSERT_EQ(frames[i], i + 1) << "gap or reorder at " << i;
-    ASSERT_EQ(seqs[i], i + 1);
+  const PoseRecord poses = RecoveredPoses(open_file, recovered, rig);
+  ASSERT_GE(poses.frames.size(), acked) << "messages acknowledged before the kill are missing";
+  ASSERT_GE(poses.frames.size(), in_file) << "messages in the file before the kill are missing after it";
+  for (uint64_t i = 0; i < poses.frames.size(); ++i) {
+    ASSERT_EQ(poses.frames[i], i + 1) << "gap or reorder at " << i;
+    ASSERT_EQ(poses.seqs[i], i + 1);
   }
-  const recording::Channel* ev = reader.FindChannel("/" + rig + "/EpisodeEvent");
-  ASSERT_NE(ev, nullptr);
-  EXPECT_EQ(reader.statistics().channel_message_counts.at(ev->id), 1u);  // the BEGIN
+  EXPECT_EQ(poses.episode_events, 1u);  // the BEGIN
   fs::remove_all(dir);
 }
 
