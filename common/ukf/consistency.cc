@@ -1,8 +1,10 @@
 // Chi-square quantiles and the averaged-NIS consistency test.
 #include "ukf/consistency.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 #include <stdexcept>
 
 namespace rockex::ukf {
@@ -74,6 +76,67 @@ NisConsistency AverageNisTest(std::span<const double> nis, int measurement_dim, 
   r.lower = ChiSquareQuantile(0.5 * a, dof) / k;
   r.upper = ChiSquareQuantile(1.0 - 0.5 * a, dof) / k;
   r.within = r.average_nis >= r.lower && r.average_nis <= r.upper;
+  return r;
+}
+
+NisBootstrap BootstrapAverageNis(const std::vector<std::vector<double>>& runs, int measurement_dim, double confidence,
+                                 int resamples, uint64_t seed) {
+  if (measurement_dim < 1) throw std::invalid_argument("BootstrapAverageNis: measurement_dim must be >= 1");
+  if (!(confidence > 0.0 && confidence < 1.0)) throw std::invalid_argument("BootstrapAverageNis: confidence in (0, 1)");
+  if (resamples < 100) throw std::invalid_argument("BootstrapAverageNis: at least 100 resamples");
+  // Each run reduces to (sum, count): a resample's average is a ratio of sums.
+  std::vector<double> sums;
+  std::vector<long> counts;
+  NisBootstrap r;
+  double total = 0.0;
+  for (const auto& run : runs) {
+    double sum = 0.0;
+    long n = 0;
+    for (double v : run) {
+      if (!std::isfinite(v) || v < 0.0) continue;
+      sum += v;
+      ++n;
+    }
+    if (n == 0) continue;
+    sums.push_back(sum);
+    counts.push_back(n);
+    total += sum;
+    r.samples += n;
+  }
+  r.runs = static_cast<long>(sums.size());
+  if (r.runs < 2) throw std::invalid_argument("BootstrapAverageNis: need at least 2 runs with a usable NIS");
+  r.average_nis = total / static_cast<double>(r.samples);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, sums.size() - 1);
+  std::vector<double> averages(static_cast<std::size_t>(resamples));
+  double mean = 0.0;
+  for (double& a : averages) {
+    double sum = 0.0;
+    long n = 0;
+    for (std::size_t i = 0; i < sums.size(); ++i) {
+      const std::size_t j = pick(rng);
+      sum += sums[j];
+      n += counts[j];
+    }
+    a = sum / static_cast<double>(n);
+    mean += a;
+  }
+  mean /= static_cast<double>(resamples);
+  double ss = 0.0;
+  for (double a : averages) ss += (a - mean) * (a - mean);
+  r.sd = std::sqrt(ss / static_cast<double>(resamples - 1));
+  std::sort(averages.begin(), averages.end());
+  const auto at = [&](double q) {  // linear interpolation between order statistics
+    const double pos = q * static_cast<double>(resamples - 1);
+    const std::size_t lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, averages.size() - 1);
+    return averages[lo] + (pos - static_cast<double>(lo)) * (averages[hi] - averages[lo]);
+  };
+  const double a = 1.0 - confidence;
+  r.lower = at(0.5 * a);
+  r.upper = at(1.0 - 0.5 * a);
+  const double m = static_cast<double>(measurement_dim);
+  r.contains_dim = r.lower <= m && m <= r.upper;
   return r;
 }
 

@@ -9,7 +9,9 @@
 // (Samples of one run are treated as independent, as the test assumes.)
 #pragma once
 
+#include <cstdint>
 #include <span>
+#include <vector>
 
 namespace rockex::ukf {
 
@@ -37,5 +39,36 @@ struct NisConsistency {
 // without an update carries no NIS). Throws std::invalid_argument when
 // measurement_dim < 1, confidence outside (0, 1) or no usable sample.
 NisConsistency AverageNisTest(std::span<const double> nis, int measurement_dim, double confidence = 0.95);
+
+}  // namespace rockex::ukf
+
+namespace rockex::ukf {
+
+// The spread of the time-averaged NIS estimated from the data themselves: a
+// percentile bootstrap over whole runs (trials), each resample drawing as
+// many runs as there are, with replacement, and taking the pooled average
+// (sum of NIS / number of updates) of the drawn runs. Resampling runs, not
+// single updates, keeps the correlation of updates within a run, and makes
+// no assumption about the NIS distribution. The chi-square bounds above
+// assume every NIS is an independent chi2(m) draw; when the innovations
+// have a heavy tail (a rock tumbling at the cutting edge), E[NIS] = m can
+// hold while the average spreads far beyond those bounds, and this interval
+// shows how far. It tests the mean, not the shape: a filter whose NIS is
+// bimodal can still average m.
+struct NisBootstrap {
+  long runs = 0;                      // runs with at least one usable NIS
+  long samples = 0;                   // usable NIS values in them
+  double average_nis = 0.0;           // pooled average of all of them
+  double lower = 0.0, upper = 0.0;    // percentile interval of the resampled averages
+  bool contains_dim = false;          // lower <= m <= upper
+  double sd = 0.0;                    // standard deviation of the resampled averages
+};
+
+// `runs[i]` holds run i's NIS values (non-finite or negative ones skipped,
+// runs left empty ignored). Deterministic for a given `seed`. Throws
+// std::invalid_argument when measurement_dim < 1, confidence outside (0, 1),
+// resamples < 100 or fewer than 2 usable runs.
+NisBootstrap BootstrapAverageNis(const std::vector<std::vector<double>>& runs, int measurement_dim,
+                                 double confidence = 0.95, int resamples = 4000, uint64_t seed = 1);
 
 }  // namespace rockex::ukf

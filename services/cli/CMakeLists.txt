@@ -23,7 +23,7 @@ endforeach()
 set(_libs rockex_util)
 foreach(_lib rockex_dds rockex_gp rockex_rig rockex_ukf rockex_control rockex_natnet
              rockex_recording rockex_sim rockex_proto rockex_model_client rockex_idl_text rockex_campaign
-             rockex_pipeline rockex_estimator_offline)
+             rockex_pipeline rockex_estimator_offline rockex_estimator_options)
   if(TARGET ${_lib})
     list(APPEND _libs ${_lib})
   endif()

@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_estimator_offline rockex_gp
+// rockex-cli-requires: rockex_estimator_offline rockex_estimator_options rockex_gp
 // `rockex estimate`: runs the estimator service's core offline over an MCAP
 // recording (RockPose, BucketState, BucketCommand, EpisodeEvent as CDR) and
 // writes one CSV row per estimate. The recording's log time stands in for
@@ -11,6 +11,7 @@
 
 #include "cli/command.h"
 #include "estimator/estimator_core.h"
+#include "estimator/filter_options.h"
 #include "estimator/offline.h"
 #include "gp/model_file.h"
 
@@ -66,14 +67,10 @@ const rockex::cli::Registrar kEstimate{
       sub.add_option("--model", args->model, "model file")->required()->check(CLI::ExistingFile);
       sub.add_option("--recording", args->recording, "MCAP recording of one rig")->required()->check(CLI::ExistingFile);
       sub.add_option("--out", args->out, "output CSV, one row per estimate")->required();
-      sub.add_option("--initial-length-m", c.initial_length_m, "lambda_r prior mean (m)")->capture_default_str();
-      sub.add_option("--initial-length-var", c.initial_length_variance, "lambda_r prior variance (m^2)")
-          ->capture_default_str();
-      sub.add_option("--pose-tolerance-s", c.pose_tolerance_s, "step-end pose within +- this (s)")->capture_default_str();
+      estimator::AddFilterOptions(sub, c);
       sub.add_option("--pose-wait-s", c.pose_wait_s, "wait this long (log time) for the step-end pose")
+          ->check(CLI::NonNegativeNumber)
           ->capture_default_str();
-      sub.add_option("--model-max-dl-m", c.model_max_dl_m, "steps longer than this bypass the GP")->capture_default_str();
-      sub.add_option("--body-id", c.body_id, "RockPose body id (-1: any)")->capture_default_str();
       return [args] { return RunEstimate(*args); };
     }};
 

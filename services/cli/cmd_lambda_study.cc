@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_estimator_offline rockex_gp
+// rockex-cli-requires: rockex_estimator_offline rockex_estimator_options rockex_gp
 // `rockex lambda-study`: the paper's Fig. 6 (Sec. VI.B) on the simulator.
 // For each rock (default: the two training rocks), --trials episodes of
 // random forward motion as in the data collection (`rockex collect
@@ -16,9 +16,11 @@
 //
 // Writes to --out: lambda_trials.csv (every trial, every step),
 // lambda_steps.csv (per rock and step: trials, mean, sd across trials, mean
-// filter sd), summary.json (figures at steps 0, 10, 20 and the last; the
-// time-averaged NIS against its 95 % chi-square bounds) and lambda_study.png
-// (services/cli/plots/lambda_study.py).
+// filter sd), nis_steps.csv (per step: updates, mean, median, 95th
+// percentile and largest NIS), summary.json (figures at steps 0, 10, 20 and
+// the last; the time-averaged NIS against its 95 % chi-square bounds, its
+// shape, and a trial bootstrap interval of the same average) and
+// lambda_study.png (services/cli/plots/lambda_study.py).
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -29,12 +31,14 @@
 #include <map>
 #include <memory>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "cli/bench_stats.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 #include "estimator/estimator_core.h"
+#include "estimator/filter_options.h"
 #include "estimator/lambda_study.h"
 #include "estimator/offline.h"
 #include "gp/model_file.h"
@@ -174,6 +178,8 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   std::sort(files.begin(), files.end());
   std::map<std::string, RockSummary> rocks;
   std::vector<double> all_nis;
+  std::vector<std::vector<double>> trial_nis;             // per trial, for the bootstrap
+  std::map<std::size_t, std::vector<double>> step_nis;  // per step, for nis_steps.csv
   std::ofstream trials_csv(out / "lambda_trials.csv", std::ios::trunc);
   trials_csv << "trial,episode,rock_id,true_length_m,step,lambda_r,var_lambda_r,nis\n";
   int trial = 0;
@@ -192,12 +198,15 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
       ++trial;
       double sum_nis = 0.0;
       int n_nis = 0;
+      std::vector<double>& this_trial = trial_nis.emplace_back();
       for (std::size_t k = 0; k < t.length_m.size(); ++k) {
         trials_csv << trial << ',' << ep.episode << ',' << ep.rock_id << ',' << CsvNum(ep.rock_length_m) << ',' << k
                    << ',' << CsvNum(t.length_m[k]) << ',' << CsvNum(t.length_variance[k]) << ',' << CsvNum(t.nis[k])
                    << '\n';
         if (std::isfinite(t.nis[k])) {
           all_nis.push_back(t.nis[k]);
+          this_trial.push_back(t.nis[k]);
+          step_nis[k].push_back(t.nis[k]);
           sum_nis += t.nis[k];
           ++n_nis;
         }
@@ -261,12 +270,34 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   // The shape beside the average: a filter conservative in the bulk with a
   // heavy tail can average to m and still be wrong.
   const NisShape shape = ShapeOf(all_nis, ukf::kMeasurementDim);
+  // The chi-square bounds assume independent chi2 draws; the trial bootstrap
+  // is the spread of the same average given the data's own tail and the
+  // correlation of a trial's updates (ukf/consistency.h). A fixed seed: the
+  // figure depends on the recordings only.
+  std::optional<ukf::NisBootstrap> boot;
+  if (trial_nis.size() >= 2) boot = ukf::BootstrapAverageNis(trial_nis, ukf::kMeasurementDim, 0.95, 4000, 1);
+  {
+    std::ofstream f(out / "nis_steps.csv", std::ios::trunc);
+    f << "step,updates,mean,median,p95,max\n";
+    for (auto& [k, v] : step_nis) {
+      const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+      f << k << ',' << v.size() << ',' << CsvNum(mean) << ',' << CsvNum(cli::Percentile(v, 0.5)) << ','
+        << CsvNum(cli::Percentile(v, 0.95)) << ',' << CsvNum(*std::max_element(v.begin(), v.end())) << '\n';
+    }
+  }
   json << "\n  ],\n  \"nis\": {\"samples\": " << nis.samples << ", \"average\": " << Num(nis.average_nis)
        << ", \"lower_95\": " << Num(nis.lower) << ", \"upper_95\": " << Num(nis.upper)
        << ", \"within\": " << (nis.within ? "true" : "false") << ", \"median\": " << Num(shape.median)
        << ", \"chi2_median\": " << Num(shape.chi2_median) << ", \"above_chi2_95\": " << Num(shape.above_95)
        << ", \"above_chi2_9999\": " << Num(shape.above_9999)
-       << ", \"top_1_percent_share\": " << Num(shape.top_percent_share) << "}\n}\n";
+       << ", \"top_1_percent_share\": " << Num(shape.top_percent_share);
+  if (boot) {
+    json << ", \"trial_bootstrap\": {\"trials\": " << boot->runs << ", \"lower_95\": " << Num(boot->lower)
+         << ", \"upper_95\": " << Num(boot->upper) << ", \"sd\": " << Num(boot->sd)
+         << ", \"contains_3\": " << (boot->contains_dim ? "true" : "false") << "}";
+  }
+  json << "},\n  \"measurement_variance\": [" << Num(config.ukf.measurement_variance(0)) << ", "
+       << Num(config.ukf.measurement_variance(1)) << ", " << Num(config.ukf.measurement_variance(2)) << "]\n}\n";
   std::ofstream(out / "summary.json", std::ios::trunc) << json.str();
   std::printf("time-averaged NIS %.3f over %ld updates; 95 %% bounds [%.3f, %.3f] (chi2 %d dof): %s\n",
               nis.average_nis, nis.samples, nis.lower, nis.upper, ukf::kMeasurementDim,
@@ -276,6 +307,12 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
               "(4.5 %% for chi2)\n",
               shape.median, shape.chi2_median, 100.0 * shape.above_95, 100.0 * shape.above_9999,
               100.0 * shape.top_percent_share);
+  if (boot) {
+    std::printf("bootstrap over trials of the average (%ld trials, no distribution assumed): 95 %% interval [%.3f, %.3f], "
+                "%.1fx the chi-square width; %s 3\n",
+                boot->runs, boot->lower, boot->upper, (boot->upper - boot->lower) / (nis.upper - nis.lower),
+                boot->contains_dim ? "contains" : "EXCLUDES");
+  }
   if (!o.no_plot) cli::RunPlotScript("lambda-study", "lambda_study.py", {out.string()});
   std::printf("lambda-study: %d trials -> %s\n", trial, out.c_str());
   return 0;
@@ -298,15 +335,9 @@ const cli::Registrar kLambdaStudy{
       sub.add_option("--recordings", o->recordings, "use these recordings instead of collecting")
           ->check(CLI::ExistingDirectory);
       sub.add_option("--collect-arg", o->collect_args, "extra `rockex collect` flag (repeat)");
-      sub.add_option("--initial-length-m", c.initial_length_m, "lambda_r prior mean (m)")->capture_default_str();
-      sub.add_option("--initial-length-var", c.initial_length_variance, "lambda_r prior variance (m^2)")
-          ->capture_default_str();
+      estimator::AddFilterOptions(sub, c);
       sub.add_option("--length-range", o->length_range,
                      "config: --min/--max-length-m (the estimator's range); model: the model's training range of lambda_r")
-          ->capture_default_str();
-      sub.add_option("--min-length-m", c.ukf.transition.min_length_m, "lambda_r range with --length-range config (m)")
-          ->capture_default_str();
-      sub.add_option("--max-length-m", c.ukf.transition.max_length_m, "lambda_r range with --length-range config (m)")
           ->capture_default_str();
       sub.add_option("--target-noise", o->target_noise,
                      "keep (the estimator default) | subtract (take the GP targets' 2R of mocap noise out of Q)")

@@ -9,11 +9,14 @@ target_include_directories(rockex_estimator_core PUBLIC ${CMAKE_SOURCE_DIR}/serv
 rockex_library(NAME rockex_estimator_dds SOURCES dds_convert.cc
   DEPS rockex_estimator_core rockex_idl CycloneDDS::ddsc)
 
+# The filter's command-line options, shared by the service and the CLI's offline runs.
+rockex_library(NAME rockex_estimator_options SOURCES filter_options.cc DEPS rockex_estimator_core rockex_util)
+
 if(TARGET rockex_recording)
   rockex_library(NAME rockex_estimator_offline SOURCES offline.cc DEPS rockex_estimator_dds rockex_dds rockex_recording)
 endif()
 
 if(TARGET rockex_model_client AND TARGET rockex_gp)
   rockex_executable(NAME rockex-estimator SOURCES main.cc
-    DEPS rockex_estimator_dds rockex_model_client rockex_gp rockex_dds rockex_util spdlog::spdlog)
+    DEPS rockex_estimator_dds rockex_estimator_options rockex_model_client rockex_gp rockex_dds rockex_util spdlog::spdlog)
 endif()

@@ -16,6 +16,7 @@
 #include "dds/waitset.h"
 #include "estimator/dds_convert.h"
 #include "estimator/estimator_core.h"
+#include "estimator/filter_options.h"
 #include "gp/model_file.h"
 #include "model_client/remote_predictor.h"
 #include "util/cli.h"
@@ -138,28 +139,11 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--wait-for-server-s", o.wait_for_server_s, "wait this long for a model server at start")
       ->capture_default_str();
-  app.add_option("--initial-length-m", c.initial_length_m, "lambda_r prior mean (m)")->capture_default_str();
-  app.add_option("--initial-length-var", c.initial_length_variance, "lambda_r prior variance (m^2)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--min-length-m", c.ukf.transition.min_length_m, "lambda_r range (m)")->capture_default_str();
-  app.add_option("--max-length-m", c.ukf.transition.max_length_m, "lambda_r range (m)")->capture_default_str();
-  double var_xz = c.ukf.measurement_variance(0), var_theta = c.ukf.measurement_variance(2);
-  app.add_option("--meas-var-xz", var_xz, "mocap position variance R (m^2)")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--meas-var-theta", var_theta, "mocap angle variance R (rad^2)")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--theta-b-var", c.theta_b_variance, "bucket angle variance (rad^2)")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--pose-tolerance-s", c.pose_tolerance_s, "step-end pose within +- this of the completion (s)")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
+  estimator::AddFilterOptions(app, c);
   app.add_option("--pose-wait-s", c.pose_wait_s, "wait this long (wall) for the step-end pose, then predict only")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  app.add_option("--model-max-dl-m", c.model_max_dl_m, "steps longer than this bypass the GP (re-anchor)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
-  app.add_option("--body-id", c.body_id, "RockPose body id to track (-1: any)")->capture_default_str();
   if (auto code = util::Parse(app, argc, argv)) return *code;
-  c.ukf.measurement_variance = Eigen::Vector3d(var_xz, var_xz, var_theta);
   util::SetupLogging("estimator", common.rig, common.log_level);
   try {
     return Run(o, common);

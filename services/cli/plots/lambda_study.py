@@ -5,7 +5,9 @@ usage: /usr/bin/python3 lambda_study.py DIR
 reads DIR/lambda_steps.csv, writes DIR/lambda_study.png: one panel per rock,
 the mean lambda_r estimate across trials against step with a +-1 standard
 deviation band (across trials), the filter's own mean sd as dotted lines,
-and the true length dashed.
+and the true length dashed; with DIR/nis_steps.csv, a last panel of the NIS
+per step (mean, median, 95th percentile, log scale) against the chi2(3)
+mean, median and 95 % point.
 """
 import csv
 import os
@@ -33,7 +35,28 @@ def main():
     if not rocks:
         print("lambda_study: no rows in lambda_steps.csv", file=sys.stderr)
         return 1
-    fig, axes = plt.subplots(1, len(rocks), figsize=(5 * len(rocks), 4), squeeze=False)
+    nis_path = os.path.join(out, "nis_steps.csv")
+    nis = []
+    if os.path.exists(nis_path):
+        with open(nis_path, newline="") as f:
+            nis = list(csv.DictReader(f))
+    panels = len(rocks) + (1 if nis else 0)
+    fig, axes = plt.subplots(1, panels, figsize=(5 * panels, 4), squeeze=False)
+    if nis:
+        ax = axes[0][-1]
+        k = [int(r["step"]) for r in nis]
+        ax.plot(k, [float(r["mean"]) for r in nis], color="tab:red", lw=2, label="mean")
+        ax.plot(k, [float(r["median"]) for r in nis], color="tab:green", lw=2, label="median")
+        ax.plot(k, [float(r["p95"]) for r in nis], color="tab:purple", lw=1, label="95th percentile")
+        for y, name, style in ((3.0, "chi2(3) mean 3", "--"), (2.366, "chi2(3) median 2.37", ":"),
+                               (7.815, "chi2(3) 95 % point 7.81", "-.")):
+            ax.axhline(y, color="k", ls=style, lw=1, label=name)
+        ax.set_yscale("log")
+        ax.set_title("NIS per step (%s updates)" % sum(int(r["updates"]) for r in nis))
+        ax.set_xlabel("step")
+        ax.set_ylabel("NIS")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7, loc="best")
     for ax, rock in zip(axes[0], rocks):
         rs = [r for r in rows if r["rock_id"] == rock]
         k = [int(r["step"]) for r in rs]

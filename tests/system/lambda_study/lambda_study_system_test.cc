@@ -1,7 +1,7 @@
 // System test of `rockex lambda-study` at a small size (2 trials per rock,
 // 4 steps): it collects on the simulated rig (every service a real
 // process), runs the estimator over the recordings and writes
-// lambda_trials.csv, lambda_steps.csv, summary.json and lambda_study.png
+// lambda_trials.csv, lambda_steps.csv, nis_steps.csv, summary.json and lambda_study.png
 // with sane contents (finite, sd >= 0, every step of every rock, the prior
 // at step 0); a rerun over the same recordings reproduces the statistics.
 // The model is synthetic (fixed hyperparameters): this checks the
@@ -9,10 +9,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <numeric>
 #include <random>
 #include <sstream>
 
@@ -130,12 +132,27 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
   EXPECT_EQ(per_rock["train_large"], 5);
   const auto trials = ReadCsv(out / "lambda_trials.csv");
   EXPECT_EQ(trials.size(), 20u);
+  std::map<std::string, std::vector<double>> nis_of_step;
   for (const auto& r : trials) {
     const double truth = std::stod(r.at("true_length_m"));
     EXPECT_NEAR(truth, r.at("rock_id") == "train_small" ? 0.10 : 0.18, 1e-9);
+    if (!r.at("nis").empty()) nis_of_step[r.at("step")].push_back(std::stod(r.at("nis")));
+  }
+  // NIS per step: the trials' NIS of that step, summarised.
+  const auto nis_steps = ReadCsv(out / "nis_steps.csv");
+  ASSERT_EQ(nis_steps.size(), nis_of_step.size());
+  ASSERT_FALSE(nis_steps.empty());
+  for (const auto& r : nis_steps) {
+    const auto& v = nis_of_step.at(r.at("step"));
+    EXPECT_EQ(std::stoul(r.at("updates")), v.size()) << r.at("step");
+    EXPECT_NEAR(std::stod(r.at("mean")), std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size()),
+                1e-6 * (1.0 + std::stod(r.at("mean"))));
+    EXPECT_NEAR(std::stod(r.at("max")), *std::max_element(v.begin(), v.end()), 1e-6 * (1.0 + std::stod(r.at("max"))));
+    EXPECT_LE(std::stod(r.at("median")), std::stod(r.at("p95")));
   }
   const std::string summary = Slurp(out / "summary.json");
   EXPECT_NE(summary.find("\"nis\": {\"samples\": "), std::string::npos) << summary;
+  EXPECT_NE(summary.find("\"trial_bootstrap\": {\"trials\": 4, "), std::string::npos) << summary;
   EXPECT_EQ(summary.find("null"), std::string::npos) << summary;
   const std::string png = Slurp(out / "lambda_study.png");
   ASSERT_GT(png.size(), 1000u);
@@ -147,6 +164,8 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
                                 "--no-plot", "--out", again.string()});
   ASSERT_EQ(rc2, 0) << log2;
   EXPECT_EQ(Slurp(again / "lambda_steps.csv"), Slurp(out / "lambda_steps.csv"));
+  EXPECT_EQ(Slurp(again / "nis_steps.csv"), Slurp(out / "nis_steps.csv"));
+  EXPECT_EQ(Slurp(again / "summary.json"), summary);  // the bootstrap is seeded
   fs::remove_all(dir);
 }
 

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -70,6 +71,122 @@ TEST(AverageNisTest, PassesAConsistentStreamAndFailsAnOverconfidentOne) {
   EXPECT_FALSE(AverageNisTest(bad, 3).within);
   EXPECT_THROW(AverageNisTest(std::vector<double>{}, 3), std::invalid_argument);
   EXPECT_THROW(AverageNisTest(good, 0), std::invalid_argument);
+}
+
+// NIS runs: `runs` runs of `per_run` chi2(3) draws, each scaled by `scale`
+// (called once per draw with the generator).
+template <class Scale>
+std::vector<std::vector<double>> NisRuns(std::mt19937_64& rng, int runs, int per_run, Scale scale) {
+  std::chi_squared_distribution<double> chi2(3.0);
+  std::vector<std::vector<double>> out(static_cast<std::size_t>(runs));
+  for (auto& run : out) {
+    for (int k = 0; k < per_run; ++k) run.push_back(scale(rng) * chi2(rng));
+  }
+  return out;
+}
+
+struct Coverage {
+  double bootstrap = 0.0;  // fraction of repetitions whose bootstrap interval holds 3
+  double chi2 = 0.0;       // ... whose average lies within the chi-square bounds
+  double width_ratio = 0.0;  // mean bootstrap width / chi-square width
+};
+
+template <class Scale>
+Coverage CoverageOf(Scale scale, int repetitions, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  Coverage c;
+  for (int r = 0; r < repetitions; ++r) {
+    const auto runs = NisRuns(rng, 60, 24, scale);
+    const NisBootstrap b = BootstrapAverageNis(runs, 3, 0.95, 1000, seed + static_cast<uint64_t>(r));
+    std::vector<double> all;
+    for (const auto& run : runs) all.insert(all.end(), run.begin(), run.end());
+    const NisConsistency t = AverageNisTest(all, 3, 0.95);
+    EXPECT_NEAR(b.average_nis, t.average_nis, 1e-12);
+    c.bootstrap += b.contains_dim ? 1.0 : 0.0;
+    c.chi2 += t.within ? 1.0 : 0.0;
+    c.width_ratio += (b.upper - b.lower) / (t.upper - t.lower);
+  }
+  c.bootstrap /= repetitions;
+  c.chi2 /= repetitions;
+  c.width_ratio /= repetitions;
+  std::printf("coverage over %d repetitions: bootstrap %.3f, chi-square %.3f; width ratio %.2f\n", repetitions,
+              c.bootstrap, c.chi2, c.width_ratio);
+  return c;
+}
+
+TEST(BootstrapAverageNis, AgreesWithTheChiSquareBoundsOnAConsistentStream) {
+  // Independent chi2(3) NIS: both intervals describe the same sampling
+  // distribution, so they are about equally wide and both cover 3 about 95 %
+  // of the time (200 repetitions: binomial sd 1.5 %).
+  const Coverage c = CoverageOf([](std::mt19937_64&) { return 1.0; }, 200, 11);
+  EXPECT_NEAR(c.width_ratio, 1.0, 0.1);
+  EXPECT_GT(c.bootstrap, 0.89);
+  EXPECT_GT(c.chi2, 0.89);
+}
+
+TEST(BootstrapAverageNis, WidensForAHeavyTailWithTheRightMean) {
+  // 1 % of updates have 50x the predicted innovation variance, the rest
+  // 0.505x: E[NIS] = 3 exactly, the filter's covariance is right on
+  // average, yet the chi-square test, which assumes chi2(3) draws, rejects
+  // it most of the time. The bootstrap interval widens to the data's spread
+  // and still covers 3 (a percentile bootstrap of a skewed mean
+  // under-covers somewhat: at least 85 %).
+  auto tail = [](std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g) < 0.01 ? 50.0 : 0.505; };
+  const Coverage c = CoverageOf(tail, 200, 12);
+  EXPECT_GT(c.width_ratio, 2.5);
+  EXPECT_GT(c.bootstrap, 0.85);
+  EXPECT_LT(c.chi2, 0.6);
+}
+
+TEST(BootstrapAverageNis, RejectsAnOverconfidentFilterDespiteTheTail) {
+  // The same tail with the bulk at 1.0x: E[NIS] = 3 * 1.48 = 4.5, a filter
+  // too confident by half; the interval excludes 3 in most repetitions.
+  auto tail = [](std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g) < 0.01 ? 50.0 : 1.0; };
+  const Coverage c = CoverageOf(tail, 100, 13);
+  EXPECT_LT(c.bootstrap, 0.3);
+}
+
+TEST(BootstrapAverageNis, KeepsTheCorrelationWithinRuns) {
+  // Each run has its own scale (0.5x or 1.5x, mean 1): the updates of a run
+  // are not independent, so 1440 updates carry the information of about 60
+  // runs. Resampling runs sees that; the chi-square bounds do not.
+  std::mt19937_64 rng(14);
+  std::chi_squared_distribution<double> chi2(3.0);
+  std::vector<std::vector<double>> runs(60);
+  for (auto& run : runs) {
+    const double s = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < 0.5 ? 0.5 : 1.5;
+    for (int k = 0; k < 24; ++k) run.push_back(s * chi2(rng));
+  }
+  std::vector<double> all;
+  for (const auto& run : runs) all.insert(all.end(), run.begin(), run.end());
+  const NisBootstrap b = BootstrapAverageNis(runs, 3);
+  const NisConsistency t = AverageNisTest(all, 3);
+  EXPECT_GT(b.upper - b.lower, 2.0 * (t.upper - t.lower));
+  EXPECT_EQ(b.runs, 60);
+  EXPECT_EQ(b.samples, 1440);
+}
+
+TEST(BootstrapAverageNis, IsDeterministicSkipsUnusableValuesAndRejectsBadArguments) {
+  std::mt19937_64 rng(15);
+  auto runs = NisRuns(rng, 10, 5, [](std::mt19937_64&) { return 1.0; });
+  const NisBootstrap a = BootstrapAverageNis(runs, 3, 0.95, 500, 7);
+  const NisBootstrap b = BootstrapAverageNis(runs, 3, 0.95, 500, 7);
+  EXPECT_EQ(a.lower, b.lower);
+  EXPECT_EQ(a.upper, b.upper);
+  EXPECT_LE(a.lower, a.average_nis);
+  EXPECT_GE(a.upper, a.average_nis);
+  runs[0].push_back(std::numeric_limits<double>::quiet_NaN());
+  runs[1].push_back(-1.0);
+  runs.emplace_back();  // a run without an update
+  const NisBootstrap c = BootstrapAverageNis(runs, 3, 0.95, 500, 7);
+  EXPECT_EQ(c.runs, 10);
+  EXPECT_EQ(c.samples, 50);
+  EXPECT_DOUBLE_EQ(c.average_nis, a.average_nis);
+  EXPECT_THROW(BootstrapAverageNis(runs, 0), std::invalid_argument);
+  EXPECT_THROW(BootstrapAverageNis(runs, 3, 1.0), std::invalid_argument);
+  EXPECT_THROW(BootstrapAverageNis(runs, 3, 0.95, 10), std::invalid_argument);
+  EXPECT_THROW(BootstrapAverageNis({{1.0, 2.0}}, 3), std::invalid_argument);
+  EXPECT_THROW(BootstrapAverageNis({}, 3), std::invalid_argument);
 }
 
 }  // namespace
