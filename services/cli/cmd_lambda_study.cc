@@ -7,7 +7,10 @@
 // then the estimator service's own code path (EstimatorCore through
 // EstimateRecording, as `rockex estimate`) over every recording with a
 // local model; the lambda_r estimate per step is summarised across trials.
-// --recordings DIR skips the collection and uses existing recordings.
+// --recordings DIR skips the collection and uses existing recordings; repeat
+// it to pool several collections (seeds) into one study, which a heavy NIS
+// tail needs: one 60-trial seed's average moves by more than the chi-square
+// bounds are wide.
 // Why recordings rather than sim::World in-process: the trials then see what
 // the training data saw (the arm driver's servo trajectories, the mocap
 // bridge's noise and timing, step-end pose matching) and the estimator runs
@@ -51,7 +54,8 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 struct StudyOptions {
-  std::string model, out, recordings;
+  std::string model, out;
+  std::vector<std::string> recordings;
   int trials = 30;
   int steps = 25;
   uint64_t seed = 6;
@@ -146,10 +150,19 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   if (o.length_range != "model" && o.length_range != "config") throw CLI::ValidationError("--length-range", "model | config");
   const fs::path out(o.out);
   fs::create_directories(out);
-  fs::path rec_dir = o.recordings.empty() ? out / "recordings" : fs::path(o.recordings);
-  if (o.recordings.empty()) {
+  std::vector<fs::path> rec_dirs;
+  for (const std::string& d : o.recordings) {
+    const fs::path c = fs::canonical(d);
+    if (std::find(rec_dirs.begin(), rec_dirs.end(), c) != rec_dirs.end()) {
+      throw CLI::ValidationError("--recordings", d + " is given twice (its trials would count twice)");
+    }
+    rec_dirs.push_back(c);
+  }
+  if (rec_dirs.empty()) {
+    const fs::path rec_dir = out / "recordings";
     fs::create_directories(rec_dir);
     Collect(o, common, rec_dir);
+    rec_dirs.push_back(rec_dir);
   }
 
   const gp::LoadedModel loaded = gp::LoadModelFile(o.model);
@@ -171,11 +184,17 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
               config.ukf.transition.min_length_m, config.ukf.transition.max_length_m, config.initial_length_m,
               std::sqrt(config.initial_length_variance), o.noise_mode.c_str(), o.target_noise.c_str());
 
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(rec_dir)) {
-    if (entry.path().extension() == ".mcap") files.push_back(entry.path());
+  std::vector<fs::path> files;  // sorted within each directory, directories in the order given
+  std::string rec_names;
+  for (const fs::path& rec_dir : rec_dirs) {
+    std::vector<fs::path> here;
+    for (const auto& entry : fs::directory_iterator(rec_dir)) {
+      if (entry.path().extension() == ".mcap") here.push_back(entry.path());
+    }
+    std::sort(here.begin(), here.end());
+    files.insert(files.end(), here.begin(), here.end());
+    rec_names += (rec_names.empty() ? "" : ", ") + rec_dir.string();
   }
-  std::sort(files.begin(), files.end());
   std::map<std::string, RockSummary> rocks;
   std::vector<double> all_nis;
   std::vector<std::vector<double>> trial_nis;             // per trial, for the bootstrap
@@ -225,7 +244,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
     }
   }
   trials_csv.close();
-  if (rocks.empty()) throw std::runtime_error("no usable episode in " + rec_dir.string());
+  if (rocks.empty()) throw std::runtime_error("no usable episode in " + rec_names);
 
   std::ofstream steps_csv(out / "lambda_steps.csv", std::ios::trunc);
   steps_csv << "rock_id,true_length_m,step,trials,mean_m,sd_m,mean_filter_sd_m\n";
@@ -332,7 +351,7 @@ const cli::Registrar kLambdaStudy{
           ->capture_default_str();
       sub.add_option("--rocks", o->rocks, "rock ids")->delimiter(',')->capture_default_str();
       sub.add_option("--soil", o->soil, "flat | disturbed")->capture_default_str();
-      sub.add_option("--recordings", o->recordings, "use these recordings instead of collecting")
+      sub.add_option("--recordings", o->recordings, "use the recordings in this directory instead of collecting (repeat to pool)")
           ->check(CLI::ExistingDirectory);
       sub.add_option("--collect-arg", o->collect_args, "extra `rockex collect` flag (repeat)");
       estimator::AddFilterOptions(sub, c);

@@ -3,7 +3,8 @@
 // process), runs the estimator over the recordings and writes
 // lambda_trials.csv, lambda_steps.csv, nis_steps.csv, summary.json and lambda_study.png
 // with sane contents (finite, sd >= 0, every step of every rock, the prior
-// at step 0); a rerun over the same recordings reproduces the statistics.
+// at step 0); a rerun over the same recordings reproduces the statistics,
+// and so does a run pooling them from two directories.
 // The model is synthetic (fixed hyperparameters): this checks the
 // machinery, not the accuracy of Fig. 6.
 #include <gtest/gtest.h>
@@ -166,6 +167,35 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
   EXPECT_EQ(Slurp(again / "lambda_steps.csv"), Slurp(out / "lambda_steps.csv"));
   EXPECT_EQ(Slurp(again / "nis_steps.csv"), Slurp(out / "nis_steps.csv"));
   EXPECT_EQ(Slurp(again / "summary.json"), summary);  // the bootstrap is seeded
+
+  // The same recordings split over two directories and pooled: the same study.
+  const fs::path part_a = dir / "part_a", part_b = dir / "part_b";
+  fs::create_directories(part_a);
+  fs::create_directories(part_b);
+  std::vector<fs::path> recs;
+  for (const auto& e : fs::directory_iterator(out / "recordings")) {
+    if (e.path().extension() == ".mcap") recs.push_back(e.path());
+  }
+  std::sort(recs.begin(), recs.end());
+  ASSERT_GE(recs.size(), 4u);
+  for (std::size_t i = 0; i < recs.size(); ++i) {
+    fs::create_symlink(recs[i], (i < recs.size() / 2 ? part_a : part_b) / recs[i].filename());
+  }
+  const fs::path pooled = dir / "pooled";
+  const auto [rc3, log3] = RunTool({rockex, "lambda-study", "--model", model, "--recordings", part_a.string(),
+                                    "--recordings", part_b.string(), "--no-plot", "--out", pooled.string()});
+  ASSERT_EQ(rc3, 0) << log3;
+  EXPECT_EQ(Slurp(pooled / "lambda_steps.csv"), Slurp(out / "lambda_steps.csv"));
+  EXPECT_EQ(Slurp(pooled / "nis_steps.csv"), Slurp(out / "nis_steps.csv"));
+  const fs::path twice_err = dir / "twice.stderr";
+  test::Process twice({rockex, "lambda-study", "--model", model, "--recordings", part_a.string(), "--recordings",
+                       part_a.string(), "--no-plot", "--out", (dir / "twice").string()},
+                      {}, twice_err.string());
+  twice.ReadAll(60s);
+  const auto rc4 = twice.Wait(30s);
+  ASSERT_TRUE(rc4.has_value());
+  EXPECT_NE(*rc4, 0);
+  EXPECT_NE(Slurp(twice_err).find("given twice"), std::string::npos) << Slurp(twice_err);
   fs::remove_all(dir);
 }
 
