@@ -19,6 +19,9 @@ GpTransition::GpTransition(gp::BatchPredictor& predictor, GpTransitionConfig con
       !std::isfinite(config_.max_length_m)) {
     throw std::invalid_argument("GpTransition: need 0 < min_length_m < max_length_m < inf");
   }
+  if (!(config_.variance_scale > 0.0) || !std::isfinite(config_.variance_scale)) {
+    throw std::invalid_argument("GpTransition: variance_scale must be > 0 and finite");
+  }
 }
 
 FilterStatus GpTransition::Propagate(const Eigen::MatrixXd& sigma_points, const Eigen::VectorXd& control,
@@ -57,7 +60,7 @@ FilterStatus GpTransition::Propagate(const Eigen::MatrixXd& sigma_points, const 
     v = (prediction_.variance.transpose() * mean_weights);
     v = v.cwiseMax(prediction_.variance.colwise().minCoeff().transpose());
   }
-  v = (v - config_.target_noise_variance).cwiseMax(0.25 * v);
+  v = config_.variance_scale * (v - config_.target_noise_variance).cwiseMax(0.25 * v);
   process_noise.setZero(kStateDim, kStateDim);
   process_noise.diagonal() << v, config_.bucket_angle_variance, config_.length_variance;
   return FilterStatus::Ok();

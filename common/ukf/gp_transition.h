@@ -58,6 +58,14 @@ struct GpTransitionConfig {
   // the GP variance (a model whose noise variance is under 2R). GpUkf sets
   // this to 2R with GpUkfConfig::subtract_target_noise (off by default).
   Eigen::Vector3d target_noise_variance = Eigen::Vector3d::Zero();
+  // A tuning factor on the GP part of Q (v above, after the target noise is
+  // taken out), > 0 and finite. 1 is eq. 17. A GP's variance level depends
+  // on its training collection: two 1250-row collections of the same recipe
+  // gave time-averaged NIS 3.35 and 1.88 over the same 240 held-out trials.
+  // `rockex lambda-study --tune-noise-scale` fits this factor on tuning
+  // recordings so that their NIS averages to dim(z) = 3 (Bar-Shalom, Li &
+  // Kirubarajan sec. 5.4, filter tuning); a held-out run then checks it.
+  double variance_scale = 1.0;
 };
 
 class GpTransition final : public TransitionModel {

@@ -31,6 +31,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -65,6 +66,7 @@ struct StudyOptions {
   std::string noise_mode = "weighted-mean";
   std::string target_noise = "keep";
   bool no_plot = false;
+  bool tune_noise_scale = false;
   std::vector<std::string> collect_args;
   estimator::EstimatorConfig config;
 };
@@ -146,6 +148,100 @@ std::string CsvNum(double v) {
   return b;
 }
 
+// One episode's estimates as a Fig. 6 trial.
+struct StudyTrial {
+  uint32_t episode = 0;
+  std::string rock_id;
+  double rock_length_m = 0.0;
+  bool undecodable = false;  // its recording had undecodable samples (skipped)
+  estimator::LambdaTrial t;
+};
+
+// The estimator service's core over every recording (EstimateRecording, as
+// `rockex estimate`), one trial per initialised episode with a true length.
+std::vector<StudyTrial> RunTrials(const std::vector<fs::path>& files, gp::BatchPredictor& model,
+                                  const estimator::EstimatorConfig& config) {
+  std::vector<StudyTrial> out;
+  for (const fs::path& file : files) {
+    estimator::EstimatorCore core(model, config);
+    std::vector<estimator::Estimate> estimates;
+    const estimator::OfflineStats stats = estimator::EstimateRecording(
+        file.string(), core, [&](const estimator::Estimate& e) { estimates.push_back(e); });
+    for (const estimator::RecordedEpisode& ep : stats.episodes) {
+      std::vector<estimator::Estimate> mine;
+      for (const auto& e : estimates) {
+        if (e.episode == ep.episode) mine.push_back(e);
+      }
+      estimator::LambdaTrial t = estimator::TrialFromEstimates(mine, ep.rock_id, ep.rock_length_m);
+      if (t.length_m.size() < 2 || ep.rock_length_m <= 0.0) continue;  // never initialised or no truth
+      out.push_back({ep.episode, ep.rock_id, ep.rock_length_m, stats.undecodable > 0, std::move(t)});
+    }
+  }
+  return out;
+}
+
+double AverageNisOf(const std::vector<StudyTrial>& trials) {
+  double sum = 0.0;
+  long n = 0;
+  for (const auto& tr : trials) {
+    for (double v : tr.t.nis) {
+      if (std::isfinite(v)) sum += v, ++n;
+    }
+  }
+  return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+}
+
+// The process-noise scale at which the trials' time-averaged NIS is
+// dim(z). The average falls as the scale grows, close to a power law, so
+// the root of log(ANIS) - log(3) in log(scale) is bracketed in [1/64, 64]
+// (from the configured scale, in factors of 4) and found by regula falsi
+// with the Illinois modification, to 0.2 % of the target.
+double TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor& model,
+                      estimator::EstimatorConfig config) {
+  const double target = ukf::kMeasurementDim;
+  int evaluations = 0;
+  auto f = [&](double log_scale) {  // log(ANIS / target)
+    config.ukf.transition.variance_scale = std::exp(log_scale);
+    const double a = AverageNisOf(RunTrials(files, model, config));
+    std::printf("tune %d: process-noise scale %.4f -> time-averaged NIS %.4f (target %.0f)\n", ++evaluations,
+                std::exp(log_scale), a, target);
+    std::fflush(stdout);
+    if (!std::isfinite(a) || !(a > 0.0)) throw std::runtime_error("tune: no NIS in the recordings");
+    return std::log(a / target);
+  };
+  const double tol = std::log(1.002);
+  double x0 = std::log(config.ukf.transition.variance_scale), f0 = f(x0);
+  if (std::abs(f0) < tol) return std::exp(x0);
+  // Bracket: step away from 1 by factors of 4 in the direction that lowers |f|.
+  const double step = (f0 > 0.0 ? 1.0 : -1.0) * std::log(4.0);
+  double x1 = x0, f1 = f0;
+  while (f1 * f0 > 0.0) {
+    x0 = x1, f0 = f1;
+    x1 = std::clamp(x1 + step, std::log(1.0 / 64.0), std::log(64.0));
+    if (x1 == x0) {
+      throw std::runtime_error(std::string("tune: the NIS averages ") + (f0 > 0.0 ? "above" : "below") +
+                               " 3 at every process-noise scale in [1/64, 64]");
+    }
+    f1 = f(x1);
+    if (std::abs(f1) < tol) return std::exp(x1);
+  }
+  int side = 0;
+  for (int i = 0; i < 30; ++i) {
+    const double x = (x0 * f1 - x1 * f0) / (f1 - f0);
+    const double fx = f(x);
+    if (std::abs(fx) < tol) return std::exp(x);
+    if (fx * f1 < 0.0) {
+      x0 = x1, f0 = f1;
+      side = 0;
+    } else {
+      if (side == 1) f0 *= 0.5;  // Illinois: the retained end stayed twice, halve its value
+      side = 1;
+    }
+    x1 = x, f1 = fx;
+  }
+  return std::exp(std::abs(f0) < std::abs(f1) ? x0 : x1);
+}
+
 int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   if (o.length_range != "model" && o.length_range != "config") throw CLI::ValidationError("--length-range", "model | config");
   const fs::path out(o.out);
@@ -179,10 +275,11 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
                                          config.ukf.transition.max_length_m);
   }
   std::printf("lambda-study: model %s (lambda_r trained on [%.3f, %.3f] m), filter range [%.3f, %.3f] m, "
-              "prior %.3f m (sd %.3f m), process noise %s, target noise %s\n",
+              "prior %.3f m (sd %.3f m), process noise %s x %.4g, target noise %s\n",
               loaded.file_hash.c_str(), loaded.input_min(ukf::kLambdaR), loaded.input_max(ukf::kLambdaR),
               config.ukf.transition.min_length_m, config.ukf.transition.max_length_m, config.initial_length_m,
-              std::sqrt(config.initial_length_variance), o.noise_mode.c_str(), o.target_noise.c_str());
+              std::sqrt(config.initial_length_variance), o.noise_mode.c_str(), config.ukf.transition.variance_scale,
+              o.target_noise.c_str());
 
   std::vector<fs::path> files;  // sorted within each directory, directories in the order given
   std::string rec_names;
@@ -199,49 +296,44 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   std::vector<double> all_nis;
   std::vector<std::vector<double>> trial_nis;             // per trial, for the bootstrap
   std::map<std::size_t, std::vector<double>> step_nis;  // per step, for nis_steps.csv
+  if (o.tune_noise_scale) {
+    config.ukf.transition.variance_scale = TuneNoiseScale(files, *loaded.model, config);
+    std::printf("tune: process-noise scale %.4f (pass --process-noise-scale %.4f to the estimator; check it on "
+                "recordings not used here)\n",
+                config.ukf.transition.variance_scale, config.ukf.transition.variance_scale);
+  }
   std::ofstream trials_csv(out / "lambda_trials.csv", std::ios::trunc);
   trials_csv << "trial,episode,rock_id,true_length_m,step,lambda_r,var_lambda_r,nis\n";
   int trial = 0;
-  for (const fs::path& file : files) {
-    estimator::EstimatorCore core(*loaded.model, config);
-    std::vector<estimator::Estimate> estimates;
-    const estimator::OfflineStats stats = estimator::EstimateRecording(
-        file.string(), core, [&](const estimator::Estimate& e) { estimates.push_back(e); });
-    for (const estimator::RecordedEpisode& ep : stats.episodes) {
-      std::vector<estimator::Estimate> mine;
-      for (const auto& e : estimates) {
-        if (e.episode == ep.episode) mine.push_back(e);
+  for (StudyTrial& tr : RunTrials(files, *loaded.model, config)) {
+    estimator::LambdaTrial& t = tr.t;
+    ++trial;
+    double sum_nis = 0.0;
+    int n_nis = 0;
+    std::vector<double>& this_trial = trial_nis.emplace_back();
+    for (std::size_t k = 0; k < t.length_m.size(); ++k) {
+      trials_csv << trial << ',' << tr.episode << ',' << tr.rock_id << ',' << CsvNum(tr.rock_length_m) << ',' << k
+                 << ',' << CsvNum(t.length_m[k]) << ',' << CsvNum(t.length_variance[k]) << ',' << CsvNum(t.nis[k])
+                 << '\n';
+      if (std::isfinite(t.nis[k])) {
+        all_nis.push_back(t.nis[k]);
+        this_trial.push_back(t.nis[k]);
+        step_nis[k].push_back(t.nis[k]);
+        sum_nis += t.nis[k];
+        ++n_nis;
       }
-      estimator::LambdaTrial t = estimator::TrialFromEstimates(mine, ep.rock_id, ep.rock_length_m);
-      if (t.length_m.size() < 2 || ep.rock_length_m <= 0.0) continue;  // never initialised or no truth
-      ++trial;
-      double sum_nis = 0.0;
-      int n_nis = 0;
-      std::vector<double>& this_trial = trial_nis.emplace_back();
-      for (std::size_t k = 0; k < t.length_m.size(); ++k) {
-        trials_csv << trial << ',' << ep.episode << ',' << ep.rock_id << ',' << CsvNum(ep.rock_length_m) << ',' << k
-                   << ',' << CsvNum(t.length_m[k]) << ',' << CsvNum(t.length_variance[k]) << ',' << CsvNum(t.nis[k])
-                   << '\n';
-        if (std::isfinite(t.nis[k])) {
-          all_nis.push_back(t.nis[k]);
-          this_trial.push_back(t.nis[k]);
-          step_nis[k].push_back(t.nis[k]);
-          sum_nis += t.nis[k];
-          ++n_nis;
-        }
-      }
-      const std::size_t last = t.length_m.size() - 1;
-      std::printf("trial %d: episode %u rock %s (%.3f m): %zu steps, lambda_r %.4f m (filter sd %.4f m), "
-                  "mean NIS %.2f over %d updates%s\n",
-                  trial, ep.episode, ep.rock_id.c_str(), ep.rock_length_m, last, t.length_m[last],
-                  std::sqrt(t.length_variance[last]), n_nis ? sum_nis / n_nis : 0.0, n_nis,
-                  stats.undecodable ? " (undecodable samples skipped)" : "");
-      std::fflush(stdout);
-      RockSummary& r = rocks[ep.rock_id];
-      r.rock_id = ep.rock_id;
-      r.true_length_m = ep.rock_length_m;
-      r.trials.push_back(std::move(t));
     }
+    const std::size_t last = t.length_m.size() - 1;
+    std::printf("trial %d: episode %u rock %s (%.3f m): %zu steps, lambda_r %.4f m (filter sd %.4f m), "
+                "mean NIS %.2f over %d updates%s\n",
+                trial, tr.episode, tr.rock_id.c_str(), tr.rock_length_m, last, t.length_m[last],
+                std::sqrt(t.length_variance[last]), n_nis ? sum_nis / n_nis : 0.0, n_nis,
+                tr.undecodable ? " (undecodable samples skipped)" : "");
+    std::fflush(stdout);
+    RockSummary& r = rocks[tr.rock_id];
+    r.rock_id = tr.rock_id;
+    r.true_length_m = tr.rock_length_m;
+    r.trials.push_back(std::move(t));
   }
   trials_csv.close();
   if (rocks.empty()) throw std::runtime_error("no usable episode in " + rec_names);
@@ -253,7 +345,9 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
        << ",\n  \"prior_sd_m\": " << Num(std::sqrt(config.initial_length_variance))
        << ",\n  \"length_range_m\": [" << Num(config.ukf.transition.min_length_m) << ", "
        << Num(config.ukf.transition.max_length_m) << "],\n  \"process_noise\": \"" << o.noise_mode
-       << "\",\n  \"target_noise\": \"" << o.target_noise << "\",\n  \"rocks\": [";
+       << "\",\n  \"target_noise\": \"" << o.target_noise << "\",\n  \"process_noise_scale\": "
+       << Num(config.ukf.transition.variance_scale) << ",\n  \"process_noise_scale_tuned\": "
+       << (o.tune_noise_scale ? "true" : "false") << ",\n  \"rocks\": [";
   bool first_rock = true;
   for (auto& [id, r] : rocks) {
     r.stats = estimator::LambdaStatsPerStep(r.trials);
@@ -365,6 +459,8 @@ const cli::Registrar kLambdaStudy{
       sub.add_option("--process-noise", o->noise_mode, "weighted-mean (the estimator default) | mean-point (eq. 17 literally)")
           ->check(CLI::IsMember({"mean-point", "weighted-mean"}))
           ->capture_default_str();
+      sub.add_flag("--tune-noise-scale", o->tune_noise_scale,
+                   "fit --process-noise-scale (starting from its value) so that these recordings' NIS averages to 3, then report the study at it");
       sub.add_flag("--no-plot", o->no_plot, "CSVs and summary.json only");
       return [o, &common] { return RunStudy(*o, common); };
     }};

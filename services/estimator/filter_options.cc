@@ -18,6 +18,10 @@ void AddFilterOptions(CLI::App& app, EstimatorConfig& c) {
          "--meas-var-theta", [&r](double v) { r(2) = v; }, "mocap angle variance R (rad^2)")
       ->check(CLI::PositiveNumber)
       ->default_str(CLI::detail::to_string(r(2)));
+  app.add_option("--process-noise-scale", c.ukf.transition.variance_scale,
+                 "factor on the GP variance in Q (1: eq. 17; `rockex lambda-study --tune-noise-scale` fits it)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--theta-b-var", c.theta_b_variance, "bucket angle variance (rad^2)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();

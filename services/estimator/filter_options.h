@@ -11,7 +11,8 @@
 namespace rockex::estimator {
 
 // Adds --initial-length-m, --initial-length-var, --min-length-m,
-// --max-length-m, --meas-var-xz, --meas-var-theta, --theta-b-var,
+// --max-length-m, --meas-var-xz, --meas-var-theta, --process-noise-scale,
+// --theta-b-var,
 // --pose-tolerance-s, --model-max-dl-m and --body-id, writing into `config`
 // (which must outlive parsing; its values are the defaults shown).
 void AddFilterOptions(CLI::App& app, EstimatorConfig& config);

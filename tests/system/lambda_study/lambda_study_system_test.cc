@@ -4,7 +4,8 @@
 // lambda_trials.csv, lambda_steps.csv, nis_steps.csv, summary.json and lambda_study.png
 // with sane contents (finite, sd >= 0, every step of every rock, the prior
 // at step 0); a rerun over the same recordings reproduces the statistics,
-// and so does a run pooling them from two directories.
+// and so does a run pooling them from two directories; --tune-noise-scale
+// finds the process-noise scale at which the NIS averages to 3.
 // The model is synthetic (fixed hyperparameters): this checks the
 // machinery, not the accuracy of Fig. 6.
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -187,6 +189,34 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
   ASSERT_EQ(rc3, 0) << log3;
   EXPECT_EQ(Slurp(pooled / "lambda_steps.csv"), Slurp(out / "lambda_steps.csv"));
   EXPECT_EQ(Slurp(pooled / "nis_steps.csv"), Slurp(out / "nis_steps.csv"));
+  // --tune-noise-scale from a scale 8x too large: the study is reported at
+  // the scale that makes the time-averaged NIS 3 (to 0.2 %), and at that
+  // scale given explicitly the same NIS comes out.
+  const fs::path tuned = dir / "tuned";
+  const auto [rc5, log5] = RunTool({rockex, "lambda-study", "--model", model, "--recordings", (out / "recordings").string(),
+                                    "--process-noise-scale", "8", "--tune-noise-scale", "--no-plot", "--out",
+                                    tuned.string()});
+  ASSERT_EQ(rc5, 0) << log5;
+  const std::string tuned_summary = Slurp(tuned / "summary.json");
+  EXPECT_NE(tuned_summary.find("\"process_noise_scale_tuned\": true"), std::string::npos) << tuned_summary;
+  auto number_after = [](const std::string& text, const std::string& key) {
+    const auto at = text.find("\"" + key + "\": ");
+    return at == std::string::npos ? std::nan("") : std::stod(text.substr(at + key.size() + 4));
+  };
+  const double scale = number_after(tuned_summary, "process_noise_scale");
+  const double tuned_nis = number_after(tuned_summary, "average");
+  EXPECT_NEAR(tuned_nis, 3.0, 0.0061) << log5;
+  EXPECT_GT(scale, 0.0);
+  EXPECT_LT(scale, 4.0) << log5;  // moved from 8 (at scale 1 this model's NIS averages about 3)
+  const fs::path given = dir / "given";
+  char scale_text[32];
+  std::snprintf(scale_text, sizeof scale_text, "%.9g", scale);
+  const auto [rc6, log6] = RunTool({rockex, "lambda-study", "--model", model, "--recordings", (out / "recordings").string(),
+                                    "--process-noise-scale", scale_text, "--no-plot", "--out", given.string()});
+  ASSERT_EQ(rc6, 0) << log6;
+  EXPECT_NEAR(number_after(Slurp(given / "summary.json"), "average"), tuned_nis, 1e-4);
+  EXPECT_NEAR(number_after(summary, "process_noise_scale"), 1.0, 0.0);  // untuned: eq. 17
+
   const fs::path twice_err = dir / "twice.stderr";
   test::Process twice({rockex, "lambda-study", "--model", model, "--recordings", part_a.string(), "--recordings",
                        part_a.string(), "--no-plot", "--out", (dir / "twice").string()},

@@ -7,6 +7,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <limits>
 #include <random>
 
 namespace rockex::ukf {
@@ -169,6 +170,31 @@ TEST(GpUkf, TargetNoiseIsTakenOutOfTheProcessNoise) {
   keep.Initialize(RockState(0.1, -0.02, 0.3, 0.2, 0.15), RockCovariance::Identity() * 1e-14);
   ASSERT_TRUE(keep.Predict(Command(0.4, 0.02, 0.05)).ok());
   EXPECT_NEAR(keep.covariance()(0, 0), 4e-6, 1e-12);
+}
+
+// variance_scale multiplies the GP part of Q (after the target noise is
+// taken out) and nothing else.
+TEST(GpUkf, VarianceScaleMultipliesTheGpProcessNoiseOnly) {
+  const Eigen::Vector3d var(4e-6, 9e-6, 1e-4);
+  LinearInLengthPredictor model(2.0, 1.0, 0.5, var);
+  GpUkfConfig cfg = TestConfig();
+  cfg.measurement_variance = Eigen::Vector3d(1e-6, 4e-6, 1e-4);
+  cfg.subtract_target_noise = true;
+  cfg.transition.variance_scale = 2.5;
+  GpUkf ukf(model, cfg);
+  const RockCovariance p0 = RockCovariance::Identity() * 1e-14;
+  ukf.Initialize(RockState(0.1, -0.02, 0.3, 0.2, 0.15), p0);
+  ASSERT_TRUE(ukf.Predict(Command(0.4, 0.02, 0.05)).ok());
+  const RockCovariance p = ukf.covariance();
+  EXPECT_NEAR(p(0, 0), 2.5 * 2e-6, 1e-12);
+  EXPECT_NEAR(p(1, 1), 2.5 * 9e-6 / 4.0, 1e-12);
+  EXPECT_NEAR(p(2, 2), 2.5 * 1e-4 / 4.0, 1e-12);
+  EXPECT_NEAR(p(3, 3), 1e-14 + cfg.transition.bucket_angle_variance, 1e-15);  // sigma_theta^2, unscaled
+  EXPECT_NEAR(p(4, 4), 1e-14 + cfg.transition.length_variance, 1e-15);
+  for (double bad : {0.0, -1.0, std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+    cfg.transition.variance_scale = bad;
+    EXPECT_THROW(GpUkf(model, cfg), std::invalid_argument) << bad;
+  }
 }
 
 // Rock that does not move, with Var dx_rb = 1e-6 + 1e-3 x_rb^2 (quadratic, so the
