@@ -15,10 +15,15 @@
 // v comes from the model as served: a model trained with `rockex train
 // --calibrate-variance` (gp/gaussian_process.h, VarianceCalibration) gives
 // an input-dependent v, larger where the rock's response is erratic (the
-// cutting edge meeting it) and smaller elsewhere; with it the time-averaged
-// NIS on the simulator was inside its 95 % bounds on 4 of 6 held-out runs
-// (600- and 1000-row models, seeds 606, 707, 808), against 1 of 6 without;
-// seed 808 is far outside either way (README: the tail of rock tumbles).
+// cutting edge meeting it) and smaller elsewhere. What the time-averaged
+// NIS on the simulator showed (README, "the estimator's consistency"): a
+// model must be trained over the horizon it is run on (20-step training,
+// 25-step trials: 3.7-4.6, overconfident once the bucket reaches the rock);
+// the level of v varies with the training collection (1.9 to 3.3 for two
+// collections of one recipe), which variance_scale below corrects; and the
+// innovations have a heavy tail (rock tumbles) that no Gaussian filter
+// reproduces, so the average of a few thousand NIS values spreads several
+// times wider than its chi-square bounds.
 // lambda_r in the GP input is clamped to [min_length_m, max_length_m]: a
 // sigma point may spread below zero, and the GP is only meaningful on its
 // training range. The propagated lambda_r itself is unchanged (eq. 16).
