@@ -139,26 +139,37 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
   });
 
+  // One round: the EpisodeEvent reader, every other reader, the EpisodeEvent
+  // reader again; then the round in source time order (OrderRound), so that
+  // an episode's first samples go to its own file.
+  std::vector<RecordedSample> round;
+  auto take = [&](std::size_t i, int64_t now) {
+    auto samples = readers[i]->Take(256);
+    for (auto& s : samples) {
+      if (!s.valid_data) continue;
+      RecordedSample r;
+      r.topic_index = static_cast<uint32_t>(i);
+      r.source_timestamp_ns = s.source_timestamp_ns;
+      r.receive_time_ns = now;
+      if (static_cast<int>(i) == episode_index) r.episode = ParseEpisodeMark(s.cdr);
+      r.cdr = std::move(s.cdr);
+      round.push_back(std::move(r));
+    }
+    return !samples.empty();
+  };
   auto drain = [&] {
     bool any = true;
     while (any) {
       any = false;
+      round.clear();
+      const int64_t now = NowNs();
+      if (episode_index >= 0) any |= take(static_cast<std::size_t>(episode_index), now);
       for (std::size_t i = 0; i < readers.size(); ++i) {
-        auto samples = readers[i]->Take(256);
-        if (samples.empty()) continue;
-        any = true;
-        const int64_t now = NowNs();
-        for (auto& s : samples) {
-          if (!s.valid_data) continue;
-          RecordedSample r;
-          r.topic_index = static_cast<uint32_t>(i);
-          r.source_timestamp_ns = s.source_timestamp_ns;
-          r.receive_time_ns = now;
-          if (static_cast<int>(i) == episode_index) r.episode = ParseEpisodeMark(s.cdr);
-          r.cdr = std::move(s.cdr);
-          queue.TryPush(std::move(r));
-        }
+        if (static_cast<int>(i) != episode_index) any |= take(i, now);
       }
+      if (episode_index >= 0) any |= take(static_cast<std::size_t>(episode_index), now);
+      OrderRound(round);
+      for (auto& r : round) queue.TryPush(std::move(r));
     }
   };
   auto poll_lost = [&] {

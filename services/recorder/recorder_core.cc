@@ -1,5 +1,6 @@
 #include "services/recorder/recorder_core.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -35,6 +36,12 @@ RotationAction RotationDecision(RotateMode mode, const EpisodeMark& mark, std::o
     a.rotate_before = !same_open_episode;
   }
   return a;
+}
+
+void OrderRound(std::vector<RecordedSample>& round) {
+  std::stable_sort(round.begin(), round.end(), [](const RecordedSample& a, const RecordedSample& b) {
+    return a.source_timestamp_ns < b.source_timestamp_ns;
+  });
 }
 
 std::string RecorderCore::ChannelTopic(const std::string& rig, const std::string& dds_topic) {

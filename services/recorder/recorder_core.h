@@ -74,6 +74,17 @@ struct RecordedSample {
   std::optional<EpisodeMark> episode;  // set for EpisodeEvent samples that decoded
 };
 
+// Puts the samples taken from every reader in one drain round into source
+// time order (stable: equal stamps keep their take order). The recorder
+// takes its readers one after another, so a RockPose written just after an
+// EpisodeEvent BEGIN can be taken before it; recorded in take order it
+// would land in the previous episode's file. The recorder takes the
+// EpisodeEvent reader first and again last in each round, so a BEGIN that
+// reached it before such a pose is in the same round, and this sort puts
+// the BEGIN first. A topic's own samples keep their order when its writer's
+// stamps increase (one writer per rig and topic).
+void OrderRound(std::vector<RecordedSample>& round);
+
 struct RecorderConfig {
   std::string out_dir;       // must exist
   std::string rig;           // [A-Za-z0-9_.-]+

@@ -79,6 +79,41 @@ TEST(RotationDecisionTest, Table) {
   EXPECT_THROW(ParseRotateMode("daily"), std::invalid_argument);
 }
 
+// A drain round in take order: poses of episode 1 (stamped after its BEGIN)
+// taken before the BEGIN, and a pose of the old episode. In source time order
+// the old pose stays in the episode-0 file and every episode-1 pose follows
+// its BEGIN into the episode-1 file.
+TEST_F(RecorderCoreTest, ARoundInSourceTimeOrderPutsAnEpisodesFirstPosesInItsFile) {
+  std::vector<RecordedSample> round;
+  round.push_back(Pose(1010, 2));  // source 1005, after the BEGIN
+  round.push_back(Pose(1020, 3));  // source 1015
+  round.push_back(Pose(1000, 1));  // source 995, before the BEGIN: episode 0
+  round.push_back(Event(1001, Kind::kBegin, 1));
+  RecordedSample same = Pose(1020, 4);  // the same stamp as the pose before it: take order kept
+  round.push_back(same);
+  OrderRound(round);
+  ASSERT_EQ(round.size(), 5u);
+  EXPECT_EQ(round[0].cdr[4], 1);
+  EXPECT_TRUE(round[1].episode.has_value());
+  EXPECT_EQ(round[2].cdr[4], 2);
+  EXPECT_EQ(round[3].cdr[4], 3);
+  EXPECT_EQ(round[4].cdr[4], 4);
+  std::vector<std::string> files;
+  {
+    RecorderCore core(Config(RotateMode::kPerEpisode), Topics());
+    for (const auto& r : round) core.Record(r);
+    core.Close();
+    files = core.files();
+  }
+  ASSERT_EQ(files.size(), 2u);
+  recording::McapReader ep0(files[0]), ep1(files[1]);
+  EXPECT_EQ(ep0.ReadMessages().size(), 1u);
+  const auto msgs = ep1.ReadMessages();
+  ASSERT_EQ(msgs.size(), 4u);
+  EXPECT_EQ(msgs[0].channel_id, ep1.FindChannel("/rigA/EpisodeEvent")->id);
+  for (std::size_t i = 1; i < msgs.size(); ++i) EXPECT_EQ(msgs[i].data[4], i + 1) << i;
+}
+
 TEST_F(RecorderCoreTest, PerEpisodeFilesWithBeginFirstAndContinuousSequences) {
   std::vector<std::string> files;
   {
