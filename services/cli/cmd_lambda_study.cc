@@ -212,7 +212,7 @@ double TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor& mo
   const double tol = std::log(1.002);
   double x0 = std::log(config.ukf.transition.variance_scale), f0 = f(x0);
   if (std::abs(f0) < tol) return std::exp(x0);
-  // Bracket: step away from 1 by factors of 4 in the direction that lowers |f|.
+  // Bracket: step from the configured scale by factors of 4 in the direction that lowers |f|.
   const double step = (f0 > 0.0 ? 1.0 : -1.0) * std::log(4.0);
   double x1 = x0, f1 = f0;
   while (f1 * f0 > 0.0) {

@@ -80,10 +80,13 @@ int Run(const Options& o, const util::CommonOptions& common) {
   ws.Attach(commands.condition(), 3);
   ws.Attach(episodes.condition(), 4);
   ws.Attach(guard.get(), 5);
-  spdlog::info("started: model {}, pose tolerance {} s, pose wait {} s, lambda0 {} m (var {} m^2)",
+  spdlog::info("started: model {}, pose tolerance {} s, pose wait {} s, lambda0 {} m (var {} m^2), R ({}, {}, {}), "
+               "process-noise scale {}",
                local ? "local" : (o.model_server.empty() ? "any server" : o.model_server),
                o.config.pose_tolerance_s, o.config.pose_wait_s, o.config.initial_length_m,
-               o.config.initial_length_variance);
+               o.config.initial_length_variance, o.config.ukf.measurement_variance(0),
+               o.config.ukf.measurement_variance(1), o.config.ukf.measurement_variance(2),
+               o.config.ukf.transition.variance_scale);
 
   uint64_t published = 0;
   while (!dds::Shutdown::Requested()) {
