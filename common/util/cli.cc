@@ -1,5 +1,6 @@
 #include "util/cli.h"
 
+#include <cmath>
 #include <cstdlib>
 #include <iostream>
 
@@ -9,7 +10,22 @@ std::string EnvOr(const char* name, const std::string& fallback) {
   const char* v = std::getenv(name);
   return (v != nullptr && *v != '\0') ? std::string(v) : fallback;
 }
+
+CLI::Validator NumberAbove(double floor, bool inclusive, const char* what) {
+  return CLI::Validator(
+      [floor, inclusive, what](std::string& text) -> std::string {
+        double v = 0.0;
+        if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || (inclusive ? v < floor : v <= floor)) {
+          return std::string("must be a number ") + what + ", not '" + text + "'";
+        }
+        return {};
+      },
+      inclusive ? "NONNEGATIVE" : "POSITIVE");
+}
 }  // namespace
+
+CLI::Validator Positive() { return NumberAbove(0.0, false, "> 0"); }
+CLI::Validator NonNegative() { return NumberAbove(0.0, true, ">= 0"); }
 
 void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   options.rig = EnvOr("ROCKEX_RIG", options.rig);

@@ -23,6 +23,11 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options);
 // ("<app>: error: ...") to stderr and returns 2; returns nullopt to go on.
 std::optional<int> Parse(CLI::App& app, int argc, char** argv);
 
+// Flag validators with a plain message ("must be a number > 0, not 0");
+// CLI11's PositiveNumber / NonNegativeNumber name a range up to 1.8e308.
+CLI::Validator Positive();
+CLI::Validator NonNegative();
+
 // Exit code for a usage/configuration error detected after parsing.
 inline constexpr int kUsageError = 2;
 

@@ -197,13 +197,13 @@ int main(int argc, char** argv) {
   app.add_option("--servo-hz", o.servo_hz, "servo rate (Hz); setpoint period 1/servo-hz")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();
-  app.add_option("--v-max", c.limits.v_max_mps, "max |vx|, |vz| (m/s)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--v-max", c.limits.v_max_mps, "max |vx|, |vz| (m/s)")->check(util::Positive())->capture_default_str();
   app.add_option("--omega-max", c.limits.omega_max_radps, "max |omega| (rad/s)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
-  app.add_option("--a-max", c.limits.a_max_mps2, "max |ax|, |az| (m/s^2)")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--a-max", c.limits.a_max_mps2, "max |ax|, |az| (m/s^2)")->check(util::Positive())->capture_default_str();
   app.add_option("--alpha-max", c.limits.alpha_max_radps2, "max angular acceleration (rad/s^2)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--x-min", c.workspace.x_min_m, "workspace box (m)")->capture_default_str();
   app.add_option("--x-max", c.workspace.x_max_m, "workspace box (m)")->capture_default_str();
@@ -212,10 +212,10 @@ int main(int argc, char** argv) {
   app.add_option("--theta-min", c.workspace.theta_min_rad, "workspace box (rad)")->capture_default_str();
   app.add_option("--theta-max", c.workspace.theta_max_rad, "workspace box (rad)")->capture_default_str();
   app.add_option("--max-command-age-s", c.max_command_age_s, "refuse commands older than this on the rig clock (s)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--max-duration-s", c.max_duration_s, "refuse commands longer than this (s)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--feedback-stale-periods", c.feedback_stale_periods,
                  "stop and hold after this many servo periods (wall time) without feedback")
@@ -225,13 +225,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000))
       ->capture_default_str();
   app.add_option("--idle-state-period-s", o.idle_state_period_s, "BucketState heartbeat at rest (wall s)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--max-tracking-error-m", c.max_tracking_error_m, "stop and hold when |feedback - setpoint| exceeds (m)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--max-tracking-error-rad", c.max_tracking_error_rad, "same for theta (rad)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--start-x", o.start.x_m, "loopback: initial x (m)")->capture_default_str();
   app.add_option("--start-z", o.start.z_m, "loopback: initial z (m)")->capture_default_str();

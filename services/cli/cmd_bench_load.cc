@@ -340,7 +340,7 @@ const cli::Registrar kBenchLoad{
       app.add_option("--seconds", o->seconds, "measured seconds per level")->capture_default_str();
       app.add_option("--warmup-s", o->warmup_s, "seconds before measuring, after adding rigs")->capture_default_str();
       app.add_option("--rate-hz", o->rate_hz, "control steps per second per rig")
-          ->check(CLI::PositiveNumber)
+          ->check(util::Positive())
           ->capture_default_str();
       app.add_option("--timeout-ms", o->timeout_ms, "per round trip (a timeout is a failure)")->capture_default_str();
       app.add_option("--p99-ms", o->p99_ms, "a level holds when p99 is below this")->capture_default_str();

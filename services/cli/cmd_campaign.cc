@@ -377,7 +377,7 @@ const cli::Registrar kCampaign{
           ->capture_default_str();
       app.add_option("--rock-x", o->rock_x_m, "nominal rock x (m), jittered +-2 cm per trial (default: the pit's)");
       app.add_option("--r-s", o->capture_radius_m, "capture radius r_S (m): the scoop starts once r_R < r_S")
-          ->check(CLI::PositiveNumber)
+          ->check(util::Positive())
           ->capture_default_str();
       app.add_option("--optimizer-arg", o->optimizer_args,
                      "extra rockex-optimizer flag (repeat; --optimizer-arg=--phi-min=-0.5)");

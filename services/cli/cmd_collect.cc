@@ -391,8 +391,8 @@ const cli::Registrar kCollect{
     "collect", "collect training data: random bucket increments around a rock (paper V.B)",
     [](CLI::App& app, const util::CommonOptions& common) {
       auto o = std::make_shared<CollectOptions>();
-      app.add_option("--episodes", o->episodes, "episodes (resets)")->check(CLI::PositiveNumber)->capture_default_str();
-      app.add_option("--steps", o->steps, "random increments per episode")->check(CLI::PositiveNumber)->capture_default_str();
+      app.add_option("--episodes", o->episodes, "episodes (resets)")->check(util::Positive())->capture_default_str();
+      app.add_option("--steps", o->steps, "random increments per episode")->check(util::Positive())->capture_default_str();
       app.add_option("--rocks", o->rocks, "rock ids, cycled over the episodes")->delimiter(',')->capture_default_str();
       app.add_option("--rock-lengths", o->rock_lengths, "--manual-reset: rock lengths (m), parallel to --rocks")
           ->delimiter(',');
@@ -403,9 +403,9 @@ const cli::Registrar kCollect{
       app.add_option("--offset-x", o->offset_x, "a,b: cutting edge this far behind the rock's rear, uniform (m)")
           ->capture_default_str();
       app.add_option("--soil", o->soil, "flat | disturbed")->capture_default_str();
-      app.add_option("--step-s", o->step_s, "duration of one increment (s)")->check(CLI::PositiveNumber)->capture_default_str();
+      app.add_option("--step-s", o->step_s, "duration of one increment (s)")->check(util::Positive())->capture_default_str();
       app.add_option("--approach-speed", o->approach_speed_mps, "approach move speed (m/s)")
-          ->check(CLI::PositiveNumber)
+          ->check(util::Positive())
           ->capture_default_str();
       app.add_option("--x-max", o->x_max_m, "capture point max x (m); default: pit length - 0.20 m");
       app.add_option("--z-below", o->z_below_m, "capture point min z below the soil surface (m)")->capture_default_str();

@@ -102,7 +102,7 @@ const cli::Registrar kRegistrar(
       app.add_option("--theta-r", a->theta_r, "rock angle (rad; default: training mean)");
       app.add_option("--theta-b", a->theta_b, "bucket angle (rad; default: training mean)");
       app.add_option("--lambda", a->lambda_r, "rock length (m; default: training mean)");
-      app.add_option("--dl-max", a->optimizer.bounds.dl_max_m, "dL_max (m)")->check(CLI::PositiveNumber)->capture_default_str();
+      app.add_option("--dl-max", a->optimizer.bounds.dl_max_m, "dL_max (m)")->check(util::Positive())->capture_default_str();
       app.add_option("--phi-min", a->optimizer.bounds.phi_min_rad, "phi lower bound (rad)")->capture_default_str();
       app.add_option("--phi-max", a->optimizer.bounds.phi_max_rad, "phi upper bound (rad)")->capture_default_str();
       app.add_option("--dtheta-min", a->optimizer.bounds.dtheta_min_rad, "dtheta_b lower bound (rad)")->capture_default_str();

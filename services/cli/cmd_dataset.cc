@@ -62,7 +62,7 @@ const cli::Registrar kDataset{
       app.add_option("--out", o->out, "dataset CSV to write")->required();
       app.add_option("--max-pose-gap-s", o->max_pose_gap_s,
                      "a RockPose must be stamped this close to a step's start/end (rig clock, s)")
-          ->check(CLI::PositiveNumber)
+          ->check(util::Positive())
           ->capture_default_str();
       app.add_option("--source", o->source, "only commands whose source is this (e.g. collect); default: all");
       app.add_option("--min-rows", o->min_rows, "exit 1 when fewer rows come out")->capture_default_str();

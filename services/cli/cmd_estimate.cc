@@ -69,7 +69,7 @@ const rockex::cli::Registrar kEstimate{
       sub.add_option("--out", args->out, "output CSV, one row per estimate")->required();
       estimator::AddFilterOptions(sub, c);
       sub.add_option("--pose-wait-s", c.pose_wait_s, "wait this long (log time) for the step-end pose")
-          ->check(CLI::NonNegativeNumber)
+          ->check(util::NonNegative())
           ->capture_default_str();
       return [args] { return RunEstimate(*args); };
     }};

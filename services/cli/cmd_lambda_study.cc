@@ -438,8 +438,8 @@ const cli::Registrar kLambdaStudy{
       auto& c = o->config;
       sub.add_option("--model", o->model, "model file")->required()->check(CLI::ExistingFile);
       sub.add_option("--out", o->out, "output directory")->required();
-      sub.add_option("--trials", o->trials, "trials per rock")->check(CLI::PositiveNumber)->capture_default_str();
-      sub.add_option("--steps", o->steps, "random forward increments per trial")->check(CLI::PositiveNumber)
+      sub.add_option("--trials", o->trials, "trials per rock")->check(util::Positive())->capture_default_str();
+      sub.add_option("--steps", o->steps, "random forward increments per trial")->check(util::Positive())
           ->capture_default_str();
       sub.add_option("--seed", o->seed, "seed of the scenarios and motions (use one the model was not trained on)")
           ->capture_default_str();

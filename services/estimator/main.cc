@@ -144,7 +144,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   estimator::AddFilterOptions(app, c);
   app.add_option("--pose-wait-s", c.pose_wait_s, "wait this long (wall) for the step-end pose, then predict only")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("estimator", common.rig, common.log_level);

@@ -195,13 +195,13 @@ int main(int argc, char** argv) {
   app.add_option("--calibration", o.calibration_file, "mocap-to-world calibration file (natnet/calibration.h); "
                                                       "default: Motive Y-up (preset motive_y_up)");
   app.add_option("--stats-interval-s", o.stats_interval_s, "log counters every this many seconds")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--silence-s", o.silence_s, "warn once when no datagram arrived for this long")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--receive-buffer-bytes", o.receive_buffer_bytes, "SO_RCVBUF (0: kernel default)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("mocap_bridge", common.rig, common.log_level);

@@ -244,7 +244,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"gp", "scripted"}))
       ->capture_default_str();
   app.add_option("--r-s", o.engage.capture_radius_m, "capture radius r_S (m): SCOOP once r_R < r_S")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--lost-radius", o.engage.lost_radius_m, "FAILED once r_R exceeds this (m)")->capture_default_str();
   app.add_option("--max-steps", o.stages.max_steps, "control steps per episode before FAILED")->capture_default_str();
@@ -252,9 +252,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-lost-steps", o.stages.max_lost_steps, "consecutive predict-only estimates before FAILED")
       ->capture_default_str();
-  app.add_option("--dl-max", b.dl_max_m, "dL_max (m) per step")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--dl-max", b.dl_max_m, "dL_max (m) per step")->check(util::Positive())->capture_default_str();
   app.add_option("--dl-min", b.dl_min_m, "dL_b lower bound (m) per step (paper: 0; > 0: the bucket always advances)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   app.add_option("--phi-min", b.phi_min_rad, "direction of motion lower bound (rad; atan2(dz_b, dx_b))")
       ->capture_default_str();
@@ -270,13 +270,13 @@ int main(int argc, char** argv) {
                "send the scoop's relative moves as written (default: the first also turns the bucket back to the "
                "approach angle, so the scoop ends at the same attitude whatever ENGAGE left)");
   app.add_option("--max-estimate-age-s", o.core.max_estimate_age_s, "older estimates (rig clock) are stale")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--max-bucket-silence-s", o.core.max_bucket_silence_s, "bucket state stale after this (wall s)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--step-timeout-s", o.core.step_timeout_s, "STOP when no estimate for the command in flight (wall s)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--model-server", o.model_server, "model server id (default: any live one, with failover)");
   app.add_option("--predict-timeout-ms", o.predict_timeout_ms, "per model round trip")

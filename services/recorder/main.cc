@@ -228,10 +228,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"per-episode", "size", "none"}))
       ->capture_default_str();
   app.add_option("--max-file-mb", o.max_file_mb, "rotate when a file reaches this size (MB; 0: no limit; not with none)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   app.add_option("--max-file-s", o.max_file_s, "rotate when a file spans this much log time (s; 0: no limit)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   app.add_option("--queue-depth", o.queue_depth, "samples buffered between the DDS and file threads")
       ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 26))
@@ -240,7 +240,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1 << 20))
       ->capture_default_str();
   app.add_option("--stats-interval-s", o.stats_interval_s, "log counters this often (s)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--topics", o.topics, "record only these rig topics (default: all)")->delimiter(',');
   if (auto code = util::Parse(app, argc, argv)) return *code;

@@ -437,10 +437,10 @@ int main(int argc, char** argv) {
   app.add_option("--rock", o.rock, "start-up scenario rock id (or random)")->capture_default_str();
   app.add_option("--seed", o.seed, "start-up scenario seed")->capture_default_str();
   app.add_option("--max-step-m", r.max_step_m, "refuse a setpoint further than this from the bucket (m)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--max-step-rad", r.max_step_rad, "same for the bucket angle (rad)")
-      ->check(CLI::PositiveNumber)
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--truth-every-steps", r.truth_every_steps, "GroundTruth every N servo steps (and after each reset)")
       ->check(CLI::Range(1, 1000000))
@@ -456,10 +456,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--body-id", r.mocap.body_id, "the rock's NatNet rigid-body id")->capture_default_str();
   app.add_option("--mocap-noise-m", r.mocap.noise_m, "Gaussian noise std dev on rock x, z (m)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   app.add_option("--mocap-noise-rad", r.mocap.noise_rad, "Gaussian noise std dev on rock theta (rad)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   app.add_option("--mocap-seed", r.mocap.seed, "seed of the mocap noise and dropouts")->capture_default_str();
   app.add_option("--dropout-prob", r.mocap.dropout_prob, "per-frame probability the rock is not tracked (occlusion)")
@@ -469,7 +469,7 @@ int main(int argc, char** argv) {
                                                       "default: Motive Y-up. Give the bridge the same one.");
   app.add_option("--idle-flush-ms", o.idle_flush_ms,
                  "send a mocap frame at the current rig time when no setpoint came for this long (wall ms; 0: off)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(util::NonNegative())
       ->capture_default_str();
   app.add_flag("--no-mocap", o.no_mocap, "do not stream NatNet");
   app.add_option("--render-dir", o.render_dir, "write epNNNNN_begin.png / _end.png of the scene at each reset / episode end");
@@ -478,7 +478,7 @@ int main(int argc, char** argv) {
   app.add_option("--bench", o.bench_sim_s,
                  "no DDS: reset the start-up scenario, push the bucket 20 mm/s for this many simulated s in process, "
                  "print the real-time factor, exit")
-      ->check(CLI::NonNegativeNumber);
+      ->check(util::NonNegative());
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("rig_sim", common.rig, common.log_level);
   try {
