@@ -180,38 +180,55 @@ std::vector<StudyTrial> RunTrials(const std::vector<fs::path>& files, gp::BatchP
   return out;
 }
 
-double AverageNisOf(const std::vector<StudyTrial>& trials) {
-  double sum = 0.0;
-  long n = 0;
+// Every finite NIS of the trials (a step without an update has NaN), in order.
+std::vector<double> FiniteNis(const std::vector<StudyTrial>& trials) {
+  std::vector<double> out;
   for (const auto& tr : trials) {
     for (double v : tr.t.nis) {
-      if (std::isfinite(v)) sum += v, ++n;
+      if (std::isfinite(v)) out.push_back(v);
     }
   }
-  return n ? sum / static_cast<double>(n) : std::numeric_limits<double>::quiet_NaN();
+  return out;
 }
+
+struct TunedScale {
+  double scale = 1.0;
+  std::vector<StudyTrial> trials;  // the filter's run at that scale
+};
 
 // The process-noise scale at which the trials' time-averaged NIS is
 // dim(z). The average falls as the scale grows, close to a power law, so
 // the root of log(ANIS) - log(3) in log(scale) is bracketed in [1/64, 64]
 // (from the configured scale, in factors of 4) and found by regula falsi
-// with the Illinois modification, to 0.2 % of the target.
-double TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor& model,
-                      estimator::EstimatorConfig config) {
+// with the Illinois modification, to 0.2 % of the target. Returns the
+// evaluated scale closest to the target with its trials, so the study is
+// not run once more at it.
+TunedScale TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor& model,
+                          estimator::EstimatorConfig config) {
   const double target = ukf::kMeasurementDim;
   int evaluations = 0;
+  TunedScale best;
+  double best_abs = std::numeric_limits<double>::infinity();
   auto f = [&](double log_scale) {  // log(ANIS / target)
     config.ukf.transition.variance_scale = std::exp(log_scale);
-    const double a = AverageNisOf(RunTrials(files, model, config));
+    std::vector<StudyTrial> trials = RunTrials(files, model, config);
+    const std::vector<double> nis = FiniteNis(trials);
+    if (nis.empty()) throw std::runtime_error("tune: no NIS in the recordings");
+    const double a = ukf::AverageNisTest(nis, ukf::kMeasurementDim).average_nis;
     std::printf("tune %d: process-noise scale %.4f -> time-averaged NIS %.4f (target %.0f)\n", ++evaluations,
                 std::exp(log_scale), a, target);
     std::fflush(stdout);
-    if (!std::isfinite(a) || !(a > 0.0)) throw std::runtime_error("tune: no NIS in the recordings");
-    return std::log(a / target);
+    if (!(a > 0.0)) throw std::runtime_error("tune: every NIS in the recordings is 0");
+    const double fx = std::log(a / target);
+    if (std::abs(fx) < best_abs) {
+      best_abs = std::abs(fx);
+      best = {std::exp(log_scale), std::move(trials)};
+    }
+    return fx;
   };
   const double tol = std::log(1.002);
   double x0 = std::log(config.ukf.transition.variance_scale), f0 = f(x0);
-  if (std::abs(f0) < tol) return std::exp(x0);
+  if (std::abs(f0) < tol) return best;
   // Bracket: step from the configured scale by factors of 4 in the direction that lowers |f|.
   const double step = (f0 > 0.0 ? 1.0 : -1.0) * std::log(4.0);
   double x1 = x0, f1 = f0;
@@ -223,13 +240,13 @@ double TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor& mo
                                " 3 at every process-noise scale in [1/64, 64]");
     }
     f1 = f(x1);
-    if (std::abs(f1) < tol) return std::exp(x1);
+    if (std::abs(f1) < tol) return best;
   }
   int side = 0;
   for (int i = 0; i < 30; ++i) {
     const double x = (x0 * f1 - x1 * f0) / (f1 - f0);
     const double fx = f(x);
-    if (std::abs(fx) < tol) return std::exp(x);
+    if (std::abs(fx) < tol) return best;
     if (fx * f1 < 0.0) {
       x0 = x1, f0 = f1;
       side = 0;
@@ -239,7 +256,7 @@ double TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor& mo
     }
     x1 = x, f1 = fx;
   }
-  return std::exp(std::abs(f0) < std::abs(f1) ? x0 : x1);
+  return best;
 }
 
 int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
@@ -293,41 +310,43 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
     rec_names += (rec_names.empty() ? "" : ", ") + rec_dir.string();
   }
   std::map<std::string, RockSummary> rocks;
-  std::vector<double> all_nis;
   std::vector<std::vector<double>> trial_nis;             // per trial, for the bootstrap
   std::map<std::size_t, std::vector<double>> step_nis;  // per step, for nis_steps.csv
+  std::vector<StudyTrial> study;
   if (o.tune_noise_scale) {
-    config.ukf.transition.variance_scale = TuneNoiseScale(files, *loaded.model, config);
+    TunedScale tuned = TuneNoiseScale(files, *loaded.model, config);
+    config.ukf.transition.variance_scale = tuned.scale;
+    study = std::move(tuned.trials);
     std::printf("tune: process-noise scale %.4f (pass --process-noise-scale %.4f to the estimator; check it on "
                 "recordings not used here)\n",
                 config.ukf.transition.variance_scale, config.ukf.transition.variance_scale);
+  } else {
+    study = RunTrials(files, *loaded.model, config);
   }
   std::ofstream trials_csv(out / "lambda_trials.csv", std::ios::trunc);
   trials_csv << "trial,episode,rock_id,true_length_m,step,lambda_r,var_lambda_r,nis\n";
   int trial = 0;
-  for (StudyTrial& tr : RunTrials(files, *loaded.model, config)) {
+  const std::vector<double> all_nis = FiniteNis(study);
+  for (StudyTrial& tr : study) {
     estimator::LambdaTrial& t = tr.t;
     ++trial;
-    double sum_nis = 0.0;
-    int n_nis = 0;
     std::vector<double>& this_trial = trial_nis.emplace_back();
     for (std::size_t k = 0; k < t.length_m.size(); ++k) {
       trials_csv << trial << ',' << tr.episode << ',' << tr.rock_id << ',' << CsvNum(tr.rock_length_m) << ',' << k
                  << ',' << CsvNum(t.length_m[k]) << ',' << CsvNum(t.length_variance[k]) << ',' << CsvNum(t.nis[k])
                  << '\n';
       if (std::isfinite(t.nis[k])) {
-        all_nis.push_back(t.nis[k]);
         this_trial.push_back(t.nis[k]);
         step_nis[k].push_back(t.nis[k]);
-        sum_nis += t.nis[k];
-        ++n_nis;
       }
     }
+    const double trial_mean =
+        this_trial.empty() ? 0.0 : std::accumulate(this_trial.begin(), this_trial.end(), 0.0) / this_trial.size();
     const std::size_t last = t.length_m.size() - 1;
     std::printf("trial %d: episode %u rock %s (%.3f m): %zu steps, lambda_r %.4f m (filter sd %.4f m), "
-                "mean NIS %.2f over %d updates%s\n",
+                "mean NIS %.2f over %zu updates%s\n",
                 trial, tr.episode, tr.rock_id.c_str(), tr.rock_length_m, last, t.length_m[last],
-                std::sqrt(t.length_variance[last]), n_nis ? sum_nis / n_nis : 0.0, n_nis,
+                std::sqrt(t.length_variance[last]), trial_mean, this_trial.size(),
                 tr.undecodable ? " (undecodable samples skipped)" : "");
     std::fflush(stdout);
     RockSummary& r = rocks[tr.rock_id];

@@ -32,16 +32,16 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-// RockPose frame numbers and channel sequences in a recovery of `file`.
+// RockPose frame numbers and channel sequences in `recovered`, a complete
+// (recovered) recording.
 struct PoseRecord {
   std::vector<uint64_t> frames;
   std::vector<uint32_t> seqs;
   uint64_t episode_events = 0;
 };
 
-PoseRecord RecoveredPoses(const fs::path& file, const fs::path& recovered, const std::string& rig) {
+PoseRecord ReadPoses(const fs::path& recovered, const std::string& rig) {
   PoseRecord out;
-  recording::Recover(file.string(), recovered.string());
   recording::McapReader reader(recovered.string());
   const recording::Channel* ch = reader.FindChannel("/" + rig + "/RockPose");
   if (ch == nullptr) return out;
@@ -97,7 +97,8 @@ TEST(RecorderCrash, SigkillMidEpisodeLosesNothingAcknowledged) {
     open_file = NewestFile(dir);
     if (!open_file.empty()) {
       try {
-        in_file = RecoveredPoses(open_file, probe, rig).frames.size();
+        recording::Recover(open_file.string(), probe.string());
+        in_file = ReadPoses(probe, rig).frames.size();
       } catch (const std::exception&) {
         in_file = 0;  // the file has no complete header yet
       }
@@ -123,7 +124,7 @@ TEST(RecorderCrash, SigkillMidEpisodeLosesNothingAcknowledged) {
   EXPECT_FALSE(rep.input_complete);
   EXPECT_TRUE(recording::Validate(recovered.string()).ok());
 
-  const PoseRecord poses = RecoveredPoses(open_file, recovered, rig);
+  const PoseRecord poses = ReadPoses(recovered, rig);
   ASSERT_GE(poses.frames.size(), acked) << "messages acknowledged before the kill are missing";
   ASSERT_GE(poses.frames.size(), in_file) << "messages in the file before the kill are missing after it";
   for (uint64_t i = 0; i < poses.frames.size(); ++i) {

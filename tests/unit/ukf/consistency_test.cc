@@ -85,6 +85,17 @@ std::vector<std::vector<double>> NisRuns(std::mt19937_64& rng, int runs, int per
   return out;
 }
 
+// A per-draw scale: `tail` with probability 1 %, else `bulk`.
+auto OnePercentTail(double tail, double bulk) {
+  return [tail, bulk](std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g) < 0.01 ? tail : bulk; };
+}
+
+std::vector<double> Flatten(const std::vector<std::vector<double>>& runs) {
+  std::vector<double> all;
+  for (const auto& run : runs) all.insert(all.end(), run.begin(), run.end());
+  return all;
+}
+
 struct Coverage {
   double bootstrap = 0.0;  // fraction of repetitions whose bootstrap interval holds 3
   double chi2 = 0.0;       // ... whose average lies within the chi-square bounds
@@ -98,9 +109,7 @@ Coverage CoverageOf(Scale scale, int repetitions, uint64_t seed) {
   for (int r = 0; r < repetitions; ++r) {
     const auto runs = NisRuns(rng, 60, 24, scale);
     const NisBootstrap b = BootstrapAverageNis(runs, 3, 0.95, 1000, seed + static_cast<uint64_t>(r));
-    std::vector<double> all;
-    for (const auto& run : runs) all.insert(all.end(), run.begin(), run.end());
-    const NisConsistency t = AverageNisTest(all, 3, 0.95);
+    const NisConsistency t = AverageNisTest(Flatten(runs), 3, 0.95);
     EXPECT_NEAR(b.average_nis, t.average_nis, 1e-12);
     c.bootstrap += b.contains_dim ? 1.0 : 0.0;
     c.chi2 += t.within ? 1.0 : 0.0;
@@ -131,8 +140,7 @@ TEST(BootstrapAverageNis, WidensForAHeavyTailWithTheRightMean) {
   // it most of the time. The bootstrap interval widens to the data's spread
   // and still covers 3 (a percentile bootstrap of a skewed mean
   // under-covers somewhat: at least 85 %).
-  auto tail = [](std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g) < 0.01 ? 50.0 : 0.505; };
-  const Coverage c = CoverageOf(tail, 200, 12);
+  const Coverage c = CoverageOf(OnePercentTail(50.0, 0.505), 200, 12);
   EXPECT_GT(c.width_ratio, 2.5);
   EXPECT_GT(c.bootstrap, 0.85);
   EXPECT_LT(c.chi2, 0.6);
@@ -141,8 +149,7 @@ TEST(BootstrapAverageNis, WidensForAHeavyTailWithTheRightMean) {
 TEST(BootstrapAverageNis, RejectsAnOverconfidentFilterDespiteTheTail) {
   // The same tail with the bulk at 1.0x: E[NIS] = 3 * 1.48 = 4.5, a filter
   // too confident by half; the interval excludes 3 in most repetitions.
-  auto tail = [](std::mt19937_64& g) { return std::uniform_real_distribution<double>(0.0, 1.0)(g) < 0.01 ? 50.0 : 1.0; };
-  const Coverage c = CoverageOf(tail, 100, 13);
+  const Coverage c = CoverageOf(OnePercentTail(50.0, 1.0), 100, 13);
   EXPECT_LT(c.bootstrap, 0.3);
 }
 
@@ -157,10 +164,8 @@ TEST(BootstrapAverageNis, KeepsTheCorrelationWithinRuns) {
     const double s = std::uniform_real_distribution<double>(0.0, 1.0)(rng) < 0.5 ? 0.5 : 1.5;
     for (int k = 0; k < 24; ++k) run.push_back(s * chi2(rng));
   }
-  std::vector<double> all;
-  for (const auto& run : runs) all.insert(all.end(), run.begin(), run.end());
   const NisBootstrap b = BootstrapAverageNis(runs, 3);
-  const NisConsistency t = AverageNisTest(all, 3);
+  const NisConsistency t = AverageNisTest(Flatten(runs), 3);
   EXPECT_GT(b.upper - b.lower, 2.0 * (t.upper - t.lower));
   EXPECT_EQ(b.runs, 60);
   EXPECT_EQ(b.samples, 1440);
