@@ -3,4 +3,4 @@
 rockex_library(NAME rockex_gp
   SOURCES kernel.cc cholesky.cc triangular.cc marginal_likelihood.cc gaussian_process.cc training.cc
           rock_motion_model.cc model_file.cc metrics.cc
-  DEPS Eigen3::Eigen NLopt::nlopt rockex_proto)
+  DEPS Eigen3::Eigen NLopt::nlopt rockex_proto rockex_util)

@@ -9,6 +9,7 @@
 
 #include "gp/fnv1a.h"
 #include "model_file.pb.h"
+#include "util/quote.h"
 
 namespace rockex::gp {
 namespace {
@@ -111,7 +112,8 @@ LoadedModel ParseModel(std::string_view bytes) {
   rockex::model::ModelBody body;
   Require(body.ParseFromString(file.body()), "model file is corrupt (body does not parse)");
 
-  Require(body.kernel() == kKernelName, "model file kernel '" + body.kernel() + "' is not supported");
+  Require(body.kernel() == kKernelName,
+          "model file kernel " + util::QuotePrefix(body.kernel()) + " is not supported");
   Require(body.input_dim() == kInputDim, "model file has input_dim " + std::to_string(body.input_dim()) + ", expected 8");
   const auto n = static_cast<Eigen::Index>(body.training_size());
   Require(n >= 1, "model file has no training data");
@@ -130,7 +132,8 @@ LoadedModel ParseModel(std::string_view bytes) {
   for (int j = 0; j < kOutputDim; ++j) {
     const auto& o = body.outputs(j);
     const std::string name(kOutputNames[static_cast<std::size_t>(j)]);
-    Require(o.name() == name, "model file output " + std::to_string(j) + " is '" + o.name() + "', expected " + name);
+    Require(o.name() == name,
+            "model file output " + std::to_string(j) + " is " + util::QuotePrefix(o.name()) + ", expected " + name);
     Require(o.training_outputs_size() == n, "model file output " + name + " has the wrong number of training outputs");
     Require(AllFinite(o.training_outputs()), "model file output " + name + " has non-finite training outputs");
     Require(o.length_scales_size() == kInputDim, "model file output " + name + " must have 8 length scales");
@@ -188,6 +191,9 @@ LoadedModel ParseModel(std::string_view bytes) {
 }
 
 LoadedModel LoadModelFile(const std::string& path) {
+  // An ifstream opens a directory and reads it as empty ("model file is empty").
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ModelFileError(path + ": is a directory, not a model file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw ModelFileError("cannot open model file " + path);
   std::ostringstream ss;

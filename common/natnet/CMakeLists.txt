@@ -5,4 +5,4 @@
 rockex_library(NAME rockex_natnet
   SOURCES version.cc frame.cc frame_parser.cc frame_encoder.cc
           calibration.cc rigid_body_pose.cc udp_sender.cc udp_receiver.cc
-  DEPS Eigen3::Eigen)
+  DEPS Eigen3::Eigen rockex_util)

@@ -4,11 +4,14 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "util/quote.h"
 
 namespace rockex::natnet {
 namespace {
@@ -35,8 +38,8 @@ std::vector<double> ParseNumbers(std::string_view value, std::size_t expected, i
     double v = 0.0;
     const auto [end, ec] = std::from_chars(token.data(), token.data() + token.size(), v);
     if (ec != std::errc() || end != token.data() + token.size() || !std::isfinite(v)) {
-      throw std::invalid_argument("calibration line " + std::to_string(line) + ": '" + token +
-                                  "' is not a finite number");
+      throw std::invalid_argument("calibration line " + std::to_string(line) + ": " + util::QuotePrefix(token) +
+                                  " is not a finite number");
     }
     numbers.push_back(v);
   }
@@ -115,10 +118,10 @@ Calibration ParseCalibration(std::string_view text) {
     const std::string key(Trim(line.substr(0, eq)));
     const std::string value(Trim(line.substr(eq + 1)));
     if (key != "preset" && key != "rotation_wxyz" && key != "rotation_matrix" && key != "translation_m") {
-      throw std::invalid_argument("calibration line " + std::to_string(line_number) + ": unknown key '" + key + "'");
+      throw std::invalid_argument("calibration line " + std::to_string(line_number) + ": unknown key " + util::QuotePrefix(key));
     }
     if (!entries.emplace(key, std::make_pair(value, line_number)).second) {
-      throw std::invalid_argument("calibration line " + std::to_string(line_number) + ": repeated key '" + key + "'");
+      throw std::invalid_argument("calibration line " + std::to_string(line_number) + ": repeated key " + util::QuotePrefix(key));
     }
   }
 
@@ -127,8 +130,8 @@ Calibration ParseCalibration(std::string_view text) {
     if (it->second.first == "motive_y_up") {
       rotation = Calibration::MotiveYUp().rotation();
     } else if (it->second.first != "identity") {
-      throw std::invalid_argument("calibration line " + std::to_string(it->second.second) + ": unknown preset '" +
-                                  it->second.first + "' (motive_y_up, identity)");
+      throw std::invalid_argument("calibration line " + std::to_string(it->second.second) + ": unknown preset " +
+                                  util::QuotePrefix(it->second.first) + " (motive_y_up, identity)");
     }
   }
   const auto quat_it = entries.find("rotation_wxyz");
@@ -165,6 +168,11 @@ Calibration ParseCalibration(std::string_view text) {
 }
 
 Calibration LoadCalibrationFile(const std::string& path) {
+  // An ifstream opens a directory and reads it as empty: the identity calibration.
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw std::invalid_argument("calibration file '" + path + "' is a directory");
+  }
   std::ifstream file(path);
   if (!file) throw std::invalid_argument("cannot read calibration file '" + path + "'");
   std::stringstream buffer;

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "recording/mcap_scan.h"
+#include "util/quote.h"
 
 namespace rockex::recording {
 namespace {
@@ -129,7 +130,9 @@ std::vector<MessageView> McapReader::SelectIndexed(const ReadOptions& o,
   for (const ChunkIndex& ci : chunk_indexes_) {
     if (ci.message_end_time_ns < o.start_time_ns || ci.message_start_time_ns > o.end_time_ns) continue;
     if (ci.message_index_offsets.empty()) continue;
-    if (!ci.compression.empty()) throw McapError("mcap: compressed chunk ('" + ci.compression + "') not supported");
+    if (!ci.compression.empty()) {
+      throw McapError("mcap: compressed chunk (" + util::QuotePrefix(ci.compression) + ") not supported");
+    }
     auto chunk_rec = RecordAt(bytes, ci.chunk_start_offset);
     if (!chunk_rec || chunk_rec->opcode != Opcode::kChunk) throw McapError("mcap: chunk index points at no chunk");
     ChunkRecord chunk = ParseChunk(chunk_rec->content);

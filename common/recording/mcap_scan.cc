@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "recording/crc32.h"
+#include "util/quote.h"
 
 namespace rockex::recording {
 namespace {
@@ -108,8 +109,8 @@ ScanResult ScanMcap(std::span<const uint8_t> file, const ScanVisitor& v) {
         case Opcode::kChunk: {
           ChunkRecord c = ParseChunk(rec->content);
           if (!c.compression.empty()) {
-            result.warnings.push_back("skipped chunk with unsupported compression '" + c.compression +
-                                      "' at offset " + std::to_string(pos));
+            result.warnings.push_back("skipped chunk with unsupported compression " +
+                                      util::QuotePrefix(c.compression) + " at offset " + std::to_string(pos));
             break;
           }
           if (c.uncompressed_crc != 0 && Crc32(c.records) != c.uncompressed_crc) {

@@ -9,6 +9,7 @@
 #include "recording/crc32.h"
 #include "recording/mapped_file.h"
 #include "recording/mcap_encoding.h"
+#include "util/quote.h"
 
 namespace rockex::recording {
 namespace {
@@ -171,7 +172,7 @@ class Validator {
     expect.uncompressed_size = c.uncompressed_size;
     std::map<uint16_t, std::set<std::pair<uint64_t, uint64_t>>> messages;  // channel -> (time, offset)
     if (!c.compression.empty()) {
-      Error("Chunk compression '" + c.compression + "' not supported by this validator" + At(pos));
+      Error("Chunk compression " + util::QuotePrefix(c.compression) + " not supported by this validator" + At(pos));
     } else {
       if (c.uncompressed_size != c.records.size()) Error("Chunk uncompressed_size mismatch" + At(pos));
       if (c.uncompressed_crc != 0 && c.uncompressed_crc != Crc32(c.records)) Error("Chunk CRC mismatch" + At(pos));

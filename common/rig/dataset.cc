@@ -5,11 +5,13 @@
 #include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include "gp/fnv1a.h"
 #include "gp/predictor.h"
+#include "util/quote.h"
 
 namespace rockex::rig {
 namespace {
@@ -54,10 +56,12 @@ double ParseNumber(std::string_view cell, const std::string& source, int line, s
   char* end = nullptr;
   const double v = std::strtod(s.c_str(), &end);
   if (end != s.c_str() + s.size()) {
-    throw DatasetError(source, line, "column " + std::string(column) + ": '" + s + "' is not a number");
+    throw DatasetError(source, line,
+                       "column " + std::string(column) + ": " + util::QuotePrefix(s) + " is not a number");
   }
   if (!std::isfinite(v)) {
-    throw DatasetError(source, line, "column " + std::string(column) + ": '" + s + "' is not finite");
+    throw DatasetError(source, line,
+                       "column " + std::string(column) + ": " + util::QuotePrefix(s) + " is not finite");
   }
   return v;
 }
@@ -80,6 +84,9 @@ void ForEachLine(std::string_view text, Fn&& fn) {
 }
 
 std::string ReadFile(const std::string& path) {
+  // An ifstream opens a directory and reads it as empty ("no header").
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw DatasetError(path, 0, "is a directory, not a CSV file");
   std::ifstream f(path, std::ios::binary);
   if (!f) throw DatasetError(path, 0, "cannot open file");
   std::ostringstream ss;
@@ -116,7 +123,7 @@ Parsed ParseTable(std::string_view text, const std::string& source, const std::v
         expected_cells += 2;
       } else {
         throw DatasetError(source, line_no,
-                           "wrong header '" + std::string(line) + "', expected '" + header + "'" +
+                           "wrong header " + util::QuotePrefix(line) + ", expected '" + header + "'" +
                                (allow_extra ? " (optionally followed by ',episode,rock_id')" : ""));
       }
       seen_header = true;
@@ -133,7 +140,7 @@ Parsed ParseTable(std::string_view text, const std::string& source, const std::v
       std::int64_t episode = 0;
       const auto [ptr, ec] = std::from_chars(e.data(), e.data() + e.size(), episode);
       if (e.empty() || ec != std::errc() || ptr != e.data() + e.size()) {
-        throw DatasetError(source, line_no, "column episode: '" + std::string(e) + "' is not an integer");
+        throw DatasetError(source, line_no, "column episode: " + util::QuotePrefix(e) + " is not an integer");
       }
       p.episode.push_back(episode);
       p.rock_id.emplace_back(Trim(cells[names.size() + 1]));

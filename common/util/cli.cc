@@ -4,6 +4,9 @@
 #include <cstdlib>
 #include <iostream>
 
+#include "util/quote.h"
+#include "util/suggest.h"
+
 namespace rockex::util {
 namespace {
 std::string EnvOr(const char* name, const std::string& fallback) {
@@ -16,7 +19,7 @@ CLI::Validator NumberAbove(double floor, bool inclusive, const char* what) {
       [floor, inclusive, what](std::string& text) -> std::string {
         double v = 0.0;
         if (!CLI::detail::lexical_cast(text, v) || !std::isfinite(v) || (inclusive ? v < floor : v <= floor)) {
-          return std::string("must be a number ") + what + ", not '" + text + "'";
+          return std::string("must be a number ") + what + ", not " + QuotePrefix(text);
         }
         return {};
       },
@@ -53,6 +56,26 @@ int ExitCodeFor(const std::exception& e) {
   return dynamic_cast<const UsageErrorTag*>(&e) != nullptr ? kUsageError : 1;
 }
 
+std::optional<std::string> UnknownSubcommand(const CLI::App& app, int argc, const char* const* argv) {
+  const auto subcommands = app.get_subcommands([](const CLI::App*) { return true; });
+  if (subcommands.empty()) return std::nullopt;
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "--") return std::nullopt;
+    if (word.size() > 1 && word[0] == '-') {
+      if (word.find('=') != std::string::npos) continue;  // --rig=R
+      const CLI::Option* opt = app.get_option_no_throw(word);
+      if (opt != nullptr && opt->get_items_expected_max() > 0) ++i;  // its value
+      continue;
+    }
+    for (const CLI::App* sub : subcommands) {
+      if (sub->check_name(word)) return std::nullopt;
+    }
+    return word;
+  }
+  return std::nullopt;
+}
+
 std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   try {
     app.parse(argc, argv);
@@ -63,6 +86,16 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
+    if (const auto word = UnknownSubcommand(app, argc, argv)) {
+      std::vector<std::string> names;
+      for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
+        names.push_back(sub->get_name());
+      }
+      const auto nearest = NearestName(*word, names);
+      std::cerr << app.get_name() << ": error: unknown command " << QuotePrefix(*word)
+                << (nearest ? "; did you mean '" + *nearest + "'?" : std::string()) << " (see --help)\n";
+      return kUsageError;
+    }
     std::string what = e.what();
     for (char& c : what) {
       if (c == '\n') c = ' ';

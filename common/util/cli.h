@@ -21,7 +21,16 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options);
 
 // Parses; on --help prints help and returns 0, on a bad flag prints one line
 // ("<app>: error: ...") to stderr and returns 2; returns nullopt to go on.
+// When `app` has subcommands and the first word is none of them, the line
+// is "<app>: error: unknown command 'trian'; did you mean 'train'? (see --help)"
+// (the suggestion only when one is near: util::NearestName).
 std::optional<int> Parse(CLI::App& app, int argc, char** argv);
+
+// The first word of argv[1..argc) that is neither a flag of `app` nor the
+// value of one (`--rig R`), when it names none of app's subcommands; nullopt
+// when it does, when there is no such word, or when `app` has no subcommands.
+// Scanning stops at "--".
+std::optional<std::string> UnknownSubcommand(const CLI::App& app, int argc, const char* const* argv);
 
 // Flag validators with a plain message ("must be a number > 0, not 0");
 // CLI11's PositiveNumber / NonNegativeNumber name a range up to 1.8e308.

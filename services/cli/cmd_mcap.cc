@@ -1,7 +1,6 @@
 // rockex-cli-requires: rockex_recording
 // `rockex mcap info|validate|recover`: look into, check and repair MCAP
 // recordings (common/recording).
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -10,16 +9,11 @@
 #include "recording/mcap_reader.h"
 #include "recording/mcap_recover.h"
 #include "recording/mcap_validate.h"
+#include "recording/stamp_text.h"
 
 namespace {
 
 using namespace rockex::recording;
-
-std::string Seconds(uint64_t ns) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9f", static_cast<double>(ns) * 1e-9);
-  return buf;
-}
 
 int Info(const std::string& path) {
   McapReader reader(path);
@@ -31,9 +25,9 @@ int Info(const std::string& path) {
             << "messages:  " << s.message_count << "\n"
             << "chunks:    " << s.chunk_count << "\n";
   if (s.message_count > 0) {
-    std::cout << "start:     " << s.message_start_time_ns << " ns (" << Seconds(s.message_start_time_ns) << " s)\n"
-              << "end:       " << s.message_end_time_ns << " ns (" << Seconds(s.message_end_time_ns) << " s)\n"
-              << "duration:  " << Seconds(s.message_end_time_ns - s.message_start_time_ns) << " s\n";
+    std::cout << "start:     " << s.message_start_time_ns << " ns (" << SecondsText(s.message_start_time_ns) << " s)\n"
+              << "end:       " << s.message_end_time_ns << " ns (" << SecondsText(s.message_end_time_ns) << " s)\n"
+              << "duration:  " << SecondsText(s.message_end_time_ns - s.message_start_time_ns) << " s\n";
   }
   std::cout << "schemas:   " << reader.schemas().size() << "\n";
   for (const auto& [id, schema] : reader.schemas()) {

@@ -88,10 +88,17 @@ int Run(const Options& o, const util::CommonOptions& common) {
 
   dds::Participant p(common.domain, common.dds_config);
   dds::Writer<rockex_RockPose> writer(p, dds::RigPartition(common.rig), dds::profile::Sensor());
-  spdlog::info("listening on {}:{}{}{} (NatNet {}), body id {}, calibration {}", o.bind_address,
-               receiver->local_port(), o.multicast_group.empty() ? "" : ", multicast ", o.multicast_group,
-               natnet::ToString(cfg.version), cfg.body_id,
-               o.calibration_file.empty() ? "identity" : o.calibration_file);
+  // Say what is applied, not only where it came from: without --calibration
+  // that is Motive's Y-up preset, not the identity.
+  const auto& q = cfg.calibration.rotation();
+  const auto& t = cfg.calibration.translation_m();
+  spdlog::info("listening on {}:{}{}{} (NatNet {}), body id {}, calibration {}: rotation_wxyz {:.6g} {:.6g} {:.6g} "
+               "{:.6g}, translation_m {:.6g} {:.6g} {:.6g}",
+               o.bind_address, receiver->local_port(), o.multicast_group.empty() ? "" : ", multicast ",
+               o.multicast_group, natnet::ToString(cfg.version), cfg.body_id,
+               o.calibration_file.empty() ? "motive_y_up (default: world x = mocap x, z = mocap y, y = -mocap z)"
+                                          : o.calibration_file,
+               q.w(), q.x(), q.y(), q.z(), t.x(), t.y(), t.z());
   // The test harness and scripts wait for this line (the port is known now).
   std::printf("listening %u\n", static_cast<unsigned>(receiver->local_port()));
   std::fflush(stdout);

@@ -190,5 +190,33 @@ TEST(ModelFileTest, MissingFileIsAnError) {
   EXPECT_THROW(LoadModelFile("/nonexistent/dir/model.pb"), ModelFileError);
 }
 
+// A directory is named as one, not read as an empty model file.
+TEST(ModelFileTest, ADirectoryIsNamedAsOne) {
+  try {
+    LoadModelFile(::testing::TempDir());
+    ADD_FAILURE() << "a directory loaded";
+  } catch (const ModelFileError& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).find("empty"), std::string::npos) << e.what();
+  }
+}
+
+// A string from the file (the kernel name) is quoted short and escaped.
+TEST(ModelFileTest, StringsFromTheFileAreQuotedShortAndEscaped) {
+  const Sealed sealed(SerializeModel(*MakeModel(), Provenance()));
+  rockex::model::ModelBody b = sealed.body;
+  b.set_kernel("\x1b]0;pwned\x07" + std::string(100000, 'k'));
+  try {
+    ParseModel(sealed.Reseal(b));
+    ADD_FAILURE() << "parsed";
+  } catch (const ModelFileError& e) {
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 200u) << what.substr(0, 300);
+    EXPECT_NE(what.find("kernel '\\x1b]0;pwned\\x07kkk"), std::string::npos) << what;
+    EXPECT_NE(what.find("(100010 bytes)"), std::string::npos) << what;
+    for (const char c : what) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << static_cast<int>(c);
+  }
+}
+
 }  // namespace
 }  // namespace rockex::gp

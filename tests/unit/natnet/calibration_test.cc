@@ -144,5 +144,30 @@ TEST(CalibrationConfig, FormatParsesBackAndFilesLoad) {
   EXPECT_THROW(LoadCalibrationFile(path), std::invalid_argument);
 }
 
+// A directory is refused by name, not read as an empty file (the identity).
+TEST(CalibrationConfig, ADirectoryIsRefused) {
+  try {
+    LoadCalibrationFile(::testing::TempDir());
+    FAIL() << "a directory loaded";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+  }
+}
+
+// A key read from the file is quoted short and escaped: no control byte reaches the terminal.
+TEST(CalibrationConfig, AnUnknownKeyIsQuotedShortAndEscaped) {
+  const std::string key = "\x1b[2J" + std::string(10000, 'k');
+  try {
+    ParseCalibration(key + " = 1\n");
+    FAIL() << "parsed";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_LT(what.size(), 200u) << what.substr(0, 300);
+    EXPECT_NE(what.find("unknown key '\\x1b[2Jkkk"), std::string::npos) << what;
+    EXPECT_NE(what.find("(10004 bytes)"), std::string::npos) << what;
+    for (const char c : what) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << static_cast<int>(c);
+  }
+}
+
 }  // namespace
 }  // namespace rockex::natnet

@@ -10,3 +10,4 @@ target_compile_definitions(recording_mcap_npm_reference_test PRIVATE ROCKEX_TEST
 rockex_test(NAME recording_rotating_writer_test SOURCES rotating_writer_test.cc DEPS rockex_recording)
 # Without node the test skips (GTEST_SKIP): make ctest report it as skipped, not passed.
 set_tests_properties(recording_mcap_npm_reference_test PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+rockex_test(NAME recording_stamp_text_test SOURCES stamp_text_test.cc DEPS rockex_recording)

@@ -53,6 +53,41 @@ TEST(DatasetTest, RoundTripIsExact) {
   EXPECT_EQ(back.rock_id, d.rock_id);
 }
 
+// A 20 MB header line gives a short error line; a binary file no control byte.
+TEST(DatasetTest, ErrorsQuoteAShortEscapedPrefix) {
+  std::string why;
+  EXPECT_EQ(ErrorLine(std::string(20'000'000, 'h') + "\n" + kRow + "\n", &why), 1);
+  EXPECT_LT(why.size(), 300u) << why.substr(0, 400);
+  EXPECT_NE(why.find("wrong header 'hhhh"), std::string::npos) << why;
+  EXPECT_NE(why.find("(20000000 bytes)"), std::string::npos) << why;
+  EXPECT_NE(why.find("expected '" + kHeader + "'"), std::string::npos) << why;
+
+  std::string binary;
+  for (int i = 0; i < 100000; ++i) binary += static_cast<char>((i * 131 + 7) & 0xff);
+  EXPECT_GE(ErrorLine(binary, &why), 1);
+  EXPECT_LT(why.size(), 300u);
+  for (const char c : why) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << static_cast<int>(c);
+
+  const std::string cell(5'000'000, '9');
+  EXPECT_EQ(ErrorLine(kHeader + "\n-0.1,0.02,0.1,0.5,0.08,0.3,0.015,-0.05,0.004,0.001," + cell + "x\n", &why), 2);
+  EXPECT_LT(why.size(), 300u) << why.substr(0, 400);
+  EXPECT_NE(why.find("(5000001 bytes) is not a number"), std::string::npos) << why;
+}
+
+// A directory is named as one, not read as an empty file ("no header").
+TEST(DatasetTest, ADirectoryIsNamedAsOne) {
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  for (auto read : {+[](const std::string& p) { ReadDataset(p); }, +[](const std::string& p) { ReadInputs(p); }}) {
+    try {
+      read(dir);
+      ADD_FAILURE() << "a directory was read";
+    } catch (const DatasetError& e) {
+      EXPECT_NE(std::string(e.what()).find("is a directory"), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find("no header"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(DatasetTest, RejectionsNameTheLine) {
   std::string why;
   EXPECT_EQ(ErrorLine("x_rb,z_rb\n" + kRow + "\n", &why), 1);

@@ -1,5 +1,7 @@
 // Tests of the flag validators: a plain one-line reason for a value that is
-// not a number, not finite, or on the wrong side of 0; good values pass.
+// not a number, not finite, or on the wrong side of 0; good values pass. And
+// of the unknown-subcommand scan: the misspelt word is found past the common
+// flags and their values, and Parse names it with the nearest command.
 #include "util/cli.h"
 
 #include <gtest/gtest.h>
@@ -43,6 +45,49 @@ TEST(CliValidators, AFlagWithAValidatorFailsParsingWithTheReason) {
   const char* good[] = {"t", "--x", "2.5"};
   app.parse(3, good);
   EXPECT_EQ(x, 2.5);
+}
+
+// An app shaped like `rockex`: common flags, required subcommand.
+struct RockexLikeApp {
+  CLI::App app{"test", "rockex"};
+  CommonOptions common;
+  RockexLikeApp() {
+    app.require_subcommand(1);
+    app.fallthrough();
+    AddCommonOptions(app, common);
+    app.add_flag("--verbose");
+    app.add_subcommand("train", "");
+    app.add_subcommand("topics", "");
+  }
+};
+
+TEST(UnknownSubcommand, FindsTheFirstWordPastFlagsAndTheirValues) {
+  RockexLikeApp r;
+  const char* a[] = {"rockex", "--rig", "train", "--verbose", "trian", "--data", "x"};
+  EXPECT_EQ(UnknownSubcommand(r.app, 7, a), "trian");  // "train" is --rig's value
+  const char* b[] = {"rockex", "--domain=3", "topics"};
+  EXPECT_EQ(UnknownSubcommand(r.app, 3, b), std::nullopt);
+  const char* c[] = {"rockex", "--log-level", "warn"};
+  EXPECT_EQ(UnknownSubcommand(r.app, 3, c), std::nullopt);
+  const char* d[] = {"rockex", "--", "trian"};
+  EXPECT_EQ(UnknownSubcommand(r.app, 3, d), std::nullopt);
+  CLI::App flat{"no subcommands", "t"};
+  EXPECT_EQ(UnknownSubcommand(flat, 3, d + 0), std::nullopt);
+}
+
+TEST(UnknownSubcommand, ParseNamesItAndSuggestsTheNearest) {
+  RockexLikeApp r;
+  const char* argv[] = {"rockex", "trian", "--data", "x.csv"};
+  testing::internal::CaptureStderr();
+  const auto code = Parse(r.app, 4, const_cast<char**>(argv));
+  const std::string err = testing::internal::GetCapturedStderr();
+  EXPECT_EQ(code, kUsageError);
+  EXPECT_EQ(err, "rockex: error: unknown command 'trian'; did you mean 'train'? (see --help)\n");
+  RockexLikeApp r2;
+  const char* far[] = {"rockex", "xyzzy"};
+  testing::internal::CaptureStderr();
+  EXPECT_EQ(Parse(r2.app, 2, const_cast<char**>(far)), kUsageError);
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "rockex: error: unknown command 'xyzzy' (see --help)\n");
 }
 
 }  // namespace
