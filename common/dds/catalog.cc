@@ -15,30 +15,40 @@ class TypedJsonReader final : public JsonReader {
     return out;
   }
   dds_entity_t condition() const override { return reader_.condition(); }
+  dds_entity_t reader() const override { return reader_.get(); }
 
  private:
   Reader<T> reader_;
 };
 
 template <class T>
-TopicEntry Entry(bool model, const char* idl_file) {
+TopicEntry Entry(bool model, const char* idl_file, WriterProfile profile) {
   return TopicEntry{TopicTraits<T>::kTopic, TopicTraits<T>::kTypeName, model, TopicTraits<T>::Descriptor(), idl_file,
-                    [](const Participant& p, const std::string& partition, const Qos& qos) {
+                    profile, [](const Participant& p, const std::string& partition, const Qos& qos) {
                       return std::unique_ptr<JsonReader>(new TypedJsonReader<T>(p, partition, qos));
                     }};
 }
 }  // namespace
 
 const std::vector<TopicEntry>& Catalog() {
+  using P = WriterProfile;
   static const std::vector<TopicEntry> entries = {
-      Entry<rockex_RockPose>(false, "rig"),        Entry<rockex_BucketState>(false, "rig"),
-      Entry<rockex_BucketCommand>(false, "rig"),   Entry<rockex_ArmSetpoint>(false, "rig"),
-      Entry<rockex_ArmFeedback>(false, "rig"),     Entry<rockex_GroundTruth>(false, "rig"),
-      Entry<rockex_EpisodeEvent>(false, "rig"),    Entry<rockex_RockEstimate>(false, "estimation"),
-      Entry<rockex_ControllerState>(false, "estimation"), Entry<rockex_SimResetRequest>(false, "rig"),
-      Entry<rockex_SimResetReply>(false, "rig"),   Entry<rockex_ModelStatus>(true, "model"),
-      Entry<rockex_PredictRequest>(true, "model"),   Entry<rockex_PredictReply>(true, "model"),
-      Entry<rockex_ModelReloadRequest>(true, "model"), Entry<rockex_ModelReloadReply>(true, "model"),
+      Entry<rockex_RockPose>(false, "rig", P::kSensor),
+      Entry<rockex_BucketState>(false, "rig", P::kSensor),
+      Entry<rockex_BucketCommand>(false, "rig", P::kCommand),
+      Entry<rockex_ArmSetpoint>(false, "rig", P::kCommand),
+      Entry<rockex_ArmFeedback>(false, "rig", P::kSensor),
+      Entry<rockex_GroundTruth>(false, "rig", P::kSensor),
+      Entry<rockex_EpisodeEvent>(false, "rig", P::kStatus),
+      Entry<rockex_RockEstimate>(false, "estimation", P::kStatus),
+      Entry<rockex_ControllerState>(false, "estimation", P::kStatus),
+      Entry<rockex_SimResetRequest>(false, "rig", P::kRpcRequest),
+      Entry<rockex_SimResetReply>(false, "rig", P::kRpcReply),
+      Entry<rockex_ModelStatus>(true, "model", P::kStatus),
+      Entry<rockex_PredictRequest>(true, "model", P::kRpcRequest),
+      Entry<rockex_PredictReply>(true, "model", P::kRpcReply),
+      Entry<rockex_ModelReloadRequest>(true, "model", P::kRpcRequest),
+      Entry<rockex_ModelReloadReply>(true, "model", P::kRpcReply),
   };
   return entries;
 }
@@ -48,6 +58,17 @@ const TopicEntry* FindTopic(const std::string& topic) {
     if (e.topic == topic) return &e;
   }
   return nullptr;
+}
+
+Qos ReaderQos(const TopicEntry& entry, int32_t depth, bool history) {
+  Qos q;
+  q.Reliable().KeepLast(depth);
+  if (history && entry.writer_profile == WriterProfile::kStatus) {
+    q.TransientLocal(depth);
+  } else {
+    q.Volatile();
+  }
+  return q;
 }
 
 }  // namespace rockex::dds

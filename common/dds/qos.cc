@@ -46,6 +46,45 @@ Qos& Qos::ResourceLimits(int32_t max_samples, int32_t max_instances, int32_t max
   return *this;
 }
 
+std::string QosPolicyName(dds_qos_policy_id_t id) {
+  switch (id) {
+    case DDS_USERDATA_QOS_POLICY_ID: return "USER_DATA";
+    case DDS_DURABILITY_QOS_POLICY_ID: return "DURABILITY";
+    case DDS_PRESENTATION_QOS_POLICY_ID: return "PRESENTATION";
+    case DDS_DEADLINE_QOS_POLICY_ID: return "DEADLINE";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "LATENCY_BUDGET";
+    case DDS_OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
+    case DDS_OWNERSHIPSTRENGTH_QOS_POLICY_ID: return "OWNERSHIP_STRENGTH";
+    case DDS_LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
+    case DDS_TIMEBASEDFILTER_QOS_POLICY_ID: return "TIME_BASED_FILTER";
+    case DDS_PARTITION_QOS_POLICY_ID: return "PARTITION";
+    case DDS_RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
+    case DDS_HISTORY_QOS_POLICY_ID: return "HISTORY";
+    case DDS_RESOURCELIMITS_QOS_POLICY_ID: return "RESOURCE_LIMITS";
+    case DDS_ENTITYFACTORY_QOS_POLICY_ID: return "ENTITY_FACTORY";
+    case DDS_WRITERDATALIFECYCLE_QOS_POLICY_ID: return "WRITER_DATA_LIFECYCLE";
+    case DDS_READERDATALIFECYCLE_QOS_POLICY_ID: return "READER_DATA_LIFECYCLE";
+    case DDS_TOPICDATA_QOS_POLICY_ID: return "TOPIC_DATA";
+    case DDS_GROUPDATA_QOS_POLICY_ID: return "GROUP_DATA";
+    case DDS_TRANSPORTPRIORITY_QOS_POLICY_ID: return "TRANSPORT_PRIORITY";
+    case DDS_LIFESPAN_QOS_POLICY_ID: return "LIFESPAN";
+    case DDS_DURABILITYSERVICE_QOS_POLICY_ID: return "DURABILITY_SERVICE";
+    case DDS_PROPERTY_QOS_POLICY_ID: return "PROPERTY";
+    case DDS_TYPE_CONSISTENCY_ENFORCEMENT_QOS_POLICY_ID: return "TYPE_CONSISTENCY_ENFORCEMENT";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
+    default: return "policy " + std::to_string(static_cast<int>(id));
+  }
+}
+
+std::optional<IncompatibleQos> NewRequestedIncompatibleQos(dds_entity_t reader) {
+  dds_requested_incompatible_qos_status_t st{};
+  if (dds_get_requested_incompatible_qos_status(reader, &st) != DDS_RETCODE_OK || st.total_count_change == 0) {
+    return std::nullopt;
+  }
+  return IncompatibleQos{st.total_count, QosPolicyName(static_cast<dds_qos_policy_id_t>(st.last_policy_id))};
+}
+
 namespace profile {
 Qos Sensor(int32_t depth) {
   Qos q;

@@ -5,6 +5,7 @@
 #include <dds/dds.h>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 namespace rockex::dds {
@@ -36,6 +37,20 @@ class Qos {
  private:
   dds_qos_t* qos_;
 };
+
+// The name of a QoS policy as DDS spells it ("DURABILITY", "RELIABILITY",
+// ...), e.g. for dds_get_requested_incompatible_qos_status's last_policy_id;
+// "policy <id>" for an id it does not know.
+std::string QosPolicyName(dds_qos_policy_id_t id);
+
+// A writer that a reader found but cannot match because of its QoS.
+struct IncompatibleQos {
+  uint32_t total_count = 0;  // incompatible writers seen so far
+  std::string last_policy;   // QosPolicyName of the last one's offending policy
+};
+// Reads (and so resets) `reader`'s requested-incompatible-QoS status: the
+// latest mismatch when a writer was refused since the last call, else nullopt.
+std::optional<IncompatibleQos> NewRequestedIncompatibleQos(dds_entity_t reader);
 
 namespace profile {
 // Sensor streams (RockPose, BucketState, GroundTruth, ArmFeedback): reliable,

@@ -1,12 +1,16 @@
 // rockex-cli-requires: rockex_dds
 // `rockex topics`: the rockex topics and partitions seen on the domain, with
-// their writers and readers, as `ros2 topic list -v` does.
+// their writers and readers, as `ros2 topic list -v` does; and the pairs of
+// them that can never match because the reader asks for more durability or
+// reliability than the writer offers (one note line each).
 #include <dds/dds.h>
 
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -23,11 +27,50 @@ struct TopicsOptions {
   bool all = false;
 };
 
+// The QoS of one endpoint that decides whether a reader and a writer match
+// (DDS request/offer: the reader may ask for no more than the writer offers).
+struct EndpointQos {
+  dds_durability_kind_t durability = DDS_DURABILITY_VOLATILE;
+  dds_reliability_kind_t reliability = DDS_RELIABILITY_BEST_EFFORT;
+};
+
 struct Seen {
   std::string type;
   int writers = 0;
   int readers = 0;
+  std::vector<EndpointQos> writer_qos, reader_qos;
 };
+
+const char* DurabilityName(dds_durability_kind_t k) {
+  switch (k) {
+    case DDS_DURABILITY_VOLATILE: return "volatile";
+    case DDS_DURABILITY_TRANSIENT_LOCAL: return "transient-local";
+    case DDS_DURABILITY_TRANSIENT: return "transient";
+    case DDS_DURABILITY_PERSISTENT: return "persistent";
+  }
+  return "?";
+}
+
+// Reader/writer pairs of `s` that never match, as "<n> reader(s) ... " notes.
+std::vector<std::string> Mismatches(const Seen& s) {
+  std::map<std::string, int> notes;
+  for (const auto& r : s.reader_qos) {
+    for (const auto& w : s.writer_qos) {
+      if (r.durability > w.durability) {
+        ++notes[std::string("a reader asks for ") + DurabilityName(r.durability) + " DURABILITY, a writer offers " +
+                DurabilityName(w.durability)];
+      } else if (r.reliability == DDS_RELIABILITY_RELIABLE && w.reliability != DDS_RELIABILITY_RELIABLE) {
+        ++notes["a reader asks for reliable RELIABILITY, a writer offers best-effort"];
+      }
+    }
+  }
+  std::vector<std::string> out;
+  for (const auto& [note, pairs] : notes) {
+    out.push_back(note + " (" + std::to_string(pairs) +
+                  (pairs == 1 ? " pair that never matches)" : " pairs that never match)"));
+  }
+  return out;
+}
 
 void Collect(dds_entity_t reader, bool is_writer, std::map<std::pair<std::string, std::string>, Seen>& seen,
              dds_entity_t participant, bool all) {
@@ -53,10 +96,17 @@ void Collect(dds_entity_t reader, bool is_writer, std::map<std::pair<std::string
       dds_free(ps);
     }
     if (parts.empty()) parts.emplace_back("");
+    EndpointQos q;
+    if (ep->qos) {
+      dds_qget_durability(ep->qos, &q.durability);
+      dds_duration_t blocking = 0;
+      dds_qget_reliability(ep->qos, &q.reliability, &blocking);
+    }
     for (const auto& part : parts) {
       Seen& s = seen[{ep->topic_name, part}];
       s.type = type;
       (is_writer ? s.writers : s.readers) += 1;
+      (is_writer ? s.writer_qos : s.reader_qos).push_back(q);
     }
   }
   if (n > 0) dds_return_loan(reader, samples, n);
@@ -75,8 +125,11 @@ int RunTopics(const TopicsOptions& o, const util::CommonOptions& common) {
   if (o.json) {
     nlohmann::json j = nlohmann::json::array();
     for (const auto& [key, s] : seen) {
-      j.push_back({{"topic", key.first}, {"partition", key.second}, {"type", s.type}, {"writers", s.writers},
-                   {"readers", s.readers}});
+      nlohmann::json entry{{"topic", key.first}, {"partition", key.second}, {"type", s.type},
+                           {"writers", s.writers}, {"readers", s.readers}};
+      const auto bad = Mismatches(s);
+      if (!bad.empty()) entry["qos_mismatch"] = bad;
+      j.push_back(entry);
     }
     std::cout << j.dump() << "\n";
     return 0;
@@ -86,6 +139,11 @@ int RunTopics(const TopicsOptions& o, const util::CommonOptions& common) {
   for (const auto& [key, s] : seen) {
     std::cout << std::left << std::setw(20) << key.first << std::setw(16) << key.second << std::setw(28) << s.type
               << std::setw(8) << s.writers << s.readers << "\n";
+  }
+  for (const auto& [key, s] : seen) {
+    for (const auto& note : Mismatches(s)) {
+      std::cout << "qos mismatch: " << key.first << " in '" << key.second << "': " << note << "\n";
+    }
   }
   return 0;
 }
