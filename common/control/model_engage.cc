@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "rig/features.h"
+
 namespace rockex::control {
 
 ModelEngagePolicy::ModelEngagePolicy(CaptureOptimizer& optimizer, ModelEngageConfig config)
@@ -45,10 +47,9 @@ EngageOutcome ModelEngagePolicy::Step(const ControllerInputs& in, int) {
     out.optimization = std::move(opt);
     return out;
   }
-  const double phi = opt.u(ukf::kPhi), dl = opt.u(ukf::kDlB);
+  const rig::BucketMotion m = rig::ToMotion({opt.u(ukf::kPhi), opt.u(ukf::kDlB), opt.u(ukf::kDthetaB)});
   out.kind = EngageOutcome::Kind::kMove;
-  out.move = {MoveKind::kRelative, dl * std::cos(phi), dl * std::sin(phi), opt.u(ukf::kDthetaB),
-              config_.step_duration_s};
+  out.move = {MoveKind::kRelative, m.dx_b_m, m.dz_b_m, m.dtheta_b_rad, config_.step_duration_s};
   std::snprintf(buf, sizeof buf, "engage: argmin J = %.3g m^2", opt.cost);
   out.reason = buf;
   out.optimization = std::move(opt);

@@ -9,6 +9,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "rig/features.h"
+
 namespace rockex::control {
 
 namespace {
@@ -131,7 +133,10 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
   // gradient, no Gauss-Newton Hessian): half the model's work per point.
   auto evaluate = [&](const Eigen::MatrixXd& us, std::vector<Point>& out, bool gradient) -> bool {
     inputs.resize(us.rows(), gp::kInputDim);
-    for (Eigen::Index i = 0; i < us.rows(); ++i) inputs.row(i) << x_query.transpose(), us.row(i);
+    for (Eigen::Index i = 0; i < us.rows(); ++i) {
+      const rig::BucketAction a = rig::CanonicalAction({us(i, ukf::kPhi), us(i, ukf::kDlB), us(i, ukf::kDthetaB)});
+      inputs.row(i) << x_query.transpose(), a.phi_rad, a.dL_b_m, a.dtheta_b_rad;
+    }
     ++result.predict_calls;
     ++total_predict_calls_;
     result.evaluations += static_cast<int>(us.rows());
@@ -289,6 +294,8 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
   result.ok = true;
   result.error.clear();
   result.u = best.u;
+  // Report the command as scored (phi 0 when dL_b is 0).
+  result.u(ukf::kPhi) = rig::CanonicalAction({best.u(ukf::kPhi), best.u(ukf::kDlB), best.u(ukf::kDthetaB)}).phi_rad;
   result.cost = best.cost;
   result.predicted_mean = best.mean;
   result.predicted_variance = best.variance;

@@ -76,6 +76,35 @@ const char* ToString(rockex_ControllerStage v) {
   return "?";
 }
 
+const char* ToString(rockex_DecisionNote v) {
+  switch (v) {
+    case rockex_DECISION_CONTROLLER: return "DECISION_CONTROLLER";
+    case rockex_DECISION_SYNC: return "DECISION_SYNC";
+    case rockex_DECISION_STALE_ESTIMATE: return "DECISION_STALE_ESTIMATE";
+    case rockex_DECISION_NO_ESTIMATE: return "DECISION_NO_ESTIMATE";
+    case rockex_DECISION_BUCKET_SILENT: return "DECISION_BUCKET_SILENT";
+    case rockex_DECISION_ARM_FAULT: return "DECISION_ARM_FAULT";
+    case rockex_DECISION_EPISODE_END: return "DECISION_EPISODE_END";
+  }
+  return "?";
+}
+const char* ToString(rockex_EstimateNote v) {
+  switch (v) {
+    case rockex_ESTIMATE_UPDATED: return "ESTIMATE_UPDATED";
+    case rockex_ESTIMATE_INITIALISED: return "ESTIMATE_INITIALISED";
+    case rockex_ESTIMATE_NOT_INITIALISED: return "ESTIMATE_NOT_INITIALISED";
+    case rockex_ESTIMATE_BEFORE_BEGIN: return "ESTIMATE_BEFORE_BEGIN";
+    case rockex_ESTIMATE_NO_POSE: return "ESTIMATE_NO_POSE";
+    case rockex_ESTIMATE_TRACKING_LOST: return "ESTIMATE_TRACKING_LOST";
+    case rockex_ESTIMATE_GATED: return "ESTIMATE_GATED";
+    case rockex_ESTIMATE_OUTSIDE_DOMAIN: return "ESTIMATE_OUTSIDE_DOMAIN";
+    case rockex_ESTIMATE_MOTION_UNKNOWN: return "ESTIMATE_MOTION_UNKNOWN";
+    case rockex_ESTIMATE_PREDICT_FAILED: return "ESTIMATE_PREDICT_FAILED";
+    case rockex_ESTIMATE_UPDATE_FAILED: return "ESTIMATE_UPDATE_FAILED";
+  }
+  return "?";
+}
+
 json ToJson(const rockex_RockPose& s) {
   json j;
   F(body_id); F(stamp_ns); F(frame_number); F(x_m); F(z_m); F(theta_rad); F(mean_error_m); F(tracking_valid);
@@ -105,7 +134,7 @@ json ToJson(const rockex_ArmFeedback& s) {
 json ToJson(const rockex_GroundTruth& s) {
   json j;
   F(stamp_ns); F(episode); F(rock_x_m); F(rock_z_m); F(rock_theta_rad); F(rock_length_m); F(bucket_x_m);
-  F(bucket_z_m); F(bucket_theta_rad); F(rock_in_bucket); F(rock_clearance_m);
+  F(bucket_z_m); F(bucket_theta_rad); F(rock_in_bucket); F(rock_clearance_m); F(at_rest);
   return j;
 }
 json ToJson(const rockex_EpisodeEvent& s) {
@@ -128,13 +157,13 @@ json ToJson(const rockex_SimResetReply& s) {
 json ToJson(const rockex_RockEstimate& s) {
   json j;
   F(stamp_ns); F(step); F(command_id); A(mean); A(covariance); A(innovation); F(nis); F(updated); F(stale);
-  S(model_server_id); F(model_version); S(reason);
+  S(model_server_id); F(model_version); S(reason); E(note); F(command_seen);
   return j;
 }
 json ToJson(const rockex_ControllerState& s) {
   json j;
   F(stamp_ns); F(episode); E(stage); F(step); F(command_id); F(phi_rad); F(dl_m); F(dtheta_rad);
-  A(predicted_mean); A(predicted_variance); F(cost); F(r_r_m); F(round_trips); S(reason);
+  A(predicted_mean); A(predicted_variance); F(cost); F(r_r_m); F(round_trips); S(reason); E(note);
   return j;
 }
 json ToJson(const rockex_ModelStatus& s) {

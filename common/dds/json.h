@@ -33,5 +33,7 @@ const char* ToString(rockex_CommandKind v);
 const char* ToString(rockex_EpisodeEventKind v);
 const char* ToString(rockex_SoilCondition v);
 const char* ToString(rockex_ControllerStage v);
+const char* ToString(rockex_EstimateNote v);
+const char* ToString(rockex_DecisionNote v);
 
 }  // namespace rockex::dds

@@ -7,13 +7,6 @@
 
 namespace rockex::rig {
 
-double WrapAngle(double angle_rad) {
-  constexpr double kPi = std::numbers::pi;
-  double a = std::remainder(angle_rad, 2.0 * kPi);  // in [-pi, pi]
-  if (a <= -kPi) a += 2.0 * kPi;
-  return a;
-}
-
 BucketAction ToAction(const BucketMotion& motion) {
   BucketAction a;
   a.dL_b_m = std::hypot(motion.dx_b_m, motion.dz_b_m);
@@ -25,6 +18,13 @@ BucketAction ToAction(const BucketMotion& motion) {
 BucketMotion ToMotion(const BucketAction& action) {
   if (!(action.dL_b_m >= 0.0)) throw std::invalid_argument("ToMotion: dL_b must be >= 0");
   return {action.dL_b_m * std::cos(action.phi_rad), action.dL_b_m * std::sin(action.phi_rad), action.dtheta_b_rad};
+}
+
+BucketAction CanonicalAction(const BucketAction& action) {
+  if (!(action.dL_b_m >= 0.0)) throw std::invalid_argument("CanonicalAction: dL_b must be >= 0");
+  BucketAction a = action;
+  a.phi_rad = a.dL_b_m > 0.0 ? WrapAngle(a.phi_rad) : 0.0;
+  return a;
 }
 
 InputVector BuildInput(const StateVector& state, const BucketAction& action) {

@@ -6,6 +6,7 @@
 #include <Eigen/Core>
 
 #include "gp/predictor.h"
+#include "util/angle.h"
 
 namespace rockex::rig {
 
@@ -30,13 +31,21 @@ struct BucketAction {
   double dtheta_b_rad = 0.0;
 };
 
-// Wraps an angle to (-pi, pi]. Precondition: finite (NaN stays NaN).
-double WrapAngle(double angle_rad);
+// The project's one wrap, to (-pi, pi] (util/angle.h).
+using util::WrapAngle;
 
 // eq. 7 and its inverse (dx_b = dL_b cos phi, dz_b = dL_b sin phi).
 // ToMotion throws std::invalid_argument if dL_b < 0.
 BucketAction ToAction(const BucketMotion& motion);
 BucketMotion ToMotion(const BucketAction& action);
+
+// The action as the model sees it once it has been sent as a motion:
+// ToAction(ToMotion(a)) up to rounding. phi is undefined when the bucket does
+// not translate; it is then 0, the value the estimator and the datasets give
+// such a step. A controller scores this, not its raw (phi, dL_b): at
+// dL_b = 0 a raw phi would ask the GP about an input the estimator never
+// feeds it. Throws std::invalid_argument if dL_b < 0.
+BucketAction CanonicalAction(const BucketAction& action);
 
 // xi = [x_rb, z_rb, theta_r, theta_b, lambda_r, phi, dL_b, dtheta_b] (eq. 6).
 InputVector BuildInput(const StateVector& state, const BucketAction& action);

@@ -6,13 +6,6 @@
 
 namespace rockex::ukf {
 
-double WrapAngle(double angle_rad) {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  double wrapped = std::fmod(angle_rad + std::numbers::pi, kTwoPi);
-  if (wrapped < 0.0) wrapped += kTwoPi;
-  return wrapped - std::numbers::pi;
-}
-
 Eigen::VectorXd WeightedMean(const Eigen::MatrixXd& points, const Eigen::VectorXd& weights,
                              const std::vector<int>& angle_rows) {
   const Eigen::Index m = points.cols();

@@ -10,7 +10,7 @@
 //           nu = z - z^,  x+ = x- + K nu,  P+ = P- - K S K^T,
 //           NIS = nu^T S^-1 nu  (chi-square with dim(z) dof when consistent).
 // Rows listed as angles (state or measurement) use wrapped residuals and
-// circular means (see angles.h); their means are kept in [-pi, pi).
+// circular means (see angles.h); their means are kept in (-pi, pi].
 // Covariances are symmetrised after every operation. On any failure the
 // filter state is left exactly as before the call (strong guarantee).
 #pragma once

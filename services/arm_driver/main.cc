@@ -21,6 +21,7 @@
 #include "services/arm_driver/sim_backend.h"
 #include "util/cli.h"
 #include "util/logging.h"
+#include "util/ready.h"
 
 namespace {
 using namespace rockex;
@@ -121,6 +122,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
 
   auto last_query = Clock::time_point{};
   bool shutting_down = false;
+  bool announced = false;
   Clock::time_point shutdown_deadline;
   uint64_t setpoints = 0;
   const auto t_start = Clock::now();
@@ -170,6 +172,10 @@ int Run(const Options& o, const util::CommonOptions& common) {
       feedback = backend->Receive(std::chrono::nanoseconds(0));
     }
     for (const auto& f : feedback) core.OnFeedback(f);
+    if (!announced && core.ready()) {
+      announced = true;
+      util::AnnounceReady("arm_driver");
+    }
     for (const auto& s : core.TakeStates()) publish(s);
     if (!core.busy() && core.ready() &&
         Clock::now() - last_publish > std::chrono::duration<double>(o.idle_state_period_s)) {

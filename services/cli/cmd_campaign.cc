@@ -7,12 +7,14 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "campaign/plan.h"
+#include "campaign/trial_record.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 #include "cli/rig_stack.h"
@@ -51,6 +53,7 @@ struct CampaignOptions {
   // trials until the step limit). 0.13 m: inside the range the scoop takes.
   double capture_radius_m = 0.13;
   std::vector<std::string> optimizer_args;  // passed through to rockex-optimizer
+  bool stop_on_fault = false;  // a dead service ends the campaign instead of aborting one trial
 };
 
 struct TrialResult {
@@ -66,12 +69,9 @@ struct TrialResult {
   double wall_s = 0;
   std::string reason;
   bool reset_failed = false;  // the trial never started: a setup problem, not a capture failure
-  struct TruthPoint {
-    double t_s;
-    std::string stage;
-    rockex_GroundTruth truth;
-  };
-  std::vector<TruthPoint> trajectory;  // ground truth every >= 50 ms, for Fig. 8
+  std::string aborted;        // the service that died during the trial ("": none)
+  campaign::TrialCounters counters;
+  std::vector<campaign::TrajectoryPoint> trajectory;  // Fig. 8
 };
 
 // Before a reset the rig must be at rest: the controller's episode ended
@@ -139,18 +139,45 @@ bool QuiesceRig(uint32_t episode, dds::Writer<rockex_EpisodeEvent>& events, dds:
   return false;
 }
 
-TrialResult RunTrial(const campaign::TrialScenario& sc,
-                     double timeout_s, dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply>& reset,
-                     dds::Reader<rockex_ControllerState>& controller, dds::Reader<rockex_GroundTruth>& truth,
-                     dds::Reader<rockex_RockEstimate>& estimate, dds::Writer<rockex_EpisodeEvent>& events) {
+// The campaign's view of the rig: readers deep enough that a campaign
+// process stalled by a busy machine loses nothing of a trial (a sample
+// pushed out of a keep-last history would change its record).
+struct RigLink {
+  explicit RigLink(dds::Participant& p, const std::string& part)
+      : reset(p, part),
+        controller(p, part, dds::profile::Status(4096)),
+        truth(p, part, dds::profile::Sensor(8192)),
+        estimate(p, part, dds::profile::Status(4096)),
+        events(p, part, dds::profile::Status(4)),
+        commands(p, part, dds::profile::Command()),
+        bucket(p, part, dds::profile::Sensor(256)) {}
+  dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply> reset;
+  dds::Reader<rockex_ControllerState> controller;
+  dds::Reader<rockex_GroundTruth> truth;
+  dds::Reader<rockex_RockEstimate> estimate;
+  dds::Writer<rockex_EpisodeEvent> events;
+  dds::Writer<rockex_BucketCommand> commands;
+  dds::Reader<rockex_BucketState> bucket;
+  // The campaign's own commands (quiesce STOPs) in a range of their own, so
+  // that their ids never collide with the optimizer's in the estimator.
+  uint64_t next_command_id = uint64_t{1} << 40;
+};
+
+// One trial: reset to the scenario, wait for the controller's last decision
+// and then for what its record needs (campaign::TrialRecord: all by rig
+// stamps), or give up at the timeout. `dead` names a service that died
+// (checked every 200 ms): the trial is then aborted, not judged.
+TrialResult RunTrial(const campaign::TrialScenario& sc, double timeout_s, RigLink& rig,
+                     const std::function<std::string()>& dead) {
   TrialResult r;
   r.scenario = sc;
   const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   const uint32_t episode = static_cast<uint32_t>(sc.trial + 1);
   // Drop what earlier trials left behind.
-  controller.Take(1024);
-  truth.Take(1024);
-  estimate.Take(1024);
+  rig.controller.Take(4096);
+  rig.truth.Take(8192);
+  rig.estimate.Take(4096);
 
   dds::Owned<rockex_SimResetRequest> rq;
   rq->episode = episode;
@@ -159,59 +186,61 @@ TrialResult RunTrial(const campaign::TrialScenario& sc,
   rq->seed = sc.seed;
   rq->rock_x_m = sc.rock_x_m;
   rq->bucket_x_m = rq->bucket_z_m = rq->bucket_theta_rad = std::numeric_limits<double>::quiet_NaN();
-  auto rep = reset.Call(*rq, 120s);
+  auto rep = rig.reset.Call(*rq, 120s);
   if (!rep.ok()) {
+    r.aborted = dead();
     r.reason = "reset failed: " + rep.error;
     r.verdict = {false, r.reason};
-    r.reset_failed = true;
+    r.reset_failed = r.aborted.empty();
     return r;
   }
   r.rock_length_m = rep.reply->rock_length_m;
 
-  bool finished = false, done = false;
-  rockex_GroundTruth last_truth{};
-  bool have_truth = false;
-  int64_t last_kept_ns = 0;
-  auto keep_truth = [&](const rockex_GroundTruth& g) {
-    if (g.episode != episode) return;
-    last_truth = g;
-    have_truth = true;
-    if (!r.trajectory.empty() && g.stamp_ns - last_kept_ns < 50'000'000) return;
-    last_kept_ns = g.stamp_ns;
-    r.trajectory.push_back({std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
-                            r.final_stage, g});
+  campaign::TrialRecord record(episode);
+  auto drain = [&] {
+    for (auto& s : rig.controller.TakeValid(4096)) record.OnDecision(*s);
+    for (auto& e : rig.estimate.TakeValid(4096)) record.OnEstimate(*e);
+    for (auto& g : rig.truth.TakeValid(8192)) record.OnTruth(*g);
   };
-  while (!finished) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    if (elapsed > timeout_s) {
+  // The controller's last decision, then (bounded) the truth and estimate it needs.
+  double complete_by_s = std::numeric_limits<double>::infinity();
+  while (!record.complete()) {
+    if (elapsed_s() > timeout_s) {
       r.reason = "trial timed out";
       break;
     }
-    controller.WaitForData(200ms);
-    for (auto& s : controller.TakeValid()) {
-      if (s->episode != episode) continue;
-      r.steps = static_cast<int>(s->step);
-      r.r_r_m = s->r_r_m;
-      r.final_stage = dds::ToString(s->stage);
-      if (s->stage == rockex_STAGE_DONE || s->stage == rockex_STAGE_FAILED) {
-        finished = true;
-        done = s->stage == rockex_STAGE_DONE;
-        r.reason = s->reason;
-      }
+    if (record.finished() && !std::isfinite(complete_by_s)) complete_by_s = elapsed_s() + 10.0;
+    if (elapsed_s() > complete_by_s) {
+      record.GiveUp();
+      break;
     }
-    for (auto& e : estimate.TakeValid()) r.length_estimate_m = e->mean[4];
-    for (auto& g : truth.TakeValid(1024)) keep_truth(*g);
+    if (r.aborted = dead(); !r.aborted.empty()) break;
+    rig.controller.WaitForData(200ms);
+    drain();
   }
-  // Ground truth after the scoop has settled: the newest sample a moment later.
-  std::this_thread::sleep_for(300ms);
-  for (auto& g : truth.TakeValid(1024)) keep_truth(*g);
-  for (auto& e : estimate.TakeValid()) r.length_estimate_m = e->mean[4];
-  if (have_truth) {
-    r.rock_in_bucket = last_truth.rock_in_bucket;
-    r.clearance_m = last_truth.rock_clearance_m;
+  drain();
+  r.counters = record.counters();
+  r.trajectory = record.Trajectory();
+  r.length_estimate_m = record.length_estimate_m();
+  if (!r.aborted.empty()) {
+    r.reason = "aborted: " + r.aborted + " died during the trial";
+    r.verdict = {false, r.reason};
+  } else if (record.finished()) {
+    const auto& d = record.final_decision();
+    r.steps = static_cast<int>(d.step);
+    r.r_r_m = d.r_r_m;
+    r.final_stage = dds::ToString(d.stage);
+    r.reason = d.reason;
+    const auto truth = record.final_truth();
+    if (truth) {
+      r.rock_in_bucket = truth->rock_in_bucket;
+      r.clearance_m = truth->rock_clearance_m;
+    }
+    r.verdict = truth ? campaign::Judge(record.done(), r.rock_in_bucket, r.clearance_m)
+                      : campaign::Verdict{false, "no ground truth"};
+  } else {
+    r.verdict = campaign::Judge(false, false, 0.0);
   }
-  r.verdict = campaign::Judge(done, r.rock_in_bucket, have_truth ? r.clearance_m : 0.0);
-  if (!have_truth) r.verdict = {false, "no ground truth"};
 
   dds::Owned<rockex_EpisodeEvent> end;
   end->episode = episode;
@@ -220,9 +249,9 @@ TrialResult RunTrial(const campaign::TrialScenario& sc,
   dds::CopyString(end->rock_id, sc.rock_id);
   end->rock_length_m = r.rock_length_m;
   end->seed = sc.seed;
-  dds::CopyString(end->outcome, r.verdict.success ? "success" : "failure");
-  events.Write(*end);
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  dds::CopyString(end->outcome, !r.aborted.empty() ? "aborted" : (r.verdict.success ? "success" : "failure"));
+  rig.events.Write(*end);
+  r.wall_s = elapsed_s();
   return r;
 }
 
@@ -277,48 +306,66 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   }
   dds::Participant p(common.domain, common.dds_config);
   const std::string part = dds::RigPartition(common.rig);
-  dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply> reset(p, part);
-  dds::Reader<rockex_ControllerState> controller(p, part, dds::profile::Status(64));
-  dds::Reader<rockex_GroundTruth> truth(p, part, dds::profile::Sensor(64));
-  dds::Reader<rockex_RockEstimate> estimate(p, part, dds::profile::Status(64));
-  dds::Writer<rockex_EpisodeEvent> events(p, part, dds::profile::Status(4));
-  dds::Writer<rockex_BucketCommand> commands(p, part, dds::profile::Command());
-  dds::Reader<rockex_BucketState> bucket(p, part, dds::profile::Sensor(256));
-  uint64_t next_command_id = 1;
-  if (!reset.WaitForServer(60s)) {
+  RigLink rig(p, part);
+  if (!rig.reset.WaitForServer(60s)) {
     std::fprintf(stderr, "rockex campaign: error: no rig_sim answers resets on %s\n", part.c_str());
     return 1;
   }
+  // A child that exited; with --no-spawn nothing is watched.
+  auto dead = [&]() -> std::string { return stack ? stack->Dead() : std::string(); };
 
   std::ofstream csv(fs::path(o.out) / "trials.csv");
   csv << "trial,condition,controller,rock_id,rock_length_m,seed,rock_x_m,final_stage,steps,r_r_m,"
-         "length_estimate_m,rock_in_bucket,rock_clearance_m,success,reason,wall_s\n";
+         "length_estimate_m,rock_in_bucket,rock_clearance_m,success,aborted,reason,counters,wall_s\n";
   std::ofstream traj(fs::path(o.out) / "trajectories.csv");
   traj << "trial,rock_id,rock_length_m,t_s,stage,bucket_x_m,bucket_z_m,bucket_theta_rad,rock_x_m,rock_z_m,"
           "rock_theta_rad,rock_in_bucket,rock_clearance_m\n";
-  int successes = 0, ran = 0;
+  int successes = 0, ran = 0, aborted = 0, anomalous = 0;
+  std::vector<std::string> aborted_services;
+  // A dead service is restarted before the next trial (or, with
+  // --stop-on-fault, ends the campaign).
+  auto recover = [&](const std::string& who, int trial) -> bool {
+    std::fprintf(stderr, "rockex campaign: %s died during trial %d (see its log)%s\n", who.c_str(), trial + 1,
+                 o.stop_on_fault ? "; stopping (--stop-on-fault)" : "; restarting it");
+    if (o.stop_on_fault || !stack) return false;
+    try {
+      stack->Restart(who);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rockex campaign: error: restarting %s: %s\n", who.c_str(), e.what());
+      return false;
+    }
+    return true;
+  };
   for (int k = 0; k < o.trials && !dds::Shutdown::Requested(); ++k) {
     // The simulator's default placement: 0.60 m in the full pit, 0.45 m in the small one.
     const double nominal_x = std::isfinite(o.rock_x_m) ? o.rock_x_m : (o.small_pit ? 0.45 : 0.60);
     const auto sc = campaign::MakeTrial(condition, k, o.seed, nominal_x);
+    if (const std::string who = dead(); !who.empty() && !recover(who, k - 1)) break;
     std::string why;
     // Episode k (0: the simulator's start-up scenario) ends before trial k+1 begins.
-    if (!QuiesceRig(static_cast<uint32_t>(k), events, commands, bucket, next_command_id, why)) {
+    if (!QuiesceRig(static_cast<uint32_t>(k), rig.events, rig.commands, rig.bucket, rig.next_command_id, why)) {
       std::fprintf(stderr, "rockex campaign: error: before trial %d: %s\n", k + 1, why.c_str());
       return 1;
     }
-    const TrialResult r = RunTrial(sc, o.trial_timeout_s, reset, controller, truth, estimate, events);
+    const TrialResult r = RunTrial(sc, o.trial_timeout_s, rig, dead);
     if (r.reset_failed) {
       std::fprintf(stderr, "rockex campaign: error: trial %d: %s\n", k + 1, r.reason.c_str());
       return 1;
     }
-    ++ran;
-    if (r.verdict.success) ++successes;
+    if (!r.aborted.empty()) {
+      ++aborted;
+      aborted_services.push_back(r.aborted);
+    } else {
+      ++ran;
+      if (r.verdict.success) ++successes;
+    }
+    if (r.counters.Anomalous()) ++anomalous;
     csv << k << "," << o.condition << "," << o.controller << "," << sc.rock_id << "," << Num(r.rock_length_m) << ","
         << sc.seed << "," << Num(sc.rock_x_m) << "," << r.final_stage << "," << r.steps << "," << Num(r.r_r_m) << ","
         << Num(r.length_estimate_m) << "," << (r.rock_in_bucket ? 1 : 0) << "," << Num(r.clearance_m) << ","
-        << (r.verdict.success ? 1 : 0) << ",\"" << r.verdict.reason << (r.reason.empty() ? "" : "; " + r.reason)
-        << "\"," << Num(r.wall_s) << "\n";
+        << (r.verdict.success ? 1 : 0) << "," << (r.aborted.empty() ? "" : r.aborted) << ",\"" << r.verdict.reason
+        << (r.reason.empty() || r.reason == r.verdict.reason ? "" : "; " + r.reason) << "\"," << r.counters.ToString()
+        << "," << Num(r.wall_s) << "\n";
     csv.flush();
     for (const auto& pt : r.trajectory) {
       const auto& g = pt.truth;
@@ -328,28 +375,30 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
            << Num(g.rock_clearance_m) << "\n";
     }
     traj.flush();
-    std::printf("trial %d/%d  %-12s %-9s %-12s steps %3d  r_R %s m  lambda_hat %s m  %s (%s)  %.0f s  [%d/%d]\n", k + 1,
-                o.trials, sc.rock_id.c_str(), sc.soil.c_str(), r.final_stage.c_str(), r.steps, Num(r.r_r_m).c_str(),
-                Num(r.length_estimate_m).c_str(), r.verdict.success ? "SUCCESS" : "failure", r.verdict.reason.c_str(),
-                r.wall_s, successes, ran);
+    std::printf("trial %d/%d  %-12s %-9s %-12s steps %3d  r_R %s m  lambda_hat %s m  %s (%s)  %.0f s  [%d/%d]%s\n",
+                k + 1, o.trials, sc.rock_id.c_str(), sc.soil.c_str(), r.final_stage.c_str(), r.steps,
+                Num(r.r_r_m).c_str(), Num(r.length_estimate_m).c_str(),
+                !r.aborted.empty() ? "ABORTED" : (r.verdict.success ? "SUCCESS" : "failure"),
+                r.verdict.reason.c_str(), r.wall_s, successes, ran,
+                r.counters.Anomalous() ? ("  [" + r.counters.ToString() + "]").c_str() : "");
     std::fflush(stdout);
-    if (stack) {
-      const std::string dead = stack->Dead();
-      if (!dead.empty()) {
-        std::fprintf(stderr, "rockex campaign: error: %s died; stopping (see its log)\n", dead.c_str());
-        break;
-      }
-    }
+    if (!r.aborted.empty() && !recover(r.aborted, k)) break;
   }
   if (ran == 0) return 1;
   const auto ci = campaign::Wilson95(successes, ran);
+  // The success rate counts judged trials only: an aborted trial (a service
+  // died) is not a controller failure; it is listed beside the rate.
   nlohmann::json summary{{"condition", o.condition}, {"controller", o.controller}, {"trials", ran},
                          {"successes", successes},   {"success_rate", static_cast<double>(successes) / ran},
-                         {"wilson95", {ci.low, ci.high}}, {"seed", o.seed}, {"model", o.model}};
+                         {"wilson95", {ci.low, ci.high}}, {"aborted", aborted},
+                         {"aborted_services", aborted_services}, {"trials_with_anomalies", anomalous},
+                         {"seed", o.seed}, {"model", o.model}};
   std::ofstream(fs::path(o.out) / "summary.json") << summary.dump(2) << "\n";
   std::printf("\n%-24s %-9s %7s %9s %16s\n", "condition", "control", "trials", "success", "Wilson 95%");
   std::printf("%-24s %-9s %7d %9.2f     [%.2f, %.2f]\n", o.condition.c_str(), o.controller.c_str(), ran,
               static_cast<double>(successes) / ran, ci.low, ci.high);
+  if (aborted > 0) std::printf("%d trial(s) aborted (a service died), not counted above\n", aborted);
+  if (anomalous > 0) std::printf("%d trial(s) with anomalies: see the counters column of trials.csv\n", anomalous);
   std::printf("wrote %s/trials.csv, %s/trajectories.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str(),
               o.out.c_str());
   traj.close();
@@ -384,6 +433,9 @@ const cli::Registrar kCampaign{
       app.add_flag("--record", o->record, "also run the recorder (MCAP under OUT/recordings)");
       app.add_option("--cache-dir", o->cache_dir, "settled-soil cache directory for rig_sim");
       app.add_flag("--no-spawn", o->no_spawn, "use services already running on this domain/rig");
+      app.add_flag("--stop-on-fault", o->stop_on_fault,
+                   "stop the campaign when a service dies (default: the trial is recorded as aborted, the "
+                   "service restarted, and the campaign goes on)");
       return [o, &common] { return RunCampaign(*o, common); };
     }};
 }  // namespace

@@ -25,6 +25,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -86,7 +87,9 @@ std::string SelfDir() {
 class RigView {
  public:
   RigView(const dds::Participant& p, const std::string& partition)
-      : states_(p, partition, dds::profile::Sensor(256)), poses_(p, partition, dds::profile::Sensor(256)) {}
+      : states_(p, partition, dds::profile::Sensor(256)),
+        poses_(p, partition, dds::profile::Sensor(256)),
+        episodes_(p, partition, dds::profile::Status(16)) {}
 
   // Takes what arrived; true when a BucketState came.
   bool Poll(std::chrono::milliseconds wait) {
@@ -95,24 +98,54 @@ class RigView {
     for (auto& s : states_.TakeValid(256)) {
       last_ = std::move(s);
       got = true;
-      ++state_count_;
     }
     for (auto& r : poses_.TakeValid(256)) {
-      if (r->tracking_valid) rock_ = std::move(r);
+      // The first valid frame at or after the scene's start (a reset's frame
+      // and its repeats share one stamp and pose): the rock where the episode
+      // begins, whatever arrives after it.
+      if (r->tracking_valid && r->stamp_ns >= scene_ns_ && (!rock_ || (*rock_)->stamp_ns < scene_ns_)) {
+        rock_ = std::move(r);
+      }
+    }
+    for (auto& e : episodes_.TakeValid(16)) {
+      if (e->kind == rockex_EPISODE_BEGIN) begin_ns_[e->episode] = e->stamp_ns;
     }
     return got;
   }
+  // Waits until the rig's BEGIN of `episode` has come and both the arm
+  // driver's state and a rock pose are of that scene (stamped at or after
+  // the BEGIN), so the approach is planned from the new scene however the
+  // three streams interleave. False on timeout.
+  bool AwaitScene(uint32_t episode, std::chrono::milliseconds timeout) {
+    const auto until = Clock::now() + timeout;
+    while (Clock::now() < until && !dds::Shutdown::Requested()) {
+      Poll(50ms);
+      auto it = begin_ns_.find(episode);
+      if (it == begin_ns_.end()) continue;
+      scene_ns_ = it->second;
+      if (rock_ && (*rock_)->stamp_ns < scene_ns_) rock_.reset();
+      if (last_ && (*last_)->stamp_ns >= scene_ns_ && rock_) return true;
+    }
+    return false;
+  }
+  // A scene that began at rig time t_ns without a BEGIN of rig_sim's (an
+  // operator's reset): rock poses from t_ns on.
+  void StartScene(int64_t t_ns) {
+    scene_ns_ = t_ns;
+    if (rock_ && (*rock_)->stamp_ns < scene_ns_) rock_.reset();
+  }
   const std::optional<dds::Owned<rockex_BucketState>>& state() const { return last_; }
   const std::optional<dds::Owned<rockex_RockPose>>& rock() const { return rock_; }
-  uint64_t state_count() const { return state_count_; }
   dds::Reader<rockex_BucketState>& reader() { return states_; }
 
  private:
   dds::Reader<rockex_BucketState> states_;
   dds::Reader<rockex_RockPose> poses_;
+  dds::Reader<rockex_EpisodeEvent> episodes_;
   std::optional<dds::Owned<rockex_BucketState>> last_;
   std::optional<dds::Owned<rockex_RockPose>> rock_;
-  uint64_t state_count_ = 0;
+  std::map<uint32_t, int64_t> begin_ns_;  // rig_sim's BEGIN stamps
+  int64_t scene_ns_ = std::numeric_limits<int64_t>::min();
 };
 
 enum class CommandResult { kCompleted, kRefused, kTimeout, kInterrupted };
@@ -296,12 +329,11 @@ int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
       rock_length = r.reply->rock_length_m;
       surface_z = r.reply->soil_surface_z_m;
       // The arm driver adopts the reset pose from rig_sim's pose report and
-      // publishes it at once; take the states that follow the reply.
-      const uint64_t seen = rig.state_count();
-      const auto t_r = Clock::now();
-      while (rig.state_count() == seen && Clock::now() - t_r < 5s) rig.Poll(100ms);
-      const auto t_settle = Clock::now();
-      while (Clock::now() - t_settle < 300ms) rig.Poll(50ms);
+      // publishes it at once; the bridge forwards the reset's frame.
+      if (!rig.AwaitScene(episode, 30s)) {
+        throw std::runtime_error("episode " + std::to_string(episode) +
+                                 ": no BEGIN, bucket state and rock pose of the new scene within 30 s");
+      }
     } else {
       std::cout << "episode " << episode << ": reset the rig with rock '" << rock
                 << "' and press Enter (Ctrl-D to stop)" << std::endl;
@@ -309,6 +341,8 @@ int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
       if (!std::getline(std::cin, line)) break;
       rock_length = e < static_cast<int>(o.rock_lengths.size()) ? o.rock_lengths[static_cast<std::size_t>(e) % o.rock_lengths.size()] : 0.0;
       rig.Poll(500ms);
+      rig.StartScene((*rig.state())->stamp_ns);
+      for (int i = 0; i < 10 && !rig.rock(); ++i) rig.Poll(100ms);
       dds::Owned<rockex_EpisodeEvent> ev;
       ev->episode = episode;
       ev->kind = rockex_EPISODE_BEGIN;

@@ -34,27 +34,44 @@ std::vector<std::string> RigStack::Common() const {
   return a;
 }
 
-util::Process& RigStack::Spawn(const std::string& name, std::vector<std::string> argv) {
+namespace {
+
+// `flag value` unless the caller's arguments already set `flag`.
+void Default(std::vector<std::string>& argv, const std::string& flag, const std::string& value) {
+  for (const auto& a : argv) {
+    if (a == flag || a.rfind(flag + "=", 0) == 0) return;
+  }
+  argv.push_back(flag);
+  argv.push_back(value);
+}
+
+}  // namespace
+
+std::string RigStack::LogPath(const std::string& name) const {
+  return (fs::path(options_.log_dir) / (name + ".log")).string();
+}
+
+std::string RigStack::Spawn(const std::string& name, std::vector<std::string> argv, const std::string& ready) {
   const auto common = Common();
   argv.insert(argv.begin() + 1, common.begin(), common.end());
-  const std::string log = (fs::path(options_.log_dir) / (name + ".log")).string();
-  children_.push_back({name, std::make_unique<util::Process>(argv, std::vector<std::string>{}, log)});
-  return *children_.back().process;
+  auto process = std::make_unique<util::Process>(argv, std::vector<std::string>{}, LogPath(name));
+  // A service waits at most ~10 s for each of its peers before it says ready anyway.
+  const auto line = process->WaitFor(ready, 60s);
+  if (!line) {
+    throw std::runtime_error(name + (process->Running() ? " did not say it is ready" : " exited at start") +
+                             " (log: " + LogPath(name) + ")");
+  }
+  children_.push_back({name, std::move(argv), ready, std::move(process)});
+  return *line;
 }
 
 void RigStack::Start() {
-  auto fail = [&](const std::string& who, const std::string& why) {
-    throw std::runtime_error(who + " " + why + " (log: " + (fs::path(options_.log_dir) / (who + ".log")).string() + ")");
-  };
   // The recorder first, so it hears every service's first samples (and it is
   // stopped last, below).
-  if (options_.recorder) {
-    auto& rec = Spawn("recorder", {Bin("recorder"), "--out", options_.record_dir});
-    if (!rec.WaitFor("recording", 20s)) fail("recorder", "did not start");
-  }
+  if (options_.recorder) Spawn("recorder", {Bin("recorder"), "--out", options_.record_dir}, "recording");
   if (options_.spawn_model_server && !options_.model_path.empty()) {
     Spawn("model_server", {Bin("model_server"), "--model", options_.model_path, "--server-id",
-                           "model-" + options_.rig});
+                           "model-" + options_.rig}, "ready");
   }
   // Simulator and bridge must agree on the mocap-to-world calibration, as a
   // real Motive and its bridge do (Motive is Y-up).
@@ -63,14 +80,22 @@ void RigStack::Start() {
     std::ofstream f(calibration);
     f << "# mocap-to-world calibration shared by rig_sim and mocap_bridge\npreset = motive_y_up\n";
   }
-  // The bridge picks a free UDP port and says which.
-  auto& bridge = Spawn("mocap_bridge", {Bin("mocap_bridge"), "--port", "0", "--bind-address", "127.0.0.1",
-                                        "--calibration", calibration});
-  const auto line = bridge.WaitFor("listening", 20s);
-  if (!line) fail("mocap_bridge", "did not start");
-  std::istringstream ls(*line);
+  // The bridge picks a free UDP port and says which. A large receive buffer:
+  // the simulator streams frames faster than real time, and a frame lost on
+  // a loaded machine is one the estimator waits for (rig_sim repeats it).
+  const std::string line =
+      Spawn("mocap_bridge",
+            {Bin("mocap_bridge"), "--port", "0", "--bind-address", "127.0.0.1", "--calibration", calibration,
+             "--receive-buffer-bytes", "4194304"},
+            "listening");
+  std::istringstream ls(line);
   std::string word, port;
   ls >> word >> port;
+  // A restarted bridge listens where rig_sim sends.
+  auto& bridge_argv = children_.back().argv;
+  for (std::size_t i = 0; i + 1 < bridge_argv.size(); ++i) {
+    if (bridge_argv[i] == "--port") bridge_argv[i + 1] = port;
+  }
 
   std::vector<std::string> sim{Bin("rig_sim"), "--natnet-dest", "127.0.0.1:" + port, "--calibration", calibration,
                                "--mocap-noise-m",
@@ -82,25 +107,45 @@ void RigStack::Start() {
     sim.push_back(options_.cache_dir);
   }
   sim.insert(sim.end(), options_.rig_sim_args.begin(), options_.rig_sim_args.end());
-  Spawn("rig_sim", sim);
+  Spawn("rig_sim", sim, "ready");
 
+  // The wall-clock timeouts of a real rig, made long for a simulated one: a
+  // lock-step simulator does not move while its peers stall, so a machine
+  // busy with other work must not turn into a fault (each still fires, and
+  // is counted, when a peer is really gone).
   std::vector<std::string> arm{Bin("arm_driver"), "--backend", "sim"};
   arm.insert(arm.end(), options_.arm_driver_args.begin(), options_.arm_driver_args.end());
-  Spawn("arm_driver", arm);
+  Default(arm, "--feedback-stale-periods", "1250");
+  Spawn("arm_driver", arm, "ready");
 
   if (options_.estimator) {
     std::vector<std::string> est{Bin("estimator")};
     est.insert(est.end(), options_.estimator_args.begin(), options_.estimator_args.end());
-    Spawn("estimator", est);
+    Default(est, "--predict-timeout-ms", "5000");
+    Spawn("estimator", est, "ready");
   }
   if (options_.optimizer) {
     std::vector<std::string> opt{Bin("optimizer"), "--controller", options_.controller};
     opt.insert(opt.end(), options_.optimizer_args.begin(), options_.optimizer_args.end());
-    Spawn("optimizer", opt);
+    Default(opt, "--predict-timeout-ms", "5000");
+    Default(opt, "--max-bucket-silence-s", "10");
+    Spawn("optimizer", opt, "ready");
   }
-  std::this_thread::sleep_for(300ms);
-  const std::string dead = Dead();
-  if (!dead.empty()) fail(dead, "exited at start");
+}
+
+void RigStack::Restart(const std::string& name) {
+  for (auto& c : children_) {
+    if (c.name != name || name == "rig_sim") continue;
+    if (c.process->Running()) {
+      c.process->Signal(SIGKILL);
+      c.process->Wait(2s);
+    }
+    c.process = std::make_unique<util::Process>(c.argv, std::vector<std::string>{}, LogPath(name));
+    if (c.process->WaitFor(c.ready, 60s)) return;
+    break;  // did not come back alone: restart everything
+  }
+  Stop();
+  Start();
 }
 
 std::string RigStack::Dead() {

@@ -2,6 +2,11 @@
 // mocap_bridge, estimator, optimizer, optionally recorder and model_server —
 // each a real service binary talking over DDS, for campaigns, data
 // collection and the demo. The destructor stops them all.
+//
+// Start-up is a handshake, not a sleep: each service is started once the
+// ones it reads from are up, and Start() returns when every one has said
+// "ready" on stdout (util/ready.h: its streams matched, its model there),
+// so the first trial never races a service that is still starting.
 #pragma once
 
 #include <memory>
@@ -46,16 +51,26 @@ class RigStack {
   void Stop();
   // Empty when all are running, else the name of one that exited.
   std::string Dead();
+  // Starts `name` again with the arguments it had (the mocap bridge on the
+  // UDP port it had) and waits for its ready line. rig_sim cannot come back
+  // alone (its clock would restart at 0 under services that hold later
+  // stamps): for it, and when a restart fails, the whole stack is stopped
+  // and started again. Throws std::runtime_error as Start() does.
+  void Restart(const std::string& name);
   const RigStackOptions& options() const { return options_; }
 
  private:
   struct Child {
     std::string name;
+    std::vector<std::string> argv;  // as spawned (common flags included)
+    std::string ready;              // the stdout line that says it is up
     std::unique_ptr<util::Process> process;
   };
   std::string Bin(const std::string& service) const;
   std::vector<std::string> Common() const;
-  util::Process& Spawn(const std::string& name, std::vector<std::string> argv);
+  // Spawns and waits for the line containing `ready`; returns that line.
+  std::string Spawn(const std::string& name, std::vector<std::string> argv, const std::string& ready);
+  std::string LogPath(const std::string& name) const;
 
   RigStackOptions options_;
   std::vector<Child> children_;

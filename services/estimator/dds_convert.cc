@@ -64,6 +64,8 @@ void ToDds(const Estimate& e, rockex_RockEstimate& out) {
   Copy(out.model_server_id, e.model_server_id);
   out.model_version = e.model_version;
   Copy(out.reason, e.reason);
+  out.note = static_cast<rockex_EstimateNote>(e.note);
+  out.command_seen = e.command_seen;
 }
 
 Estimate FromDds(const rockex_RockEstimate& m) {
@@ -82,6 +84,8 @@ Estimate FromDds(const rockex_RockEstimate& m) {
   e.model_server_id = std::string(m.model_server_id, strnlen(m.model_server_id, sizeof m.model_server_id));
   e.model_version = m.model_version;
   e.reason = std::string(m.reason, strnlen(m.reason, sizeof m.reason));
+  e.note = m.note <= rockex_ESTIMATE_UPDATE_FAILED ? static_cast<EstimateNote>(m.note) : EstimateNote::kUpdated;
+  e.command_seen = m.command_seen;
   return e;
 }
 

@@ -12,6 +12,10 @@
 namespace rockex::estimator {
 namespace {
 
+EstimateNote NoPoseNote(const PoseSelection& sel) {
+  return sel.kind == PoseSelection::Kind::kTrackingLost ? EstimateNote::kTrackingLost : EstimateNote::kNoPose;
+}
+
 int64_t SecondsToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
 
 template <class... Args>
@@ -49,15 +53,26 @@ EstimatorCore::EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig conf
       ukf_(predictor_, config_.ukf),
       poses_(SecondsToNs(config_.pose_buffer_s)) {}
 
-void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t /*now_ns*/) {
-  CommandRecord rec{command, std::nullopt};
-  if (bucket_) rec.start = Pose{bucket_->x_m, bucket_->z_m, bucket_->theta_rad};
-  commands_[command.command_id] = rec;
+void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t now_ns) {
+  commands_[command.command_id] = CommandRecord{command};
   while (commands_.size() > 64) commands_.erase(commands_.begin());
+  if (pending_ && !pending_->command && pending_->command_id == command.command_id) {
+    pending_->command = commands_[command.command_id];
+    TryResolve(now_ns, false);
+  }
+}
+
+std::optional<EstimatorCore::Pose> EstimatorCore::PoseAtOrBefore(int64_t t_ns) const {
+  for (auto it = states_.rbegin(); it != states_.rend(); ++it) {
+    if (it->stamp_ns <= t_ns) return Pose{it->x_m, it->z_m, it->theta_rad};
+  }
+  return std::nullopt;
 }
 
 void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns) {
   bucket_ = state;
+  states_.push_back(state);
+  while (states_.size() > kStateHistory) states_.pop_front();
   if (!seen_bucket_) {
     seen_bucket_ = true;
     // The first state may report a step completed before we listened; it
@@ -75,11 +90,8 @@ void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns
   PendingStep step;
   step.command_id = k;
   auto it = commands_.find(k);
-  if (it != commands_.end()) {
-    step.command = it->second;
-    step.start = it->second.start;
-  }
-  if (!step.start) step.start = last_end_;
+  if (it != commands_.end()) step.command = it->second;
+  step.previous_end = last_end_;
   step.end = state;
   step.deadline_ns = now_ns + SecondsToNs(config_.pose_wait_s);
   pending_ = step;
@@ -125,7 +137,10 @@ std::vector<Estimate> EstimatorCore::TakeEstimates() {
 void EstimatorCore::TryResolve(int64_t now_ns, bool force) {
   if (!pending_) return;
   const int64_t t_c = pending_->end.stamp_ns;
-  if (!force && !poses_.HasAtOrAfter(t_c) && now_ns < pending_->deadline_ns) return;
+  // Both the step-end pose and the step's command (another writer's, so it
+  // may come after the completion) are waited for, up to the deadline.
+  const bool have_inputs = poses_.HasAtOrAfter(t_c) && pending_->command.has_value();
+  if (!force && !have_inputs && now_ns < pending_->deadline_ns) return;
   PoseSelection sel = SelectStepEndPose(poses_, t_c, SecondsToNs(config_.pose_tolerance_s));
   if (sel.kind == PoseSelection::Kind::kNoPose && !poses_.HasAtOrAfter(t_c)) {
     sel.reason += Fmt(" (waited %.3f s)", config_.pose_wait_s);
@@ -171,7 +186,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
 
   if (!initialized_) {
     if (!z) {
-      Emit(step, stamp, false, true, no_innovation, 0.0, "not initialised: " + sel.reason);
+      Emit(step, EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0, "not initialised: " + sel.reason);
       return;
     }
     // The sync step after a reset can end before the arm driver has heard
@@ -180,7 +195,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     // rock. That pair is no pose of either scene; wait for a state of this
     // episode (the controller syncs again on a stale estimate).
     if (end.stamp_ns < episode_begin_ns_) {
-      Emit(step, stamp, false, true, no_innovation, 0.0,
+      Emit(step, EstimateNote::kBeforeBegin, stamp, false, true, no_innovation, 0.0,
            Fmt("not initialised: the bucket state that ended step %llu (rig %.3f s) predates the episode's BEGIN "
                "(%.3f s)",
                static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episode_begin_ns_ * 1e-9));
@@ -189,28 +204,34 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     Anchor(*z, end.theta_rad, config_.initial_length_m, config_.initial_length_variance);
     initialized_ = true;
     step_ = 0;
-    Emit(step, stamp, true, false, no_innovation, 0.0, "initialised from the measurement");
+    Emit(step, EstimateNote::kInitialised, stamp, true, false, no_innovation, 0.0, "initialised from the measurement");
     return;
   }
   ++step_;
 
-  // The step's u = (phi, dL_b, dtheta_b).
+  // The step's u = (phi, dL_b, dtheta_b). The start pose is the bucket's
+  // at the command's issue on the rig clock (at rest between steps), from
+  // the state history, so it does not depend on when the command arrived.
   std::optional<rig::BucketMotion> motion;
+  std::optional<Pose> start = step.previous_end;
+  if (step.command) {
+    if (auto p = PoseAtOrBefore(step.command->command.issued_ns)) start = p;
+  }
   if (step.command && step.command->command.kind == CommandKind::kRelative) {
     const auto& c = step.command->command;
     motion = rig::BucketMotion{c.dx_m, c.dz_m, c.dtheta_rad};
-  } else if (step.start) {
-    motion = rig::BucketMotion{end.x_m - step.start->x_m, end.z_m - step.start->z_m,
-                               ukf::WrapAngle(end.theta_rad - step.start->theta_rad)};
+  } else if (start) {
+    motion = rig::BucketMotion{end.x_m - start->x_m, end.z_m - start->z_m,
+                               ukf::WrapAngle(end.theta_rad - start->theta_rad)};
   }
   const double length_m = ukf_.mean()(ukf::kLambdaR);
   const double length_var = ukf_.covariance()(ukf::kLambdaR, ukf::kLambdaR);
   if (!motion) {
     if (z) {
       Anchor(*z, end.theta_rad, length_m, length_var);
-      Emit(step, stamp, true, false, no_innovation, 0.0, "bucket motion unknown: re-anchored on the measurement");
+      Emit(step, EstimateNote::kMotionUnknown, stamp, true, false, no_innovation, 0.0, "bucket motion unknown: re-anchored on the measurement");
     } else {
-      Emit(step, stamp, false, true, no_innovation, 0.0, "bucket motion unknown and " + sel.reason);
+      Emit(step, EstimateNote::kMotionUnknown, stamp, false, true, no_innovation, 0.0, "bucket motion unknown and " + sel.reason);
     }
     return;
   }
@@ -218,7 +239,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   if (a.dL_b_m > config_.model_max_dl_m) {
     if (z) {
       Anchor(*z, end.theta_rad, length_m, length_var);
-      Emit(step, stamp, true, false, no_innovation, 0.0,
+      Emit(step, EstimateNote::kOutsideDomain, stamp, true, false, no_innovation, 0.0,
            Fmt("move of %.3f m outside the model's domain: re-anchored on the measurement", a.dL_b_m));
     } else {
       ukf::RockState m = ukf_.mean();
@@ -230,7 +251,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
       p(ukf::kXrb, ukf::kXrb) += grow;
       p(ukf::kZrb, ukf::kZrb) += grow;
       ukf_.Initialize(m, p);
-      Emit(step, stamp, false, false, no_innovation, 0.0,
+      Emit(step, EstimateNote::kOutsideDomain, stamp, false, false, no_innovation, 0.0,
            Fmt("move of %.3f m outside the model's domain, ", a.dL_b_m) + sel.reason +
                ": shifted assuming the rock stayed");
     }
@@ -241,28 +262,28 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   const ukf::GpUkfStepResult r = ukf_.Step(u, z);
   if (r.updated && config_.nis_gate > 0.0 && r.nis > config_.nis_gate) {
     Anchor(*z, end.theta_rad, length_m, length_var);
-    Emit(step, stamp, true, false, r.innovation, r.nis,
+    Emit(step, EstimateNote::kGated, stamp, true, false, r.innovation, r.nis,
          Fmt("innovation gated (NIS %.1f): re-anchored on the measurement, lambda_r kept", r.nis));
     return;
   }
   if (!r.predicted) {
     if (z) Anchor(*z, end.theta_rad, length_m, length_var);
-    Emit(step, stamp, false, true, no_innovation, 0.0, "prediction failed: " + r.status.error);
+    Emit(step, EstimateNote::kPredictFailed, stamp, false, true, no_innovation, 0.0, "prediction failed: " + r.status.error);
     return;
   }
   ConditionThetaB(end.theta_rad);
   if (!r.status.ok()) {
-    Emit(step, stamp, false, false, no_innovation, 0.0, "update failed (predict only): " + r.status.error);
+    Emit(step, EstimateNote::kUpdateFailed, stamp, false, false, no_innovation, 0.0, "update failed (predict only): " + r.status.error);
     return;
   }
   if (!r.updated) {
-    Emit(step, stamp, false, false, no_innovation, 0.0, "predict only: " + sel.reason);
+    Emit(step, NoPoseNote(sel), stamp, false, false, no_innovation, 0.0, "predict only: " + sel.reason);
     return;
   }
-  Emit(step, stamp, true, false, r.innovation, r.nis, "");
+  Emit(step, EstimateNote::kUpdated, stamp, true, false, r.innovation, r.nis, "");
 }
 
-void EstimatorCore::Emit(const PendingStep& step, int64_t stamp_ns, bool updated, bool stale,
+void EstimatorCore::Emit(const PendingStep& step, EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
                          const Eigen::Vector3d& innovation, double nis, std::string reason) {
   Estimate e;
   e.stamp_ns = stamp_ns;
@@ -283,6 +304,8 @@ void EstimatorCore::Emit(const PendingStep& step, int64_t stamp_ns, bool updated
     e.model_version = id.version;
   }
   e.reason = std::move(reason);
+  e.note = note;
+  e.command_seen = step.command.has_value();
   out_.push_back(std::move(e));
 }
 

@@ -2,13 +2,17 @@
 // RockEstimate per completed control step out (paper III.B, eq. 14-19).
 //
 // Event protocol (ARCHITECTURE.md "How they talk"):
-//  - OnCommand(k): remembers command k and the bucket pose when it was
-//    issued (the bucket is at rest between steps: the pose at the step start).
-//  - OnBucketState with a new last_completed_command_id = k: step k ended at
-//    that state's stamp t_c. The step is pending until a rock pose stamped
-//    >= t_c has arrived (or pose_wait_s of the caller's monotonic clock
-//    passed); then the pose closest to t_c within +-pose_tolerance_s is the
-//    measurement (pose_selector.h).
+//  - OnCommand(k): remembers command k.
+//  - OnBucketState: kept in a short history. With a new
+//    last_completed_command_id = k: step k ended at that state's stamp t_c.
+//    The step is pending until a rock pose stamped >= t_c AND command k
+//    have arrived (the command comes from another writer, so it may follow
+//    the completion), or pose_wait_s of the caller's monotonic clock passed;
+//    then the pose closest to t_c within +-pose_tolerance_s is the
+//    measurement (pose_selector.h). The step's start pose is the newest
+//    bucket state stamped at or before the command's issued_ns (the bucket
+//    is at rest between steps), else the previous completion: rig stamps,
+//    not arrival order, decide both.
 //  - Resolving step k: u = (phi, dL_b, dtheta_b) from the command for
 //    RELATIVE (phi = atan2(dz, dx), dL_b = hypot(dx, dz)); from the measured
 //    bucket motion (end - start pose) for ABSOLUTE, STOP, CLEAR_FAULT or an
@@ -38,6 +42,7 @@
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <functional>
 #include <map>
 #include <optional>
@@ -57,7 +62,12 @@ struct EstimatorConfig {
   double initial_length_variance = 2.5e-3;  // lambda_r prior variance (m^2), > 0 (paper: a broad prior that converges)
   double theta_b_variance = 1e-6;          // bucket angle measurement variance (rad^2), > 0
   double pose_tolerance_s = 0.005;         // half a mocap period (100 Hz), >= 0
-  double pose_wait_s = 0.5;                // bounded wait for the step-end pose (caller's clock), >= 0
+  // Bounded wait for the step-end pose and the step's command (caller's
+  // clock), >= 0. The rig's step-end frame always exists (rig_sim streams
+  // one at every step end and repeats it while idle), so the wait runs out
+  // only when the mocap or the optimizer is gone, or on a machine so loaded
+  // that a process stalls this long: the estimate then says ESTIMATE_NO_POSE.
+  double pose_wait_s = 2.0;
   double pose_buffer_s = 5.0;              // rig-clock window of buffered poses, > 0
   // Steps longer than this bypass the GP, > 0. The model's dL_b domain is
   // collect's increments, dL_b <= hypot(0.02, 0.01) = 0.022 m (the
@@ -110,22 +120,26 @@ class EstimatorCore {
   };
   struct CommandRecord {
     BucketCommandSample command;
-    std::optional<Pose> start;
   };
   struct PendingStep {
     uint64_t command_id = 0;
     std::optional<CommandRecord> command;
-    std::optional<Pose> start;
+    std::optional<Pose> previous_end;  // the last completion before this one
     BucketStateSample end;
     int64_t deadline_ns = 0;
   };
+  // Bucket states kept for the start pose of a step (PoseAtOrBefore): a
+  // step's states, heartbeats and a reset's pose report, many times over.
+  static constexpr std::size_t kStateHistory = 512;
 
   void TryResolve(int64_t now_ns, bool force);
   void Resolve(const PendingStep& step, const PoseSelection& selection);
-  void Emit(const PendingStep& step, int64_t stamp_ns, bool updated, bool stale, const Eigen::Vector3d& innovation,
-            double nis, std::string reason);
+  void Emit(const PendingStep& step, EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
+            const Eigen::Vector3d& innovation, double nis, std::string reason);
   void Anchor(const ukf::RockMeasurement& z, double theta_b_rad, double length_m, double length_variance);
   void ConditionThetaB(double theta_b_rad);
+  // The newest bucket state stamped at or before t_ns (rig clock).
+  std::optional<Pose> PoseAtOrBefore(int64_t t_ns) const;
 
   gp::BatchPredictor& predictor_;
   EstimatorConfig config_;
@@ -135,6 +149,7 @@ class EstimatorCore {
   std::map<uint64_t, CommandRecord> commands_;
   int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)
   std::optional<BucketStateSample> bucket_;
+  std::deque<BucketStateSample> states_;
   std::optional<Pose> last_end_;
   uint64_t last_completed_seen_ = 0;
   bool seen_bucket_ = false;

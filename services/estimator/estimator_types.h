@@ -53,6 +53,21 @@ struct EpisodeEventSample {
   int64_t stamp_ns = 0;
 };
 
+// = rockex_EstimateNote order (idl/estimation.idl says what each means).
+enum class EstimateNote {
+  kUpdated,
+  kInitialised,
+  kNotInitialised,
+  kBeforeBegin,
+  kNoPose,
+  kTrackingLost,
+  kGated,
+  kOutsideDomain,
+  kMotionUnknown,
+  kPredictFailed,
+  kUpdateFailed
+};
+
 // RockEstimate after one step (see idl/estimation.idl).
 struct Estimate {
   int64_t stamp_ns = 0;     // stamp of the measurement used (step end when none)
@@ -68,6 +83,8 @@ struct Estimate {
   std::string model_server_id;
   uint32_t model_version = 0;
   std::string reason;
+  EstimateNote note = EstimateNote::kUpdated;
+  bool command_seen = true;  // false: u came from the measured bucket motion
 };
 
 }  // namespace rockex::estimator

@@ -21,6 +21,7 @@
 #include "model_client/remote_predictor.h"
 #include "util/cli.h"
 #include "util/logging.h"
+#include "util/ready.h"
 
 namespace {
 using namespace rockex;
@@ -69,7 +70,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
 
   const std::string partition = dds::RigPartition(common.rig);
   dds::Reader<rockex_RockPose> poses(p, partition, dds::profile::Sensor(256));
-  dds::Reader<rockex_BucketState> buckets(p, partition, dds::profile::Sensor(64));
+  dds::Reader<rockex_BucketState> buckets(p, partition, dds::profile::Sensor(512));
   dds::Reader<rockex_BucketCommand> commands(p, partition, dds::profile::Command());
   dds::Reader<rockex_EpisodeEvent> episodes(p, partition, dds::profile::Status(4));
   dds::Writer<rockex_RockEstimate> estimates(p, partition, dds::profile::Status(4));
@@ -87,6 +88,15 @@ int Run(const Options& o, const util::CommonOptions& common) {
                o.config.initial_length_variance, o.config.ukf.measurement_variance(0),
                o.config.ukf.measurement_variance(1), o.config.ukf.measurement_variance(2),
                o.config.ukf.transition.variance_scale);
+
+  // Ready once the rig's streams are matched (bounded: a missing writer is
+  // logged, and the estimator runs anyway).
+  const auto match_wait = std::chrono::duration_cast<std::chrono::nanoseconds>(
+      std::chrono::duration<double>(o.wait_for_server_s));
+  if (!poses.WaitForWriters(1, match_wait)) spdlog::warn("no RockPose writer (mocap_bridge) matched yet");
+  if (!buckets.WaitForWriters(1, match_wait)) spdlog::warn("no BucketState writer (arm_driver) matched yet");
+  if (!episodes.WaitForWriters(1, match_wait)) spdlog::warn("no EpisodeEvent writer (rig_sim) matched yet");
+  util::AnnounceReady("estimator");
 
   uint64_t published = 0;
   while (!dds::Shutdown::Requested()) {

@@ -18,6 +18,7 @@
 #include "model_server/predict_service.h"
 #include "util/cli.h"
 #include "util/logging.h"
+#include "util/ready.h"
 
 namespace {
 using namespace rockex;
@@ -120,6 +121,7 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
   publish_status(true, 0);
   spdlog::info("serving Predict as '{}' (max batch {}, dispatch {}, {} worker(s))", server_id, limits.max_batch,
                dispatch, workers);
+  util::AnnounceReady(server_id);
 
   dds::ShutdownGuard guard(p);
   dds::WaitSet ws(p);

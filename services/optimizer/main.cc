@@ -22,6 +22,7 @@
 #include "optimizer/optimizer_core.h"
 #include "util/cli.h"
 #include "util/logging.h"
+#include "util/ready.h"
 
 namespace {
 using namespace rockex;
@@ -68,6 +69,9 @@ class ModelDomainTracker {
  public:
   ModelDomainTracker(const dds::Participant& p, control::CaptureOptimizer& optimizer)
       : optimizer_(optimizer), reader_(p, dds::kModelPartition, dds::profile::Status(8)) {}
+  bool applied() const { return !applied_.empty(); }
+  // Waits for a ModelStatus sample (bounded).
+  void WaitForStatus(std::chrono::nanoseconds timeout) const { reader_.WaitForData(timeout); }
   void Update(const std::string& last_server) {
     for (auto& s : reader_.TakeValid()) {
       if (!s->ready) continue;
@@ -140,6 +144,7 @@ void ToDds(const optimizer::ControllerReport& r, rockex_ControllerState& m) {
   m.r_r_m = r.r_r_m;
   m.round_trips = r.round_trips;
   dds::CopyString(m.reason, r.reason);
+  m.note = static_cast<rockex_DecisionNote>(r.note);
 }
 
 int Run(Options& o, const util::CommonOptions& common) {
@@ -162,7 +167,7 @@ int Run(Options& o, const util::CommonOptions& common) {
 
   const std::string partition = dds::RigPartition(common.rig);
   dds::Reader<rockex_RockEstimate> estimates(p, partition, dds::profile::Status(8));
-  dds::Reader<rockex_BucketState> buckets(p, partition, dds::profile::Sensor(64));
+  dds::Reader<rockex_BucketState> buckets(p, partition, dds::profile::Sensor(512));
   dds::Reader<rockex_EpisodeEvent> episodes(p, partition, dds::profile::Status(4));
   dds::Writer<rockex_BucketCommand> commands(p, partition, dds::profile::Command());
   dds::Writer<rockex_ControllerState> states(p, partition, dds::profile::Status(16));
@@ -176,6 +181,23 @@ int Run(Options& o, const util::CommonOptions& common) {
                o.engage.capture_radius_m, o.optimizer.bounds.dl_max_m, o.optimizer.bounds.dtheta_min_rad,
                o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps,
                o.start ? "starting episode " + std::to_string(o.episode) : std::string("waiting for EpisodeEvent BEGIN"));
+
+  // Ready once the rig's streams and the model are there (bounded; what is
+  // missing is logged): the first episode's first ENGAGE step must not
+  // depend on whether the model's domain had arrived yet.
+  const auto wait_end = std::chrono::steady_clock::now() + 10s;
+  auto left = [&] { return std::max<std::chrono::nanoseconds>(wait_end - std::chrono::steady_clock::now(), 0ns); };
+  if (!buckets.WaitForWriters(1, left())) spdlog::warn("no BucketState writer (arm_driver) matched yet");
+  if (!estimates.WaitForWriters(1, left())) spdlog::warn("no RockEstimate writer (estimator) matched yet");
+  if (!commands.WaitForReaders(1, left())) spdlog::warn("no BucketCommand reader (arm_driver) matched yet");
+  if (domain) {
+    while (!domain->applied() && left() > 0ns && !dds::Shutdown::Requested()) {
+      domain->WaitForStatus(left());
+      domain->Update(model.last_server());
+    }
+    if (!domain->applied()) spdlog::warn("no model domain (ModelStatus) yet; ENGAGE queries the model unclamped until one comes");
+  }
+  util::AnnounceReady("optimizer");
 
   bool pending_start = o.start;
   bool was_active = false;

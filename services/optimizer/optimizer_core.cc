@@ -35,7 +35,7 @@ OptimizerCore::OptimizerCore(std::unique_ptr<control::CaptureController> control
   }
 }
 
-void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns) {
+void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns, int64_t begin_stamp_ns) {
   // One writer (the rig) sends the BEGINs in order: once one starts, an
   // earlier episode's late BEGIN cannot follow, and episode numbers may be
   // reused by the next campaign.
@@ -47,13 +47,14 @@ void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns) {
   in_flight_ = 0;
   estimate_.reset();
   sync_pending_ = true;
-  if (bucket_) IssueSync(now_ns);
+  begin_stamp_ns_ = begin_stamp_ns;
+  if (BucketOfThisScene()) IssueSync(now_ns);
 }
 
 void OptimizerCore::OnEpisodeEvent(const estimator::EpisodeEventSample& event, int64_t now_ns) {
   if (event.begin) {
     if (ended_early_.count(event.episode) != 0) return;  // ended before it began here
-    if (!started_any_ || event.episode != episode_) StartEpisode(event.episode, now_ns);
+    if (!started_any_ || event.episode != episode_) StartEpisode(event.episode, now_ns, event.stamp_ns);
     return;
   }
   const bool current = started_any_ && event.episode == episode_;
@@ -70,6 +71,7 @@ void OptimizerCore::OnEpisodeEvent(const estimator::EpisodeEventSample& event, i
   r.episode = episode_;
   r.stage = controller_->stage();
   r.reason = "episode ended by EpisodeEvent END";
+  r.note = DecisionNote::kEpisodeEnd;
   reports_.push_back(r);
 }
 
@@ -84,6 +86,7 @@ void OptimizerCore::IssueSync(int64_t now_ns) {
   r.stage = controller_->stage();
   r.command_id = id;
   r.reason = "episode start: sync step for a fresh estimate";
+  r.note = DecisionNote::kSync;
   reports_.push_back(r);
 }
 
@@ -92,7 +95,7 @@ void OptimizerCore::OnBucketState(const estimator::BucketStateSample& state, int
   bucket_rx_ns_ = now_ns;
   if (!active_) return;
   if (sync_pending_) {
-    IssueSync(now_ns);
+    if (BucketOfThisScene()) IssueSync(now_ns);
     return;
   }
   if (in_flight_ == 0) return;
@@ -128,17 +131,22 @@ void OptimizerCore::TryDecide(int64_t now_ns) {
 void OptimizerCore::Decide(int64_t now_ns, const std::string& why_no_estimate) {
   control::ControllerInputs in;
   std::string note;
+  DecisionNote why = why_no_estimate.empty() ? DecisionNote::kController : DecisionNote::kNoEstimate;
   if (estimate_ && why_no_estimate.empty()) {
     in.has_estimate = true;
     in.estimate = estimate_->mean;
     in.estimate_updated = estimate_->updated;
     in.estimate_stale = estimate_->stale;
-    if (estimate_->stale) note = "estimate stale: " + estimate_->reason;
+    if (estimate_->stale) {
+      note = "estimate stale: " + estimate_->reason;
+      why = DecisionNote::kStaleEstimate;
+    }
     if (bucket_) {
       const double age_s = static_cast<double>(bucket_->stamp_ns - estimate_->stamp_ns) * 1e-9;
       if (std::abs(age_s) > config_.max_estimate_age_s) {
         in.estimate_stale = true;
         note = Fmt("estimate %.3f s old on the rig clock (max %.3f s)", age_s, config_.max_estimate_age_s);
+        why = DecisionNote::kStaleEstimate;
       }
     }
   } else {
@@ -150,12 +158,16 @@ void OptimizerCore::Decide(int64_t now_ns, const std::string& why_no_estimate) {
     const double silence_s = static_cast<double>(now_ns - bucket_rx_ns_) * 1e-9;
     const bool before_completion = bucket_->last_completed_command_id < in_flight_;
     in.bucket_stale = silence_s > config_.max_bucket_silence_s || before_completion;
+    if (in.bucket_stale && why == DecisionNote::kController) why = DecisionNote::kBucketSilent;
     if (in.bucket_stale && note.empty()) {
       note = before_completion ? "bucket state predates the completion of command " + std::to_string(in_flight_)
                                : Fmt("no bucket state for %.1f s", silence_s);
     }
     in.bucket_fault = bucket_->mode == BucketMode::kHolding || bucket_->mode == BucketMode::kFault;
-    if (in.bucket_fault) note = "arm: " + bucket_->reason;
+    if (in.bucket_fault) {
+      note = "arm: " + bucket_->reason;
+      why = DecisionNote::kArmFault;
+    }
   }
   const control::Decision d = controller_->Next(in);
   estimate_.reset();
@@ -191,6 +203,7 @@ void OptimizerCore::Decide(int64_t now_ns, const std::string& why_no_estimate) {
     r.dtheta_rad = a.dtheta_b_rad;
   }
   r.reason = note.empty() ? d.reason : d.reason + " (" + note + ")";
+  r.note = why;
   reports_.push_back(r);
   if (d.stage == control::Stage::kDone || d.stage == control::Stage::kFailed) active_ = false;
   if (!active_) in_flight_ = 0;
@@ -206,6 +219,7 @@ void OptimizerCore::Fail(const std::string& reason, int64_t now_ns) {
   r.stage = control::Stage::kFailed;
   r.command_id = id;
   r.reason = reason;
+  r.note = DecisionNote::kArmFault;
   reports_.push_back(r);
   active_ = false;
   in_flight_ = 0;

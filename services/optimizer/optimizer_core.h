@@ -7,7 +7,11 @@
 //    controller is reset and a STOP is issued as a sync step (a no-op move
 //    the arm completes at once), so the estimator publishes an estimate
 //    stamped now for a command of ours: the controller never starts from an
-//    estimate of unknown age.
+//    estimate of unknown age. The sync waits for a BucketState stamped at or
+//    after the BEGIN (the arm driver has adopted the new scene's pose): a
+//    STOP sent before that completes with the old scene's bucket, which the
+//    estimator refuses, and whether it did depended on which of the BEGIN
+//    and the rig's pose report reached which process first.
 //  - Command k is in flight until BOTH the RockEstimate with command_id == k
 //    and a BucketState with last_completed_command_id >= k have arrived
 //    (either order). Estimates for other commands are ignored. Then
@@ -47,6 +51,9 @@ struct OptimizerCoreConfig {
   uint64_t first_command_id = 1;       // > 0; ids increase strictly from here
 };
 
+// = rockex_DecisionNote order (idl/estimation.idl says what each means).
+enum class DecisionNote { kController, kSync, kStaleEstimate, kNoEstimate, kBucketSilent, kArmFault, kEpisodeEnd };
+
 // ControllerState (idl/estimation.idl) without DDS.
 struct ControllerReport {
   int64_t stamp_ns = 0;  // rig clock (the bucket state the decision used)
@@ -61,6 +68,7 @@ struct ControllerReport {
   double r_r_m = 0.0;
   uint32_t round_trips = 0;
   std::string reason;
+  DecisionNote note = DecisionNote::kController;
 };
 
 class OptimizerCore {
@@ -69,7 +77,8 @@ class OptimizerCore {
   OptimizerCore(std::unique_ptr<control::CaptureController> controller, OptimizerCoreConfig config);
 
   // now_ns: the caller's monotonic clock.
-  void StartEpisode(uint32_t episode, int64_t now_ns);
+  // begin_stamp_ns: the BEGIN's rig stamp (0: --start, no reset behind it).
+  void StartEpisode(uint32_t episode, int64_t now_ns, int64_t begin_stamp_ns = 0);
   void OnEpisodeEvent(const estimator::EpisodeEventSample& event, int64_t now_ns);
   void OnBucketState(const estimator::BucketStateSample& state, int64_t now_ns);
   void OnEstimate(const estimator::Estimate& estimate, int64_t now_ns);
@@ -90,6 +99,8 @@ class OptimizerCore {
   void Fail(const std::string& reason, int64_t now_ns);
   uint64_t Issue(estimator::CommandKind kind, const control::BucketMove& move, int64_t now_ns);
   void IssueSync(int64_t now_ns);
+  // The bucket state is of the current scene (see StartEpisode).
+  bool BucketOfThisScene() const { return bucket_ && bucket_->stamp_ns >= begin_stamp_ns_; }
   int64_t RigNow() const { return bucket_ ? bucket_->stamp_ns : 0; }
 
   std::unique_ptr<control::CaptureController> controller_;
@@ -97,6 +108,7 @@ class OptimizerCore {
   bool active_ = false;
   bool started_any_ = false;
   bool sync_pending_ = false;
+  int64_t begin_stamp_ns_ = 0;
   uint32_t episode_ = 0;
   // Episodes whose END came before (or without) their BEGIN: EpisodeEvents
   // from different writers (rig_sim's BEGIN, a campaign's END) may arrive

@@ -57,6 +57,7 @@ struct Options {
   std::string multicast_interface;
   int multicast_ttl = 1;
   double idle_flush_ms = 2.0;
+  double idle_repeat_ms = 100.0;
   bool no_mocap = false;
   // Rendering.
   std::string render_dir;
@@ -102,6 +103,7 @@ void ToDds(const TruthOut& t, rockex_GroundTruth& d) {
   d.bucket_theta_rad = t.bucket.theta_rad;
   d.rock_in_bucket = t.rock_in_bucket;
   d.rock_clearance_m = t.rock_clearance_m;
+  d.at_rest = t.at_rest;
 }
 
 ResetRequest FromDds(const rockex_SimResetRequest& r) {
@@ -202,10 +204,11 @@ class Rig {
     if (out.mocap) SendMocap(*out.mocap);
   }
 
-  // Under mutex().
-  void FlushMocap() {
-    if (!sender_) return;
-    if (auto f = core_.FlushMocap()) SendMocap(*f);
+  // Under mutex(): the setpoint stream paused (RigCore::Idle).
+  void Idle() {
+    const StepOutcome out = core_.Idle();
+    if (out.truth) PublishTruth(*out.truth);
+    if (out.mocap) SendMocap(*out.mocap);
   }
 
   // Under mutex().
@@ -381,13 +384,19 @@ int Run(Options& o, const util::CommonOptions& common) {
   std::printf("ready %s\n", server_id.c_str());
   std::fflush(stdout);
 
-  const auto idle_flush = std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::duration<double, std::milli>(o.idle_flush_ms));
+  auto ms = [](double v) {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double, std::milli>(v));
+  };
+  const auto idle_flush = ms(o.idle_flush_ms), idle_repeat = ms(o.idle_repeat_ms);
   const auto t0 = Clock::now();
   const double cpu0 = CpuSeconds();
-  bool dirty = false;  // steps since the last idle flush
+  // Idle outputs (RigCore::Idle) once the stream has paused for idle_flush,
+  // then every idle_repeat while it stays paused: a lost datagram of the
+  // step-end frame is replaced instead of starving the estimator.
+  bool stepped = false;  // a setpoint since the last idle output
   while (!dds::Shutdown::Requested()) {
-    const auto timeout = dirty && o.idle_flush_ms > 0 ? idle_flush : std::chrono::nanoseconds(std::chrono::milliseconds(200));
+    std::chrono::nanoseconds timeout = std::chrono::milliseconds(200);
+    if (o.idle_flush_ms > 0) timeout = stepped ? idle_flush : std::min(timeout, idle_repeat);
     const auto tokens = ws.Wait(timeout);
     bool got = false;
     for (auto& s : setpoints.Take(64)) {
@@ -398,11 +407,11 @@ int Run(Options& o, const util::CommonOptions& common) {
       rig.OnSetpoint(*s);
     }
     if (got) {
-      dirty = true;
-    } else if (tokens.empty() && dirty) {
+      stepped = true;
+    } else if (tokens.empty() && o.idle_flush_ms > 0) {
       std::lock_guard lock(rig.mutex());
-      rig.FlushMocap();
-      dirty = false;
+      rig.Idle();
+      stepped = false;
     }
   }
   reset_server.Stop();
@@ -468,8 +477,13 @@ int main(int argc, char** argv) {
   app.add_option("--calibration", o.calibration_file, "mocap-to-world calibration file (natnet/calibration.h); "
                                                       "default: Motive Y-up. Give the bridge the same one.");
   app.add_option("--idle-flush-ms", o.idle_flush_ms,
-                 "send a mocap frame at the current rig time when no setpoint came for this long (wall ms; 0: off)")
+                 "send a mocap frame (and the ground truth) at the current rig time when no setpoint came for this long "
+                 "(wall ms; 0: off)")
       ->check(util::NonNegative())
+      ->capture_default_str();
+  app.add_option("--idle-repeat-ms", o.idle_repeat_ms,
+                 "while no setpoint comes, repeat the current mocap frame this often (wall ms)")
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_flag("--no-mocap", o.no_mocap, "do not stream NatNet");
   app.add_option("--render-dir", o.render_dir, "write epNNNNN_begin.png / _end.png of the scene at each reset / episode end");

@@ -156,15 +156,23 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
   return out;
 }
 
-std::optional<natnet::Frame> RigCore::FlushMocap() {
-  if (!has_scene_) return std::nullopt;
-  return mocap_.Flush(clock_ns_, world_.RockPose());
+StepOutcome RigCore::Idle() {
+  StepOutcome out;
+  if (!has_scene_) return out;
+  out.feedback = PoseReport();
+  if (last_truth_ns_ != clock_ns_) {
+    out.truth = Truth();
+    out.truth->at_rest = true;
+  }
+  out.mocap = mocap_.Force(clock_ns_, world_.RockPose());
+  return out;
 }
 
 TruthOut RigCore::Truth() {
   const sim::GroundTruthState s = world_.State();
   TruthOut t;
   t.stamp_ns = clock_ns_;
+  last_truth_ns_ = clock_ns_;
   t.episode = episode_;
   t.rock = s.rock;
   t.rock_length_m = s.rock_length_m;

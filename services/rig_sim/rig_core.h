@@ -32,8 +32,9 @@
 // not), so stamps are monotonic across episodes and a reset's outputs carry
 // the stamp of the last step before it.
 //
-// Ground truth: after every truth_every_steps-th step of an episode and
-// right after each reset (TruthOut::stamp_ns = rig clock).
+// Ground truth: after every truth_every_steps-th step of an episode, right
+// after each reset and when the setpoint stream pauses (Idle), at most once
+// per rig time (TruthOut::stamp_ns = rig clock).
 #pragma once
 
 #include <cstdint>
@@ -87,6 +88,7 @@ struct TruthOut {
   sim::Pose2 bucket;
   bool rock_in_bucket = false;
   double rock_clearance_m = 0.0;
+  bool at_rest = false;  // from Idle(), not the periodic sample
 };
 
 // SimResetRequest (NaN placement = default).
@@ -164,8 +166,16 @@ class RigCore {
   // Feedback seq 0 with the bucket's current pose. std::logic_error before Reset.
   FeedbackOut PoseReport() const;
 
-  // Mocap frame now, unless one was already sent at this rig time.
-  std::optional<natnet::Frame> FlushMocap();
+  // While the setpoint stream pauses (the service calls this once no
+  // setpoint came for idle_flush_ms of wall time, and again every
+  // idle_repeat_ms while none comes): a mocap frame at the current rig time
+  // in any case (a new frame number, the same pose and noise, which are a
+  // function of the stamp), so a NatNet datagram lost on the way to the
+  // bridge is replaced and the step-end frame always arrives; and a
+  // GroundTruth at the current rig time unless one was already published at
+  // it (the state a step left, for a judge that waits for it by stamp).
+  // How often this runs changes neither content nor any later output.
+  StepOutcome Idle();
 
   bool has_scene() const { return has_scene_; }
   int64_t clock_ns() const { return clock_ns_; }
@@ -197,6 +207,7 @@ class RigCore {
   uint32_t episode_ = 0;
   EpisodeBegin begin_;
   int steps_since_truth_ = 0;
+  int64_t last_truth_ns_ = -1;
   RigCounters counters_;
   std::vector<sim::Point2> rock_path_, bucket_path_;
 };

@@ -46,7 +46,7 @@ void Fill(rockex_ArmFeedback& s, int k) {
 void Fill(rockex_GroundTruth& s, int k) {
   s.stamp_ns = 11 + k; s.episode = 3u + k; s.rock_x_m = D(k, 1); s.rock_z_m = D(k, 2); s.rock_theta_rad = D(k, 3);
   s.rock_length_m = 0.18; s.bucket_x_m = D(k, 4); s.bucket_z_m = D(k, 5); s.bucket_theta_rad = D(k, 6);
-  s.rock_in_bucket = true; s.rock_clearance_m = -0.01;
+  s.rock_in_bucket = true; s.rock_clearance_m = -0.01; s.at_rest = k % 2 == 1;
 }
 void Fill(rockex_EpisodeEvent& s, int k) {
   s.episode = 4u + k; s.kind = rockex_EPISODE_END; s.stamp_ns = 99 + k; CopyString(s.scenario, "disturbed");
@@ -68,13 +68,14 @@ void Fill(rockex_RockEstimate& s, int k) {
   for (int i = 0; i < 25; ++i) s.covariance[i] = D(k, 10 + i);
   for (int i = 0; i < 3; ++i) s.innovation[i] = -D(k, i);
   s.nis = 2.5; s.updated = true; s.stale = false; CopyString(s.model_server_id, "model-a"); s.model_version = 3u;
-  CopyString(s.reason, "");
+  CopyString(s.reason, ""); s.note = rockex_ESTIMATE_GATED; s.command_seen = k % 2 == 0;
 }
 void Fill(rockex_ControllerState& s, int k) {
   s.stamp_ns = 8 + k; s.episode = 1u; s.stage = rockex_STAGE_ENGAGE; s.step = 4u + k; s.command_id = 55u; s.phi_rad = D(k, 1);
   s.dl_m = 0.02; s.dtheta_rad = D(k, 2);
   for (int i = 0; i < 3; ++i) { s.predicted_mean[i] = D(k, 3 + i); s.predicted_variance[i] = D(k, 6 + i); }
   s.cost = D(k, 9); s.r_r_m = D(k, 10); s.round_trips = 2u; CopyString(s.reason, "engage");
+  s.note = rockex_DECISION_STALE_ESTIMATE;
 }
 void Fill(rockex_ModelStatus& s, int k) {
   CopyString(s.server_id, "model-" + std::to_string(k)); s.stamp_ns = 1 + k; s.ready = true; CopyString(s.model_id, "abc123");

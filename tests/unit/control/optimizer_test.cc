@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 #include <numbers>
 
+#include "rig/features.h"
 #include "unit/control/analytic_predictors.h"
 
 namespace rockex::control {
@@ -48,6 +49,36 @@ TEST(CaptureOptimizer, OptimumAtMaxStepTowardTheRock) {
     EXPECT_NEAR(r.cost, (dist - 0.02) * (dist - 0.02) + 2e-6, 1e-10);
     EXPECT_LE(r.predict_calls, 5);
     EXPECT_LE(r.cost, r.best_candidate_cost);
+  }
+}
+
+// The optimizer scores the xi the estimator will build from the command it
+// sends: phi is 0 in every row with dL_b = 0 (the estimator cannot recover a
+// direction from a zero move), the reported u is the canonical one, and the
+// move (dx, dz, dtheta) read back through rig::ToAction gives that u. A
+// rock behind a forward-only bucket makes the zero move the optimum.
+TEST(CaptureOptimizer, ScoresTheInputTheEstimatorBuildsFromTheMove) {
+  for (const double x : {-0.05, 0.1}) {
+    RecordingPredictor model;
+    CaptureOptimizer opt(model, {});
+    const OptimizeResult r = opt.Optimize(RockState(x, 0.0, 0.0, 0.0, 0.15));
+    ASSERT_TRUE(r.ok) << r.error;
+    int zero_rows = 0;
+    for (Eigen::Index i = 0; i < model.asked.rows(); ++i) {
+      if (model.asked(i, 6) != 0.0) continue;
+      ++zero_rows;
+      EXPECT_EQ(model.asked(i, 5), 0.0) << "a zero move scored with phi " << model.asked(i, 5);
+    }
+    EXPECT_GT(zero_rows, 0);
+    const rig::BucketMotion m = rig::ToMotion({r.u(0), r.u(1), r.u(2)});
+    const rig::BucketAction back = rig::ToAction(m);
+    EXPECT_NEAR(back.phi_rad, r.u(0), 1e-12) << x;
+    EXPECT_NEAR(back.dL_b_m, r.u(1), 1e-15) << x;
+    EXPECT_EQ(back.dtheta_b_rad, r.u(2)) << x;
+    if (x < 0) {
+      EXPECT_EQ(r.u(1), 0.0) << "rock behind: the zero move";
+      EXPECT_EQ(r.u(0), 0.0);
+    }
   }
 }
 

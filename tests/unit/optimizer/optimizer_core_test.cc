@@ -245,6 +245,25 @@ TEST_F(OptimizerCoreTest, EpisodeEndStopsIssuingAndABeginRestartsWithASync) {
   EXPECT_EQ(core_.episode(), 3u);
 }
 
+// The rig's BEGIN and its pose report reach the optimizer and the arm driver
+// by different paths: a sync STOP sent on the BEGIN alone could complete
+// with the old scene's bucket (stamped before the BEGIN). The sync waits for
+// a bucket state of the new scene, whatever the arrival order.
+TEST_F(OptimizerCoreTest, TheSyncWaitsForABucketStateOfTheNewScene) {
+  core_.OnBucketState(Bucket(0), now_);  // the old scene's bucket
+  const int64_t begin_ns = rig_ns_ + 1'000'000;
+  core_.OnEpisodeEvent({4, true, begin_ns}, now_);
+  EXPECT_TRUE(core_.TakeCommands().empty()) << "sync sent on a bucket state older than the BEGIN";
+  core_.OnBucketState(Bucket(0), now_);  // a heartbeat of the old scene
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  rig_ns_ = begin_ns;
+  core_.OnBucketState(Bucket(0), now_);  // the arm adopted the new pose
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].issued_ns, begin_ns);
+}
+
 // A campaign's END of episode k can overtake the rig's BEGIN of k (two
 // writers): the late BEGIN must not start k, or the optimizer moves the arm
 // while the campaign resets the rig. The next BEGIN starts normally, and an

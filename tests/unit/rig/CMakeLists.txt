@@ -1,3 +1,4 @@
 # Unit tests of rockex_rig.
 rockex_test(NAME rig_dataset_test SOURCES dataset_test.cc DEPS rockex_rig)
 rockex_test(NAME rig_features_test SOURCES features_test.cc DEPS rockex_rig)
+rockex_test(NAME rig_angle_test SOURCES angle_test.cc DEPS rockex_rig rockex_ukf)

@@ -1,0 +1,252 @@
+// A campaign, a collection and a lambda study are functions of (build,
+// model, seed, flags): each is run twice, every service its own process on
+// real DDS and real NatNet UDP, the second time while two busy processes
+// keep both cores loaded, and the outputs must be identical apart from
+// wall-clock columns. A service killed with SIGKILL in the middle of a trial
+// makes that trial "aborted" (named, not counted in the success rate), the
+// service is restarted and the campaign goes on.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <functional>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "process.h"
+
+namespace rockex {
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::vector<std::string> RunCmd(const std::vector<std::string>& argv, std::chrono::seconds timeout, int& rc) {
+  test::Process p(argv);
+  auto lines = p.ReadAll(timeout);
+  const auto status = p.Wait(30s);
+  rc = status ? *status : -1;
+  return lines;
+}
+
+std::string Join(const std::vector<std::string>& lines) {
+  std::string all;
+  for (const auto& l : lines) all += l + "\n";
+  return all;
+}
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+std::vector<std::string> SplitCsv(const std::string& s) {
+  std::vector<std::string> out;
+  std::string cur;
+  bool quoted = false;
+  for (char c : s) {
+    if (c == '"') quoted = !quoted;
+    if (c == ',' && !quoted) {
+      out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  out.push_back(cur);
+  return out;
+}
+
+// The CSV's lines with the named columns removed (wall-clock ones).
+std::vector<std::string> CsvWithout(const fs::path& p, const std::vector<std::string>& drop) {
+  std::ifstream f(p);
+  std::string line;
+  std::vector<std::string> out;
+  std::vector<bool> keep;
+  while (std::getline(f, line)) {
+    const auto cells = SplitCsv(line);
+    if (keep.empty()) {
+      for (const auto& c : cells) keep.push_back(std::find(drop.begin(), drop.end(), c) == drop.end());
+    }
+    std::string kept;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i < keep.size() && !keep[i]) continue;
+      kept += cells[i] + ",";
+    }
+    out.push_back(kept);
+  }
+  return out;
+}
+
+// Row k (0-based, after the header) of a CSV, by column name.
+std::map<std::string, std::string> Row(std::size_t k, const fs::path& p) {
+  std::ifstream f(p);
+  std::string head, line;
+  std::getline(f, head);
+  for (std::size_t i = 0; i <= k; ++i) {
+    if (!std::getline(f, line)) line.clear();
+  }
+  const auto h = SplitCsv(head), c = SplitCsv(line);
+  std::map<std::string, std::string> row;
+  for (std::size_t i = 0; i < h.size(); ++i) row[h[i]] = i < c.size() ? c[i] : "";
+  return row;
+}
+
+// Two busy processes (both cores), bounded in time, stopped by the destructor.
+class CpuLoad {
+ public:
+  CpuLoad() {
+    for (int i = 0; i < 2; ++i) {
+      burners_.push_back(std::make_unique<test::Process>(std::vector<std::string>{
+          "/bin/sh", "-c", "end=$(( $(date +%s) + 900 )); while [ $(date +%s) -lt $end ]; do :; done"}));
+    }
+  }
+  ~CpuLoad() {
+    for (auto& b : burners_) {
+      b->Signal(SIGKILL);
+      b->Wait(5s);
+    }
+  }
+
+ private:
+  std::vector<std::unique_ptr<test::Process>> burners_;
+};
+
+class Reproducible : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("reproducible_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  static void TearDownTestSuite() {
+    if (!::testing::Test::HasFailure()) fs::remove_all(dir_);
+  }
+  std::vector<std::string> Rockex(std::vector<std::string> args, const std::string& rig) const {
+    std::vector<std::string> argv = {test::BinPath("rockex"), "--domain", std::to_string(test::TestDomain()),
+                                     "--rig", rig, "--log-level", "warn"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return argv;
+  }
+  void Collect(const std::string& name) {
+    int rc = -1;
+    const auto out = RunCmd(Rockex({"collect", "--spawn-rig", "--sim-small", "--episodes", "4", "--steps", "20",
+                                    "--out", (dir_ / name).string(), "--seed", "11"},
+                                   name + std::to_string(::getpid())),
+                            900s, rc);
+    ASSERT_EQ(rc, 0) << Join(out);
+    const auto ds = RunCmd({test::BinPath("rockex"), "dataset", "--in", (dir_ / name).string(), "--out",
+                            (dir_ / (name + ".csv")).string()},
+                           300s, rc);
+    ASSERT_EQ(rc, 0) << Join(ds);
+  }
+  // A small-pit campaign; its stdout.
+  std::string Campaign(const std::string& name, const std::string& controller, int trials,
+                       const std::function<void(test::Process&)>& during = {}) {
+    const std::string rig = name + std::to_string(::getpid());
+    test::Process p(Rockex({"campaign", "--condition", "train-rocks-flat", "--trials", std::to_string(trials),
+                            "--model", (dir_ / "m.pb").string(), "--controller", controller, "--small", "--out",
+                            (dir_ / name).string(), "--seed", "77", "--trial-timeout", "300"},
+                           rig));
+    if (during) during(p);
+    const auto lines = p.ReadAll(1200s);
+    const auto rc = p.Wait(30s);
+    EXPECT_EQ(rc, std::optional<int>(0)) << Join(lines);
+    return Join(lines);
+  }
+  static fs::path dir_;
+};
+fs::path Reproducible::dir_;
+
+// Runs in name order: the first collection trains the model the others use.
+TEST_F(Reproducible, A_CollectUnderLoadGivesTheSameDataset) {
+  Collect("rec_a");
+  {
+    CpuLoad load;
+    Collect("rec_b");
+  }
+  const std::string a = ReadFile(dir_ / "rec_a.csv"), b = ReadFile(dir_ / "rec_b.csv");
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_EQ(a, b) << "datasets of one seed differ (rec_a.csv, rec_b.csv in " << dir_ << ")";
+  int rc = -1;
+  const auto out = RunCmd({test::BinPath("rockex"), "train", "--data", (dir_ / "rec_a.csv").string(), "--out",
+                           (dir_ / "m.pb").string(), "--restarts", "1"},
+                          600s, rc);
+  ASSERT_EQ(rc, 0) << Join(out);
+}
+
+TEST_F(Reproducible, B_LambdaStudyOnTheSameRecordingsIsTheSame) {
+  ASSERT_TRUE(fs::exists(dir_ / "m.pb"));
+  for (const char* name : {"study_a", "study_b"}) {
+    int rc = -1;
+    const auto out = RunCmd({test::BinPath("rockex"), "lambda-study", "--model", (dir_ / "m.pb").string(),
+                             "--recordings", (dir_ / "rec_a").string(), "--no-plot", "--out", (dir_ / name).string()},
+                            600s, rc);
+    ASSERT_EQ(rc, 0) << Join(out);
+  }
+  for (const char* f : {"lambda_trials.csv", "lambda_steps.csv", "nis_steps.csv"}) {
+    const std::string a = ReadFile(dir_ / "study_a" / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, ReadFile(dir_ / "study_b" / f)) << f;
+  }
+}
+
+TEST_F(Reproducible, C_CampaignsUnderLoadGiveTheSameTrialsAndTrajectories) {
+  ASSERT_TRUE(fs::exists(dir_ / "m.pb"));
+  for (const char* controller : {"gp", "scripted"}) {
+    const std::string a = std::string("camp_") + controller + "_a", b = std::string("camp_") + controller + "_b";
+    Campaign(a, controller, 2);
+    {
+      CpuLoad load;
+      Campaign(b, controller, 2);
+    }
+    const auto ta = CsvWithout(dir_ / a / "trials.csv", {"wall_s"});
+    ASSERT_EQ(ta.size(), 3u) << "header and 2 trials";
+    EXPECT_EQ(ta, CsvWithout(dir_ / b / "trials.csv", {"wall_s"})) << controller;
+    const std::string ja = ReadFile(dir_ / a / "trajectories.csv");
+    EXPECT_GT(std::count(ja.begin(), ja.end(), '\n'), 20) << controller;
+    EXPECT_EQ(ja, ReadFile(dir_ / b / "trajectories.csv")) << controller;
+    for (std::size_t k = 0; k < 2; ++k) {
+      const auto row = Row(k, dir_ / a / "trials.csv");
+      EXPECT_TRUE(row.at("final_stage") == "STAGE_DONE" || row.at("final_stage") == "STAGE_FAILED") << controller;
+      EXPECT_NE(row.at("counters").find("syncs=1 "), std::string::npos) << row.at("counters");
+      EXPECT_NE(row.at("counters").find("no_pose=0 "), std::string::npos) << row.at("counters");
+    }
+  }
+}
+
+TEST_F(Reproducible, D_AServiceKilledMidTrialAbortsThatTrialAndTheCampaignGoesOn) {
+  ASSERT_TRUE(fs::exists(dir_ / "m.pb"));
+  const std::string name = "camp_kill";
+  const std::string rig = name + std::to_string(::getpid());
+  const std::string all = Campaign(name, "scripted", 3, [&](test::Process& p) {
+    // Trial 2 starts after trial 1's line; kill the estimator a moment into it.
+    ASSERT_TRUE(p.WaitFor("trial 1/3", 600s));
+    std::this_thread::sleep_for(1500ms);
+    int rc = -1;
+    RunCmd({"/usr/bin/pkill", "-KILL", "-f", "rockex-estimator .*--rig " + rig}, 10s, rc);
+    ASSERT_EQ(rc, 0) << "no estimator of rig " << rig << " to kill";
+  });
+  EXPECT_NE(all.find("estimator died during trial 2"), std::string::npos) << all;
+  ASSERT_EQ(CsvWithout(dir_ / name / "trials.csv", {}).size(), 4u) << all;
+  const auto t1 = Row(1, dir_ / name / "trials.csv");
+  EXPECT_EQ(t1.at("aborted"), "estimator") << all;
+  EXPECT_EQ(t1.at("success"), "0");
+  EXPECT_NE(t1.at("reason").find("aborted"), std::string::npos) << t1.at("reason");
+  const auto t2 = Row(2, dir_ / name / "trials.csv");
+  EXPECT_EQ(t2.at("aborted"), "");
+  EXPECT_TRUE(t2.at("final_stage") == "STAGE_DONE" || t2.at("final_stage") == "STAGE_FAILED") << all;
+  nlohmann::json summary;
+  std::ifstream(dir_ / name / "summary.json") >> summary;
+  EXPECT_EQ(summary["trials"], 2) << "an aborted trial is not a judged one";
+  EXPECT_EQ(summary["aborted"], 1);
+  EXPECT_EQ(summary["aborted_services"][0], "estimator");
+}
+
+}  // namespace
+}  // namespace rockex
