@@ -325,8 +325,10 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   // A dead service is restarted before the next trial (or, with
   // --stop-on-fault, ends the campaign).
   auto recover = [&](const std::string& who, int trial) -> bool {
-    std::fprintf(stderr, "rockex campaign: %s died during trial %d (see its log)%s\n", who.c_str(), trial + 1,
-                 o.stop_on_fault ? "; stopping (--stop-on-fault)" : "; restarting it");
+    // On the progress stream: the operator sees it between the trial lines.
+    std::printf("%s died during trial %d (see its log)%s\n", who.c_str(), trial + 1,
+                o.stop_on_fault ? "; stopping (--stop-on-fault)" : "; restarting it");
+    std::fflush(stdout);
     if (o.stop_on_fault || !stack) return false;
     try {
       stack->Restart(who);
