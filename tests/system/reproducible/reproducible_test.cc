@@ -15,11 +15,13 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
 #include "process.h"
+#include "recording/mcap_reader.h"
 
 namespace rockex {
 namespace {
@@ -246,6 +248,105 @@ TEST_F(Reproducible, D_AServiceKilledMidTrialAbortsThatTrialAndTheCampaignGoesOn
   EXPECT_EQ(summary["trials"], 2) << "an aborted trial is not a judged one";
   EXPECT_EQ(summary["aborted"], 1);
   EXPECT_EQ(summary["aborted_services"][0], "estimator");
+}
+
+// Every message of `topics` (by dds_topic) in the recordings of `dir` whose
+// file name contains `episode_tag`, as (topic, payload) in log order.
+std::vector<std::pair<std::string, std::string>> Messages(const fs::path& dir, const std::string& episode_tag,
+                                                          const std::set<std::string>& topics) {
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() == ".mcap" && e.path().filename().string().find(episode_tag) != std::string::npos) {
+      files.push_back(e.path());
+    }
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const auto& f : files) {
+    recording::McapReader reader(f.string());
+    std::map<uint16_t, std::string> names;
+    for (const auto& [id, ch] : reader.channels()) {
+      auto it = ch.metadata.find("dds_topic");
+      const std::string t = it != ch.metadata.end() ? it->second : ch.topic;
+      if (topics.count(t) != 0) names[id] = t;
+    }
+    reader.ForEachMessage({}, [&](const recording::MessageView& m) {
+      auto it = names.find(m.channel_id);
+      if (it == names.end()) return;
+      out.emplace_back(it->second, std::string(m.data.begin(), m.data.end()));
+    });
+  }
+  return out;
+}
+
+// `rockex replay` through the services: a recorded GP trial's rig inputs
+// (RockPose, BucketState, BucketCommand, EpisodeEvent) replayed into a fresh
+// estimator (same model, same server id, another DDS domain) while a second
+// recorder records; the replayed topics arrive as recorded, message for
+// message, and the estimator's outputs equal those it gave live.
+TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
+  ASSERT_TRUE(fs::exists(dir_ / "m.pb"));
+  const std::string rig = "replay" + std::to_string(::getpid());
+  {
+    int rc = -1;
+    const auto out = RunCmd(Rockex({"campaign", "--condition", "train-rocks-flat", "--trials", "1", "--model",
+                                    (dir_ / "m.pb").string(), "--controller", "gp", "--small", "--record", "--out",
+                                    (dir_ / "live").string(), "--seed", "5", "--trial-timeout", "300"},
+                                   rig),
+                            900s, rc);
+    ASSERT_EQ(rc, 0) << Join(out);
+  }
+  const fs::path live = dir_ / "live" / "recordings";
+  std::vector<fs::path> ep1;
+  for (const auto& e : fs::directory_iterator(live)) {
+    if (e.path().filename().string().find("ep0001") != std::string::npos) ep1.push_back(e.path());
+  }
+  ASSERT_EQ(ep1.size(), 1u) << "one recording of episode 1 in " << live;
+
+  // A second rig stack of just the estimator, on another domain.
+  const std::string domain = std::to_string(test::TestDomain() + 1);
+  auto service = [&](const std::string& name, std::vector<std::string> args) {
+    std::vector<std::string> argv = {test::BinPath("rockex-" + name), "--domain", domain, "--rig", rig, "--log-level",
+                                     "warn"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return std::make_unique<test::Process>(argv, std::vector<std::string>{}, (dir_ / (name + "-replay.log")).string());
+  };
+  const fs::path again = dir_ / "replayed";
+  auto recorder = service("recorder", {"--out", again.string()});
+  ASSERT_TRUE(recorder->WaitFor("recording", 30s));
+  auto model = service("model_server", {"--model", (dir_ / "m.pb").string(), "--server-id", "model-" + rig});
+  ASSERT_TRUE(model->WaitFor("ready", 60s));
+  auto estimator = service("estimator", {"--predict-timeout-ms", "5000", "--wait-for-server-s", "10"});
+  ASSERT_TRUE(estimator->WaitFor("ready", 60s));
+  {
+    int rc = -1;
+    const auto out = RunCmd({test::BinPath("rockex"), "--domain", domain, "--rig", rig, "replay", ep1[0].string(),
+                             "--topics", "RockPose,BucketState,BucketCommand,EpisodeEvent"},
+                            600s, rc);
+    ASSERT_EQ(rc, 0) << Join(out);
+  }
+  std::this_thread::sleep_for(1s);  // the last estimate, then the recorder's last samples
+  estimator->Signal(SIGTERM);
+  estimator->Wait(10s);
+  recorder->Signal(SIGTERM);
+  ASSERT_TRUE(recorder->Wait(30s));
+
+  const std::set<std::string> inputs = {"RockPose", "BucketState", "BucketCommand", "EpisodeEvent"};
+  const auto a = Messages(live, "ep0001", inputs), b = Messages(again, "ep0001", inputs);
+  ASSERT_GT(a.size(), 100u);
+  std::map<std::string, std::vector<std::string>> by_a, by_b;
+  for (const auto& [t, d] : a) by_a[t].push_back(d);
+  for (const auto& [t, d] : b) by_b[t].push_back(d);
+  for (const auto& t : inputs) {
+    EXPECT_EQ(by_a[t].size(), by_b[t].size()) << t;
+    EXPECT_TRUE(by_a[t] == by_b[t]) << t << ": replayed samples differ from the recorded ones";
+  }
+  const auto est_a = Messages(live, "ep0001", {"RockEstimate"}), est_b = Messages(again, "ep0001", {"RockEstimate"});
+  ASSERT_GT(est_a.size(), 3u);
+  ASSERT_EQ(est_a.size(), est_b.size());
+  for (std::size_t i = 0; i < est_a.size(); ++i) {
+    EXPECT_EQ(est_a[i].second, est_b[i].second) << "estimate " << i << " differs from the live one";
+  }
 }
 
 }  // namespace
