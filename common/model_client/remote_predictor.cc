@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "dds/types.h"
+#include "util/quote.h"
 
 namespace rockex::model_client {
 namespace {
@@ -116,7 +117,9 @@ gp::PredictStatus RemotePredictor::Predict(const Eigen::MatrixXd& inputs, bool w
     auto r = client_->Call(*rq, attempt == 0 ? first_timeout : left, target);
     if (r.status == dds::RpcStatus::kOk) {
       std::string error;
-      if (!ReplyToPrediction(*r.reply, n, want_gradient, out, error)) return {false, "model server " + r.server_id + ": " + error};
+      if (!ReplyToPrediction(*r.reply, n, want_gradient, out, error)) {
+        return {false, "model server " + util::QuotePrefix(r.server_id, 64) + ": " + error};
+      }
       if (attempt > 0) {
         ++failovers_;
         spdlog::warn("model server '{}' failed a call ({}); '{}' answered it {:.0f} ms after the call began",
@@ -131,7 +134,8 @@ gp::PredictStatus RemotePredictor::Predict(const Eigen::MatrixXd& inputs, bool w
     }
     if (r.status == dds::RpcStatus::kServerError) {
       // The server looked at the request and refused it: another replica would too.
-      return {false, "model server " + r.server_id + ": " + r.error};
+      // Both strings come off the wire: escaped, so no control byte reaches a log or terminal.
+      return {false, "model server " + util::QuotePrefix(r.server_id, 64) + ": " + util::QuotePrefix(r.error, 256)};
     }
     if (first_error.empty()) {
       first_error = std::string(dds::ToString(r.status)) + ": " + r.error;

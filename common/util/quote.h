@@ -20,7 +20,7 @@ inline constexpr std::size_t kQuoteMaxChars = 60;
 // characters of escaped text appear between the quotes (an escape is never
 // cut in half); when that is not all of `text`, the quote is followed by
 // `... (N bytes)` with N = text.size(). So the result is at most
-// max_chars + 2 + 29 characters long. Precondition: none (max_chars = 0
+// max_chars + 2 + 32 characters long. Precondition: none (max_chars = 0
 // gives `''... (N bytes)` for a non-empty text).
 std::string QuotePrefix(std::string_view text, std::size_t max_chars = kQuoteMaxChars);
 

@@ -41,7 +41,7 @@ TEST(QuotePrefix, BinaryInputGivesOnlyPrintableAscii) {
   std::string binary;
   for (int i = 0; i < 4096; ++i) binary += static_cast<char>((i * 37) & 0xff);
   const std::string q = QuotePrefix(binary);
-  EXPECT_LE(q.size(), kQuoteMaxChars + 2 + 29);
+  EXPECT_LE(q.size(), kQuoteMaxChars + 2 + 32);
   for (const char c : q) EXPECT_TRUE(c >= 0x20 && c < 0x7f) << static_cast<int>(c);
 }
 
