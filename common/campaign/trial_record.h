@@ -12,15 +12,14 @@
 //  - The final rig time T is the stamp of the controller's last decision
 //    (DONE or FAILED): the bucket state it decided on, i.e. the end of the
 //    last completed command. The verdict's truth is the first sample
-//    stamped >= T (rig_sim publishes one at rest after every command, see
+//    stamped >= T (rig_sim publishes one at the end of every command, see
 //    GroundTruth.at_rest); complete() waits for it.
 //  - The length estimate is that of the estimate for the highest command id
 //    the controller issued in the episode (the step its last decision used,
 //    or the final STOP's); complete() waits for it too.
 //  - Trajectory: the periodic (not at-rest) samples stamped before T, thinned
-//    to at least keep_every_s apart from the first, then the verdict's
-//    sample. At-rest samples before T are left out: whether one exists at a
-//    given step end depends on wall-clock pacing.
+//    to at least keep_every_s apart from the first (a regular time grid for
+//    Fig. 8), then the verdict's sample.
 //  - A sample's stage is that of the newest decision stamped at or before it
 //    (decisions of one writer arrive in order; ties keep the later one).
 #pragma once

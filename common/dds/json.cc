@@ -123,7 +123,7 @@ json ToJson(const rockex_BucketCommand& s) {
 }
 json ToJson(const rockex_ArmSetpoint& s) {
   json j;
-  F(seq); F(x_m); F(z_m); F(theta_rad); F(vx_mps); F(vz_mps); F(omega_radps); F(dt_s);
+  F(seq); F(x_m); F(z_m); F(theta_rad); F(vx_mps); F(vz_mps); F(omega_radps); F(dt_s); F(last);
   return j;
 }
 json ToJson(const rockex_ArmFeedback& s) {

@@ -171,6 +171,7 @@ bool ArmDriverCore::WantsSetpoint() const {
 Setpoint ArmDriverCore::NextSetpoint() {
   Setpoint sp = traj_.Next();
   sp.seq = next_seq_++;
+  sp.last = !traj_.Active();
   outstanding_ = sp;
   awaiting_ = true;
   missed_periods_ = 0;

@@ -65,6 +65,7 @@ struct Setpoint {
   // previous setpoint onto this one over dt_s.
   ArmVelocity velocity;
   double dt_s = 0.0;
+  bool last = false;  // the last setpoint of a move or stop (ArmSetpoint.last)
 };
 
 // ArmFeedback. seq 0: an unsolicited pose report (start-up, pose query, sim reset).

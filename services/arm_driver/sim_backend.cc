@@ -16,6 +16,7 @@ void SimBackend::Send(const Setpoint& sp) {
   s.vz_mps = sp.velocity.vz_mps;
   s.omega_radps = sp.velocity.omega_radps;
   s.dt_s = sp.dt_s;
+  s.last = sp.last;
   writer_.Write(s);
 }
 

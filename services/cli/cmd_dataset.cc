@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "cli/command.h"
+#include "rig/step_sampler.h"
 #include "rig/dataset.h"
 #include "services/recorder/dataset_extract.h"
 
@@ -14,7 +15,7 @@ using namespace rockex;
 struct DatasetOptions {
   std::vector<std::string> inputs;
   std::string out;
-  double max_pose_gap_s = 0.05;
+  double max_pose_gap_s = rig::kStepPoseToleranceS;
   std::string source;
   long min_rows = 1;
 };
@@ -61,7 +62,8 @@ const cli::Registrar kDataset{
       app.add_option("--in", o->inputs, "recording directories or .mcap files")->required();
       app.add_option("--out", o->out, "dataset CSV to write")->required();
       app.add_option("--max-pose-gap-s", o->max_pose_gap_s,
-                     "a RockPose must be stamped this close to a step's start/end (rig clock, s)")
+                     "a RockPose must be stamped this close to a step's start/end (rig clock, s; the estimator's rule, "
+                     "rig/step_sampler.h)")
           ->check(util::Positive())
           ->capture_default_str();
       app.add_option("--source", o->source, "only commands whose source is this (e.g. collect); default: all");

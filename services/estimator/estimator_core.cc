@@ -70,7 +70,6 @@ std::optional<EstimatorCore::Pose> EstimatorCore::PoseAtOrBefore(int64_t t_ns) c
 }
 
 void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns) {
-  bucket_ = state;
   states_.push_back(state);
   while (states_.size() > kStateHistory) states_.pop_front();
   if (!seen_bucket_) {
@@ -186,7 +185,8 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
 
   if (!initialized_) {
     if (!z) {
-      Emit(step, EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0, "not initialised: " + sel.reason);
+      Emit(step, EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0,
+           "not initialised: " + sel.reason);
       return;
     }
     // The sync step after a reset can end before the arm driver has heard
@@ -204,7 +204,8 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     Anchor(*z, end.theta_rad, config_.initial_length_m, config_.initial_length_variance);
     initialized_ = true;
     step_ = 0;
-    Emit(step, EstimateNote::kInitialised, stamp, true, false, no_innovation, 0.0, "initialised from the measurement");
+    Emit(step, EstimateNote::kInitialised, stamp, true, false, no_innovation, 0.0,
+         "initialised from the measurement");
     return;
   }
   ++step_;
@@ -229,9 +230,11 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   if (!motion) {
     if (z) {
       Anchor(*z, end.theta_rad, length_m, length_var);
-      Emit(step, EstimateNote::kMotionUnknown, stamp, true, false, no_innovation, 0.0, "bucket motion unknown: re-anchored on the measurement");
+      Emit(step, EstimateNote::kMotionUnknown, stamp, true, false, no_innovation, 0.0,
+           "bucket motion unknown: re-anchored on the measurement");
     } else {
-      Emit(step, EstimateNote::kMotionUnknown, stamp, false, true, no_innovation, 0.0, "bucket motion unknown and " + sel.reason);
+      Emit(step, EstimateNote::kMotionUnknown, stamp, false, true, no_innovation, 0.0,
+           "bucket motion unknown and " + sel.reason);
     }
     return;
   }
@@ -268,12 +271,14 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   }
   if (!r.predicted) {
     if (z) Anchor(*z, end.theta_rad, length_m, length_var);
-    Emit(step, EstimateNote::kPredictFailed, stamp, false, true, no_innovation, 0.0, "prediction failed: " + r.status.error);
+    Emit(step, EstimateNote::kPredictFailed, stamp, false, true, no_innovation, 0.0,
+         "prediction failed: " + r.status.error);
     return;
   }
   ConditionThetaB(end.theta_rad);
   if (!r.status.ok()) {
-    Emit(step, EstimateNote::kUpdateFailed, stamp, false, false, no_innovation, 0.0, "update failed (predict only): " + r.status.error);
+    Emit(step, EstimateNote::kUpdateFailed, stamp, false, false, no_innovation, 0.0,
+         "update failed (predict only): " + r.status.error);
     return;
   }
   if (!r.updated) {

@@ -52,6 +52,7 @@
 #include "estimator/estimator_types.h"
 #include "estimator/pose_selector.h"
 #include "gp/predictor.h"
+#include "rig/step_sampler.h"
 #include "ukf/gp_ukf.h"
 
 namespace rockex::estimator {
@@ -61,7 +62,7 @@ struct EstimatorConfig {
   double initial_length_m = 0.15;          // lambda_r prior mean (m), within the ukf transition's length range
   double initial_length_variance = 2.5e-3;  // lambda_r prior variance (m^2), > 0 (paper: a broad prior that converges)
   double theta_b_variance = 1e-6;          // bucket angle measurement variance (rad^2), > 0
-  double pose_tolerance_s = 0.005;         // half a mocap period (100 Hz), >= 0
+  double pose_tolerance_s = rig::kStepPoseToleranceS;  // >= 0; see rig/step_sampler.h
   // Bounded wait for the step-end pose and the step's command (caller's
   // clock), >= 0. The rig's step-end frame always exists (rig_sim streams
   // one at every step end and repeats it while idle), so the wait runs out
@@ -148,7 +149,6 @@ class EstimatorCore {
   PoseBuffer poses_;
   std::map<uint64_t, CommandRecord> commands_;
   int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)
-  std::optional<BucketStateSample> bucket_;
   std::deque<BucketStateSample> states_;
   std::optional<Pose> last_end_;
   uint64_t last_completed_seen_ = 0;

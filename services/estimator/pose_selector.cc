@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "rig/step_sampler.h"
+
 namespace rockex::estimator {
 
 PoseBuffer::PoseBuffer(int64_t window_ns) : window_ns_(window_ns) {
@@ -28,21 +30,14 @@ bool PoseBuffer::HasAtOrAfter(int64_t t_ns) const { return !poses_.empty() && po
 PoseSelection SelectStepEndPose(const PoseBuffer& buffer, int64_t t_ns, int64_t tolerance_ns) {
   if (tolerance_ns < 0) throw std::invalid_argument("SelectStepEndPose: tolerance must be >= 0");
   PoseSelection out;
-  bool any_near = false;
-  int64_t best = -1;
-  for (const RockPoseSample& p : buffer.poses()) {
-    const int64_t d = std::llabs(p.stamp_ns - t_ns);
-    if (d > tolerance_ns) continue;
-    any_near = true;
-    if (!p.tracking_valid) continue;
-    if (best < 0 || d < best) {
-      best = d;
-      out.pose = p;
-    }
-  }
-  if (out.pose) {
+  const auto& poses = buffer.poses();
+  const auto sel = rig::SelectStepPose(
+      poses.begin(), poses.end(), t_ns, tolerance_ns, [](const RockPoseSample& p) { return p.stamp_ns; },
+      [](const RockPoseSample& p) { return p.tracking_valid; });
+  if (sel.kind == rig::StepPoseKind::kFound) {
+    out.pose = *sel.pose;
     out.kind = PoseSelection::Kind::kFound;
-  } else if (any_near) {
+  } else if (sel.kind == rig::StepPoseKind::kTrackingLost) {
     out.kind = PoseSelection::Kind::kTrackingLost;
     out.reason = "tracking lost at the step end";
   } else {

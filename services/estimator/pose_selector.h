@@ -47,8 +47,9 @@ struct PoseSelection {
   std::string reason;  // for kTrackingLost / kNoPose
 };
 
-// The valid pose with |stamp - t_ns| <= tolerance_ns closest to t_ns (ties:
-// the earlier one). Call once HasAtOrAfter(t_ns) or the wait timed out.
+// The step-end pose by the project's one rule (rig/step_sampler.h: the
+// tracked frame nearest t_ns within +-tolerance_ns, ties the earlier). Call
+// once HasAtOrAfter(t_ns) or the wait timed out.
 // Throws std::invalid_argument on tolerance_ns < 0.
 PoseSelection SelectStepEndPose(const PoseBuffer& buffer, int64_t t_ns, int64_t tolerance_ns);
 

@@ -195,7 +195,9 @@ int Run(Options& o, const util::CommonOptions& common) {
       domain->WaitForStatus(left());
       domain->Update(model.last_server());
     }
-    if (!domain->applied()) spdlog::warn("no model domain (ModelStatus) yet; ENGAGE queries the model unclamped until one comes");
+    if (!domain->applied()) {
+      spdlog::warn("no model domain (ModelStatus) yet; ENGAGE queries the model unclamped until one comes");
+    }
   }
   util::AnnounceReady("optimizer");
 

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <unordered_map>
@@ -13,6 +14,7 @@
 #include "dds/types.h"
 #include "recording/mcap_reader.h"
 #include "rig/features.h"
+#include "rig/step_sampler.h"
 
 namespace rockex::recorder {
 
@@ -86,16 +88,12 @@ ExtractResult DatasetExtractor::Finish() const {
   auto first_at = [&](int64_t segment, int64_t t) {
     return std::lower_bound(poses.begin(), poses.end(), Pose{segment, t, 0, 0, 0, false}, before);
   };
-  auto nearest = [&](int64_t segment, int64_t t) -> std::optional<Pose> {
-    auto it = first_at(segment, t);
-    std::optional<Pose> best;
-    if (it != poses.end() && it->segment == segment) best = *it;
-    if (it != poses.begin() && std::prev(it)->segment == segment) {
-      const Pose& prev = *std::prev(it);
-      if (!best || t - prev.stamp_ns < best->stamp_ns - t) best = prev;
-    }
-    if (best && std::llabs(best->stamp_ns - t) > gap_ns) return std::nullopt;
-    return best;
+  // The step-boundary pose (rig/step_sampler.h) among the segment's frames.
+  auto at_boundary = [&](int64_t segment, int64_t t) {
+    auto seg_first = first_at(segment, std::numeric_limits<int64_t>::min());
+    auto seg_last = first_at(segment + 1, std::numeric_limits<int64_t>::min());
+    return rig::SelectStepPose(seg_first, seg_last, t, gap_ns, [](const Pose& p) { return p.stamp_ns; },
+                               [](const Pose& p) { return p.valid; });
   };
   auto lost_between = [&](int64_t segment, int64_t t0, int64_t t1) {
     for (auto it = first_at(segment, t0); it != poses.end() && it->segment == segment && it->stamp_ns <= t1; ++it) {
@@ -138,16 +136,18 @@ ExtractResult DatasetExtractor::Finish() const {
       ++n.no_rock_length;
       continue;
     }
-    const auto p0 = nearest(c.segment, s0.stamp_ns);
-    const auto p1 = nearest(c.segment, s1.stamp_ns);
-    if (!p0 || !p1) {
+    const auto b0 = at_boundary(c.segment, s0.stamp_ns);
+    const auto b1 = at_boundary(c.segment, s1.stamp_ns);
+    if (b0.kind == rig::StepPoseKind::kNoPose || b1.kind == rig::StepPoseKind::kNoPose) {
       ++n.no_pose;
       continue;
     }
-    if (!p0->valid || !p1->valid || lost_between(c.segment, s0.stamp_ns, s1.stamp_ns)) {
+    if (b0.kind != rig::StepPoseKind::kFound || b1.kind != rig::StepPoseKind::kFound ||
+        lost_between(c.segment, s0.stamp_ns, s1.stamp_ns)) {
       ++n.lost_tracking;
       continue;
     }
+    const auto p0 = b0.pose, p1 = b1.pose;
     const rig::BucketAction u = rig::ToAction(rig::BucketMotion{c.dx, c.dz, c.dtheta});
     const double x_rb0 = p0->x - s0.x, z_rb0 = p0->z - s0.z;
     const double x_rb1 = p1->x - s1.x, z_rb1 = p1->z - s1.z;

@@ -8,7 +8,8 @@
 //    that names k (active or completed), i.e. the pose at rest when k was
 //    accepted; stamp t0. Refused commands (last_rejected_command_id == k
 //    before any completion) give no row.
-//  - rock: the RockPose stamped nearest t0 and t1 (within max_pose_gap_s),
+//  - rock: the step-boundary pose at t0 and at t1 (rig/step_sampler.h, the
+//    estimator's rule: the tracked frame nearest within max_pose_gap_s, 5 ms),
 //    among those recorded in the same episode as the command (after the same
 //    EpisodeEvent BEGIN): a reset advances the rig clock by only 1 ms (a
 //    real rig's clock need not advance at all), so the previous episode's
@@ -22,8 +23,8 @@
 //  - y = [x_rb(t1) - x_rb(t0), z_rb(t1) - z_rb(t0), wrap(theta_r(t1) - theta_r(t0))]
 //    with x_rb(t1) = x_rock(t1) - x_bucket(t1): the change of the rock's
 //    position relative to the bucket.
-// A step is left out and counted when any RockPose stamped in [t0, t1] (or
-// the nearest one at either end) has tracking_valid false (lost tracking),
+// A step is left out and counted when any RockPose stamped in [t0, t1] has
+// tracking_valid false, or no frame near either end is tracked (lost tracking),
 // or when no RockPose is within max_pose_gap_s of t0 or t1 (no pose), or
 // no rock length is known.
 // Messages are fed in log-time order (McapReader's order), files in name
@@ -37,11 +38,12 @@
 #include <vector>
 
 #include "rig/dataset.h"
+#include "rig/step_sampler.h"
 
 namespace rockex::recorder {
 
 struct ExtractOptions {
-  double max_pose_gap_s = 0.05;   // nearest RockPose must be this close to t0 / t1 (rig clock), > 0
+  double max_pose_gap_s = rig::kStepPoseToleranceS;  // boundary pose tolerance (rig clock), > 0
   std::string command_source;     // "" : every writer's commands; else BucketCommand.source must equal it
 };
 

@@ -197,7 +197,8 @@ class Rig {
       PublishFeedback(core_.PoseReport());
       return;
     }
-    const StepOutcome out = core_.OnSetpoint(SetpointIn{s.seq, sim::Pose2{s.x_m, s.z_m, s.theta_rad}, s.dt_s});
+    const StepOutcome out =
+        core_.OnSetpoint(SetpointIn{s.seq, sim::Pose2{s.x_m, s.z_m, s.theta_rad}, s.dt_s, static_cast<bool>(s.last)});
     if (out.feedback.fault) spdlog::warn("fault: {}", out.feedback.reason);
     PublishFeedback(out.feedback);
     if (out.truth) PublishTruth(*out.truth);
@@ -206,9 +207,7 @@ class Rig {
 
   // Under mutex(): the setpoint stream paused (RigCore::Idle).
   void Idle() {
-    const StepOutcome out = core_.Idle();
-    if (out.truth) PublishTruth(*out.truth);
-    if (out.mocap) SendMocap(*out.mocap);
+    if (const StepOutcome out = core_.Idle(); out.mocap) SendMocap(*out.mocap);
   }
 
   // Under mutex().

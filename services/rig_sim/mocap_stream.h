@@ -14,9 +14,9 @@
 // frame, among them every step ending on a whole 1/120 s (e.g. every whole
 // second, where 1 s commands end); when the servo period is longer than the
 // mocap period the frame rate is the servo rate. Flush() adds a frame at t
-// unless one was already produced at t (reset, and the service's idle
-// flush when the setpoint stream pauses, so the end of every command has a
-// frame stamped at its end). A reset always produces a frame (Force).
+// unless one was already produced at t (after a command's last setpoint, so
+// the end of every command has a frame stamped at its end). A reset always
+// produces a frame, and so does every idle repeat (Force).
 //
 // Noise and dropouts are a pure function of (seed, episode, stamp_ns):
 // x, z, theta get independent N(0, noise^2) and the body is "not tracked"

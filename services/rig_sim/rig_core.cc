@@ -151,8 +151,12 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
   if (++steps_since_truth_ >= config_.truth_every_steps) {
     steps_since_truth_ = 0;
     out.truth = Truth();
+  } else if (s.last) {
+    out.truth = Truth();
+    out.truth->at_rest = true;
   }
   out.mocap = mocap_.AfterStep(clock_ns_, world_.RockPose());
+  if (!out.mocap && s.last) out.mocap = mocap_.Flush(clock_ns_, world_.RockPose());
   return out;
 }
 
@@ -160,10 +164,6 @@ StepOutcome RigCore::Idle() {
   StepOutcome out;
   if (!has_scene_) return out;
   out.feedback = PoseReport();
-  if (last_truth_ns_ != clock_ns_) {
-    out.truth = Truth();
-    out.truth->at_rest = true;
-  }
   out.mocap = mocap_.Force(clock_ns_, world_.RockPose());
   return out;
 }
@@ -172,7 +172,6 @@ TruthOut RigCore::Truth() {
   const sim::GroundTruthState s = world_.State();
   TruthOut t;
   t.stamp_ns = clock_ns_;
-  last_truth_ns_ = clock_ns_;
   t.episode = episode_;
   t.rock = s.rock;
   t.rock_length_m = s.rock_length_m;

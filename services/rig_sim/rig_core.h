@@ -16,6 +16,11 @@
 //    clock advance, so the rig keeps time with the driver). Kinematic
 //    buckets are not stopped by the pit, so a jump would blast the grains;
 //    this guard keeps a bad driver from wrecking a run.
+//  - A setpoint marked last (the end of a command or a stop): the step's
+//    outcome also carries a mocap frame and a GroundTruth (at_rest) stamped
+//    at its end, unless the step made them already, so the estimator's
+//    step-end pose and the campaign's verdict sample exist for every command
+//    whatever the wall-clock pacing of the next one.
 //  - Setpoint seq 0 (the driver's pose query, dt_s 0): nothing moves; the
 //    answer is PoseReport() (seq 0, current pose and clock).
 //  - Reset: the bucket jumps to its start pose (the one allowed jump); the
@@ -33,8 +38,8 @@
 // the stamp of the last step before it.
 //
 // Ground truth: after every truth_every_steps-th step of an episode, right
-// after each reset and when the setpoint stream pauses (Idle), at most once
-// per rig time (TruthOut::stamp_ns = rig clock).
+// after each reset and at the end of every command (a setpoint marked last),
+// at most once per rig time (TruthOut::stamp_ns = rig clock).
 #pragma once
 
 #include <cstdint>
@@ -68,6 +73,7 @@ struct SetpointIn {
   uint64_t seq = 0;
   sim::Pose2 target;
   double dt_s = 0.0;
+  bool last = false;  // the last setpoint of a command (see the protocol above)
 };
 
 // ArmFeedback.
@@ -171,10 +177,8 @@ class RigCore {
   // idle_repeat_ms while none comes): a mocap frame at the current rig time
   // in any case (a new frame number, the same pose and noise, which are a
   // function of the stamp), so a NatNet datagram lost on the way to the
-  // bridge is replaced and the step-end frame always arrives; and a
-  // GroundTruth at the current rig time unless one was already published at
-  // it (the state a step left, for a judge that waits for it by stamp).
-  // How often this runs changes neither content nor any later output.
+  // bridge is replaced. How often this runs changes neither content nor any
+  // later output. No feedback and no truth.
   StepOutcome Idle();
 
   bool has_scene() const { return has_scene_; }
@@ -207,7 +211,6 @@ class RigCore {
   uint32_t episode_ = 0;
   EpisodeBegin begin_;
   int steps_since_truth_ = 0;
-  int64_t last_truth_ns_ = -1;
   RigCounters counters_;
   std::vector<sim::Point2> rock_path_, bucket_path_;
 };

@@ -66,7 +66,10 @@ TEST(ArmDriverCore, RelativeCommandCompletesWithEndOfStepPoseAndStamp) {
   EXPECT_EQ(rig.core.state().active_command_id, 7u);
   const auto sent = rig.Pump();
   ASSERT_EQ(sent.size(), 125u);
-  for (std::size_t k = 0; k < sent.size(); ++k) EXPECT_EQ(sent[k].seq, k + 1);  // lock-step, one per feedback
+  for (std::size_t k = 0; k < sent.size(); ++k) {
+    EXPECT_EQ(sent[k].seq, k + 1);  // lock-step, one per feedback
+    EXPECT_EQ(sent[k].last, k + 1 == sent.size()) << "only the move's last setpoint is marked last";
+  }
   const DriverState& done = rig.states.back();
   EXPECT_EQ(done.mode, Mode::kIdle);
   EXPECT_EQ(done.last_completed_command_id, 7u);

@@ -123,7 +123,8 @@ TEST(DatasetExtract, KnownPosesGiveKnownRowsAndLeftOutStepsAreCounted) {
     // Step 15: new episode, completes; rock length from the new BEGIN.
     r.Begin(6, "train_large", 0.18);
     r.State(4 * kS + kS / 2, 0.31, 0.095, -0.02, 0, 14, 12);  // heartbeat at rest: the step's start
-    r.Pose(4 * kS + kS / 2 + 10'000'000, 0.60, 0.10, -0.3);  // 10 ms off: within the 50 ms gap
+    r.Pose(4 * kS + kS / 2 - 20'000'000, 0.70, 0.10, -0.3);  // 20 ms off: not the step's start (5 ms rule)
+    r.Pose(4 * kS + kS / 2 + 4'000'000, 0.60, 0.10, -0.3);  // 4 ms off: within the 5 ms of rig/step_sampler.h
     r.Command(15, rockex_COMMAND_RELATIVE, 0.0, -0.01, 0.0);
     r.State(4 * kS + kS / 2, 0.31, 0.095, -0.02, 15, 14, 12);
     r.State(5 * kS + kS / 4, 0.31, 0.085, -0.02, 0, 15, 12);
@@ -225,6 +226,45 @@ TEST(DatasetExtract, UndecodableBytesAreCountedNotFatal) {
   EXPECT_EQ(r.counts.undecodable, 2u);
   EXPECT_EQ(r.counts.rows, 0u);
   EXPECT_THROW(DatasetExtractor(ExtractOptions{0.0, ""}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace rockex::recorder
+
+namespace rockex::recorder {
+namespace {
+
+// The boundary pose follows the estimator's rule (rig/step_sampler.h): a
+// frame 20 ms from the step's end is not its end pose (no row; the
+// extractor took frames up to 50 ms off before, the estimator 5 ms), one
+// 4 ms off is; an untracked frame nearer than a tracked one is passed over.
+TEST(DatasetExtract, StepBoundaryPosesFollowTheEstimatorsRule) {
+  for (const int64_t end_offset_ns : {int64_t{20'000'000}, int64_t{4'000'000}}) {
+    const fs::path path =
+        fs::temp_directory_path() / ("dataset_extract_rule_" + std::to_string(::getpid()) + ".mcap");
+    {
+      SyntheticRecording r(path.string());
+      r.Begin(1, "train_small", 0.10);
+      r.State(1 * kS, 0.20, 0.10, 0.00, 0, 0, 0);
+      r.Pose(1 * kS - 1'000'000, 0.90, 0.90, 0.9, false);  // nearer, untracked
+      r.Pose(1 * kS + 3'000'000, 0.50, 0.12, 0.10);
+      r.Command(10, rockex_COMMAND_RELATIVE, 0.02, 0.0, 0.0);
+      r.State(1 * kS, 0.20, 0.10, 0.00, 10, 0, 0);
+      r.State(2 * kS, 0.22, 0.10, 0.00, 0, 10, 0);
+      r.Pose(2 * kS + end_offset_ns, 0.51, 0.12, 0.10);
+      r.Close();
+    }
+    const ExtractResult x = ExtractDataset({path.string()});
+    fs::remove(path);
+    if (end_offset_ns > 5'000'000) {
+      EXPECT_EQ(x.counts.no_pose, 1u);
+      EXPECT_EQ(x.counts.rows, 0u);
+    } else {
+      ASSERT_EQ(x.counts.rows, 1u);
+      EXPECT_NEAR(x.dataset.inputs(0, 0), 0.30, 1e-12) << "the tracked frame 3 ms off is the step's start";
+      EXPECT_NEAR(x.dataset.outputs(0, 0), (0.51 - 0.22) - 0.30, 1e-12);
+    }
+  }
 }
 
 }  // namespace

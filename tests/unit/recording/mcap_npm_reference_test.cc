@@ -253,11 +253,14 @@ class McapNpmReference : public ::testing::Test {
       std::snprintf(est.model_server_id, sizeof est.model_server_id, "ms-a");
       est.model_version = 9;
       std::snprintf(est.reason, sizeof est.reason, "%s", k % 3 == 0 ? "tracking lost" : "");
+      est.note = k % 3 == 0 ? rockex_ESTIMATE_NO_POSE : rockex_ESTIMATE_UPDATED;
+      est.command_seen = k % 2 == 0;
       put(c_est, "RockEstimate", cdr.Serialize(&rockex_RockEstimate_desc, "RockEstimate", est),
           {{"stamp_ns", I64(est.stamp_ns)}, {"step", U64(est.step)}, {"command_id", U64(est.command_id)},
            {"mean", m5}, {"covariance", c25}, {"innovation", in3}, {"nis", est.nis}, {"updated", est.updated},
            {"stale", est.stale}, {"model_server_id", std::string(est.model_server_id)},
-           {"model_version", est.model_version}, {"reason", std::string(est.reason)}});
+           {"model_version", est.model_version}, {"reason", std::string(est.reason)},
+           {"note", static_cast<int>(est.note)}, {"command_seen", static_cast<bool>(est.command_seen)}});
     }
     w.Flush();
     size_at_last_flush_ = w.size_bytes();

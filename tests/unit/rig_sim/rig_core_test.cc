@@ -248,10 +248,11 @@ TEST(RigCore, SameSeedAndSetpointsGiveIdenticalTruthAnotherSeedDoesNot) {
 }
 
 // A pause in the setpoint stream (Idle) repeats the frame at the current rig
-// time (same pose and noise, a new frame number), publishes the ground truth
-// once per rig time, and changes nothing that follows: the same setpoints
-// with and without pauses give the same periodic truth and the same frames.
-TEST(RigCore, IdleRepeatsTheCurrentFrameAndChangesNothingAfter) {
+// time (same pose and noise, a new frame number) and changes nothing that
+// follows: the same setpoints with and without pauses give the same truth
+// and the same frames. A setpoint marked last (a command's end) gets a frame
+// and an at-rest truth stamped at its end, wherever the mocap boundaries fall.
+TEST(RigCore, IdleRepeatsTheFrameAndACommandsLastStepEndsWithFrameAndTruth) {
   RigConfig c = SmallRig();
   c.mocap.noise_m = 0.001;
   c.mocap.noise_rad = 0.01;
@@ -263,36 +264,38 @@ TEST(RigCore, IdleRepeatsTheCurrentFrameAndChangesNothingAfter) {
     sim::Pose2 target = r.result.bucket_start;
     for (uint64_t k = 1; k <= 30; ++k) {
       target.x_m += 0.05 * kDt;
-      const StepOutcome out = rig.OnSetpoint(SetpointIn{k, target, kDt});
+      const bool last = k % 7 == 0;  // "commands" of 7 steps: 56 ms, ends off the 120 Hz grid and the truth period
+      const StepOutcome out = rig.OnSetpoint(SetpointIn{k, target, kDt, last});
       if (out.truth) truth.push_back(*out.truth);
       if (out.mocap) frames.push_back(*out.mocap);
-      if (pauses && k % 7 == 0) {
+      if (last) {
+        EXPECT_TRUE(out.mocap && out.mocap->timestamp_s == rig.clock_ns() * 1e-9) << "no frame at the end of step " << k;
+        EXPECT_TRUE(out.truth && out.truth->at_rest && out.truth->stamp_ns == rig.clock_ns()) << k;
+      }
+      if (pauses && last) {
         const StepOutcome a = rig.Idle(), b = rig.Idle();
         EXPECT_TRUE(a.mocap && b.mocap);
+        if (!a.mocap || !b.mocap) continue;
         EXPECT_EQ(a.mocap->timestamp_s, rig.clock_ns() * 1e-9);
         EXPECT_EQ(b.mocap->timestamp_s, a.mocap->timestamp_s);
         EXPECT_GT(b.mocap->frame_number, a.mocap->frame_number);
-        EXPECT_EQ(b.mocap->rigid_bodies.at(0).position_m, a.mocap->rigid_bodies.at(0).position_m) << "noise is a function of the stamp";
-        // k = 7, 14, 21, 28 are not multiples of truth_every_steps (5): one at-rest truth each.
-        EXPECT_TRUE(a.truth);
-        if (a.truth) {
-          EXPECT_TRUE(a.truth->at_rest);
-          EXPECT_EQ(a.truth->stamp_ns, rig.clock_ns());
-        }
-        EXPECT_FALSE(b.truth) << "a second truth at the same rig time";
+        EXPECT_EQ(b.mocap->rigid_bodies.at(0).position_m, out.mocap->rigid_bodies.at(0).position_m)
+            << "noise is a function of the stamp";
+        EXPECT_FALSE(a.truth);
       }
     }
-    return std::make_pair(truth, frames);
+    return {truth, frames};
   };
   const auto [ta, fa] = run(false);
   const auto [tb, fb] = run(true);
   ASSERT_EQ(ta.size(), tb.size());
   for (std::size_t i = 0; i < ta.size(); ++i) {
-    EXPECT_FALSE(tb[i].at_rest);
     EXPECT_EQ(ta[i].stamp_ns, tb[i].stamp_ns) << i;
+    EXPECT_EQ(ta[i].at_rest, tb[i].at_rest) << i;
     EXPECT_EQ(ta[i].rock.x_m, tb[i].rock.x_m) << i;
     EXPECT_EQ(ta[i].rock.theta_rad, tb[i].rock.theta_rad) << i;
   }
+  EXPECT_EQ(ta.size(), 6u + 4u) << "every 5th step and the 4 command ends at 7, 14, 21, 28";
   ASSERT_EQ(fa.size(), fb.size());
   for (std::size_t i = 0; i < fa.size(); ++i) {
     EXPECT_EQ(fa[i].timestamp_s, fb[i].timestamp_s) << i;
