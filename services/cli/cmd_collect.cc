@@ -323,8 +323,10 @@ int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
       if (!r.ok() && r.status != dds::RpcStatus::kServerError) {
         throw std::runtime_error(std::string("reset failed: ") + dds::ToString(r.status) + " " + r.error);
       }
-      if (r.reply->status == 1) throw std::runtime_error(std::string("reset refused: ") + r.reply->error);
-      if (r.reply->status != 0) std::cerr << "collect: episode " << episode << ": " << r.reply->error << " (continuing)\n";
+      if (r.reply->status == rockex_SIM_RESET_BAD_REQUEST) {
+        throw std::runtime_error(std::string("reset refused: ") + r.reply->error);
+      }
+      if (r.reply->status != rockex_SIM_RESET_OK) std::cerr << "collect: episode " << episode << ": " << r.reply->error << " (continuing)\n";
       rock_x = r.reply->rock_x_m;
       rock_length = r.reply->rock_length_m;
       surface_z = r.reply->soil_surface_z_m;

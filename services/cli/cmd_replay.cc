@@ -29,11 +29,15 @@ struct ReplayOptions {
   double wait_readers_s = 2.0;
 };
 
-dds::Qos QosFor(const std::string& topic) {
-  if (topic == "EpisodeEvent" || topic == "RockEstimate" || topic == "ControllerState") return dds::profile::Status(8);
-  if (topic == "BucketCommand" || topic == "ArmSetpoint") return dds::profile::Command();
-  if (topic.rfind("rq/", 0) == 0) return dds::profile::RpcRequest();
-  if (topic.rfind("rr/", 0) == 0) return dds::profile::RpcReply();
+// The writer QoS the rig's own writers of this topic use (the catalogue's profile).
+dds::Qos QosFor(const dds::TopicEntry& entry) {
+  switch (entry.writer_profile) {
+    case dds::WriterProfile::kStatus: return dds::profile::Status(8);
+    case dds::WriterProfile::kCommand: return dds::profile::Command();
+    case dds::WriterProfile::kRpcRequest: return dds::profile::RpcRequest();
+    case dds::WriterProfile::kRpcReply: return dds::profile::RpcReply();
+    case dds::WriterProfile::kSensor: break;
+  }
   return dds::profile::Sensor(256);
 }
 
@@ -57,7 +61,7 @@ int RunReplay(const ReplayOptions& o, const util::CommonOptions& common) {
       std::cerr << "rockex replay: skipping channel " << ch.topic << " (not a rig topic in cdr)\n";
       continue;
     }
-    writers[id] = std::make_unique<dds::RawWriter>(p, e->descriptor, e->topic, partition, QosFor(topic));
+    writers[id] = std::make_unique<dds::RawWriter>(p, e->descriptor, e->topic, partition, QosFor(*e));
     selected.push_back(topic);
   }
   for (const auto& t : o.topics) {

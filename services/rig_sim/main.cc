@@ -34,6 +34,8 @@
 
 namespace {
 using namespace rockex;
+static_assert(rig_sim::kResetOk == rockex_SIM_RESET_OK && rig_sim::kResetBadRequest == rockex_SIM_RESET_BAD_REQUEST &&
+              rig_sim::kResetNotSettled == rockex_SIM_RESET_NOT_SETTLED);
 using namespace rockex::rig_sim;
 using Clock = std::chrono::steady_clock;
 

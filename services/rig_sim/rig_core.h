@@ -109,7 +109,7 @@ struct ResetRequest {
   double bucket_theta_rad = std::numeric_limits<double>::quiet_NaN();
 };
 
-// SimResetReply status codes.
+// SimResetReply status codes (= the IDL's SIM_RESET_*, checked in main.cc).
 inline constexpr int32_t kResetOk = 0;
 inline constexpr int32_t kResetBadRequest = 1;   // invalid scenario: nothing changed
 inline constexpr int32_t kResetNotSettled = 2;   // built and begun, but did not settle in settle_max_s
