@@ -1,6 +1,6 @@
 # optimizer: RockEstimate + BucketState -> capture controller (Fig. 3) -> BucketCommand, ControllerState.
 # rockex_optimizer_core is the DDS-free logic, unit-tested in tests/unit/optimizer.
-rockex_library(NAME rockex_optimizer_core SOURCES optimizer_core.cc
+rockex_library(NAME rockex_optimizer_core SOURCES optimizer_core.cc model_domain.cc
   DEPS rockex_control rockex_rig rockex_estimator_core)
 target_include_directories(rockex_optimizer_core PUBLIC ${CMAKE_SOURCE_DIR}/services)
 

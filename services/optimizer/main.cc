@@ -4,10 +4,9 @@
 // time. The logic is OptimizerCore; this file only wires DDS and the clock.
 #include <chrono>
 #include <cmath>
-#include <map>
+#include <cstring>
 #include <memory>
 #include <optional>
-#include <set>
 
 #include <spdlog/spdlog.h>
 
@@ -19,6 +18,7 @@
 #include "dds/waitset.h"
 #include "estimator/dds_convert.h"
 #include "model_client/remote_predictor.h"
+#include "optimizer/model_domain.h"
 #include "optimizer/optimizer_core.h"
 #include "util/cli.h"
 #include "util/logging.h"
@@ -43,72 +43,47 @@ struct Options {
   bool use_model_domain = true;
 };
 
-// The model's state domain from a ModelStatus (the training range of the
-// first five inputs of xi); nullopt when the status carries none (an older
-// server publishes all zeros) or it is malformed (non-finite, min > max).
-std::optional<control::StateDomain> DomainOf(const rockex_ModelStatus& s) {
-  control::StateDomain d;
-  bool all_zero = true;
-  for (int i = 0; i < ukf::kStateDim; ++i) {
-    // min == max is a constant training input (one rock length, say): a valid clamp.
-    if (!std::isfinite(s.input_min[i]) || !std::isfinite(s.input_max[i]) || !(s.input_max[i] >= s.input_min[i])) {
-      return std::nullopt;
-    }
-    all_zero = all_zero && s.input_min[i] == 0.0 && s.input_max[i] == 0.0;
-    d.min(i) = s.input_min[i];
-    d.max(i) = s.input_max[i];
+optimizer::ModelStatusSample FromDds(const rockex_ModelStatus& m) {
+  optimizer::ModelStatusSample s;
+  s.server_id = std::string(m.server_id, strnlen(m.server_id, sizeof m.server_id));
+  s.model_id = std::string(m.model_id, strnlen(m.model_id, sizeof m.model_id));
+  s.ready = m.ready;
+  for (std::size_t i = 0; i < s.input_min.size(); ++i) {
+    s.input_min[i] = m.input_min[i];
+    s.input_max[i] = m.input_max[i];
   }
-  if (all_zero) return std::nullopt;
-  return d;
+  return s;
 }
 
-// Keeps the optimizer's StateDomain that of the model answering it: the
-// latest ModelStatus of the server the predictor last used (of any ready
-// server before the first call), re-applied when that server swaps models.
-class ModelDomainTracker {
+// ModelStatus from DDS into optimizer::ModelDomainTracker, its domain into
+// the capture optimizer.
+class ModelDomainFeed {
  public:
-  ModelDomainTracker(const dds::Participant& p, control::CaptureOptimizer& optimizer)
+  ModelDomainFeed(const dds::Participant& p, control::CaptureOptimizer& optimizer)
       : optimizer_(optimizer), reader_(p, dds::kModelPartition, dds::profile::Status(8)) {}
-  bool applied() const { return !applied_.empty(); }
+  bool applied() const { return tracker_.applied(); }
   // Waits for a ModelStatus sample (bounded).
   void WaitForStatus(std::chrono::nanoseconds timeout) const { reader_.WaitForData(timeout); }
   void Update(const std::string& last_server) {
-    for (auto& s : reader_.TakeValid()) {
-      if (!s->ready) continue;
-      const auto d = DomainOf(*s);
-      if (!d) {
-        if (warned_.insert(s->server_id).second) {
-          spdlog::warn("model server '{}' publishes no training range; the optimizer queries it unclamped",
-                       s->server_id);
-        }
-        continue;
+    for (auto& m : reader_.TakeValid()) {
+      const auto s = FromDds(*m);
+      if (!tracker_.Offer(s) && tracker_.warn_about(s.server_id)) {
+        spdlog::warn("model server '{}' publishes no training range; the optimizer queries it unclamped", s.server_id);
       }
-      servers_[s->server_id] = {s->model_id, *d};
     }
-    auto it = servers_.find(last_server);
-    if (it == servers_.end()) it = servers_.begin();
-    if (it == servers_.end()) return;
-    const std::string key = it->first + "/" + it->second.model_id;
-    if (key == applied_) return;
-    optimizer_.set_domain(it->second.domain);
-    applied_ = key;
-    const auto& d = it->second.domain;
-    spdlog::info("model domain from '{}' ({}): x_rb [{:.3f}, {:.3f}] z_rb [{:.3f}, {:.3f}] theta_r [{:.2f}, {:.2f}] "
+    const auto d = tracker_.Next(last_server);
+    if (!d) return;
+    optimizer_.set_domain(*d);
+    spdlog::info("model domain {}: x_rb [{:.3f}, {:.3f}] z_rb [{:.3f}, {:.3f}] theta_r [{:.2f}, {:.2f}] "
                  "theta_b [{:.3f}, {:.3f}] lambda_r [{:.3f}, {:.3f}]",
-                 it->first, it->second.model_id, d.min(0), d.max(0), d.min(1), d.max(1), d.min(2), d.max(2), d.min(3),
-                 d.max(3), d.min(4), d.max(4));
+                 tracker_.applied_key(), d->min(0), d->max(0), d->min(1), d->max(1), d->min(2), d->max(2), d->min(3),
+                 d->max(3), d->min(4), d->max(4));
   }
 
  private:
-  struct Entry {
-    std::string model_id;
-    control::StateDomain domain;
-  };
   control::CaptureOptimizer& optimizer_;
   dds::Reader<rockex_ModelStatus> reader_;
-  std::map<std::string, Entry> servers_;
-  std::set<std::string> warned_;
-  std::string applied_;
+  optimizer::ModelDomainTracker tracker_;
 };
 
 int64_t MonotonicNs() {
@@ -162,7 +137,7 @@ int Run(Options& o, const util::CommonOptions& common) {
     controller = control::MakeScriptedBaseline(o.stages, o.baseline);
   }
   optimizer::OptimizerCore core(std::move(controller), o.core);
-  std::optional<ModelDomainTracker> domain;
+  std::optional<ModelDomainFeed> domain;
   if (o.controller == "gp" && o.use_model_domain) domain.emplace(p, capture);
 
   const std::string partition = dds::RigPartition(common.rig);

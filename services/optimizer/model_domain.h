@@ -1,0 +1,57 @@
+// Which state domain the optimizer clamps its model queries to
+// (control::StateDomain): the training range of the model that answers it,
+// from the model servers' ModelStatus. The latest status per server is kept;
+// the domain is that of the server the predictor used last (of any ready
+// server before the first call), and changes when that server swaps models.
+#pragma once
+
+#include <array>
+#include <map>
+#include <optional>
+#include <set>
+#include <string>
+
+#include "control/optimizer.h"
+
+namespace rockex::optimizer {
+
+// ModelStatus (idl/model.idl) without DDS: the fields the domain needs.
+struct ModelStatusSample {
+  std::string server_id;
+  std::string model_id;
+  bool ready = false;
+  std::array<double, 8> input_min{};
+  std::array<double, 8> input_max{};
+};
+
+// The state domain (the first five inputs of xi) of a status; nullopt when
+// it carries none (an older server publishes all zeros) or it is malformed
+// (non-finite, min > max). min == max is a valid, constant input.
+std::optional<control::StateDomain> DomainOf(const ModelStatusSample& status);
+
+class ModelDomainTracker {
+ public:
+  // One status. Returns false when a ready status carries no usable domain
+  // (the caller warns once per server: warn_about() tells whether to).
+  bool Offer(const ModelStatusSample& status);
+  // The domain to apply now, when it differs from the one applied last
+  // (a new server, or its new model); nullopt otherwise or without any.
+  // `last_server`: the server the predictor used last ("" before any call).
+  std::optional<control::StateDomain> Next(const std::string& last_server);
+  bool applied() const { return !applied_.empty(); }
+  // "server/model" of the domain applied last ("" before any).
+  const std::string& applied_key() const { return applied_; }
+  // True the first time it is asked about a server without a domain.
+  bool warn_about(const std::string& server_id) { return warned_.insert(server_id).second; }
+
+ private:
+  struct Entry {
+    std::string model_id;
+    control::StateDomain domain;
+  };
+  std::map<std::string, Entry> servers_;
+  std::set<std::string> warned_;
+  std::string applied_;
+};
+
+}  // namespace rockex::optimizer
