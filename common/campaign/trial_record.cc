@@ -7,22 +7,6 @@
 #include <stdexcept>
 
 namespace rockex::campaign {
-namespace {
-
-const char* StageName(rockex_ControllerStage s) {
-  switch (s) {
-    case rockex_STAGE_IDLE: return "STAGE_IDLE";
-    case rockex_STAGE_APPROACH: return "STAGE_APPROACH";
-    case rockex_STAGE_ENGAGE: return "STAGE_ENGAGE";
-    case rockex_STAGE_SCOOP: return "STAGE_SCOOP";
-    case rockex_STAGE_DONE: return "STAGE_DONE";
-    case rockex_STAGE_FAILED: return "STAGE_FAILED";
-  }
-  return "?";
-}
-
-}  // namespace
-
 std::string TrialCounters::ToString() const {
   std::ostringstream o;
   o << "estimates=" << estimates << " no_pose=" << no_pose << " tracking_lost=" << tracking_lost
@@ -126,12 +110,12 @@ double TrialRecord::length_estimate_m() const {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
-std::string TrialRecord::StageAt(int64_t stamp_ns) const {
+rockex_ControllerStage TrialRecord::StageAt(int64_t stamp_ns) const {
   const rockex_ControllerState* best = nullptr;
   for (const auto& d : decisions_) {
     if (d.stamp_ns <= stamp_ns) best = &d;  // in issue order: a tie keeps the later
   }
-  return best ? StageName(best->stage) : "STAGE_IDLE";
+  return best ? best->stage : rockex_STAGE_IDLE;
 }
 
 std::vector<TrajectoryPoint> TrialRecord::Trajectory() const {

@@ -61,7 +61,7 @@ struct TrialCounters {
 
 struct TrajectoryPoint {
   double t_s = 0;  // rig time since the episode's first truth sample
-  std::string stage;
+  rockex_ControllerStage stage = rockex_STAGE_IDLE;
   rockex_GroundTruth truth{};
 };
 
@@ -94,7 +94,7 @@ class TrialRecord {
   uint32_t episode() const { return episode_; }
 
  private:
-  std::string StageAt(int64_t stamp_ns) const;
+  rockex_ControllerStage StageAt(int64_t stamp_ns) const;
 
   uint32_t episode_;
   int64_t keep_every_ns_;

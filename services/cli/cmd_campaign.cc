@@ -371,7 +371,8 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
     csv.flush();
     for (const auto& pt : r.trajectory) {
       const auto& g = pt.truth;
-      traj << k << "," << sc.rock_id << "," << Num(r.rock_length_m) << "," << Num(pt.t_s) << "," << pt.stage << ","
+      traj << k << "," << sc.rock_id << "," << Num(r.rock_length_m) << "," << Num(pt.t_s) << "," << dds::ToString(pt.stage)
+           << ","
            << Num(g.bucket_x_m) << "," << Num(g.bucket_z_m) << "," << Num(g.bucket_theta_rad) << "," << Num(g.rock_x_m)
            << "," << Num(g.rock_z_m) << "," << Num(g.rock_theta_rad) << "," << (g.rock_in_bucket ? 1 : 0) << ","
            << Num(g.rock_clearance_m) << "\n";

@@ -2,7 +2,9 @@
 // paths of built binaries, and a DDS domain private to the test process.
 #pragma once
 
+#include <chrono>
 #include <string>
+#include <vector>
 
 #include "util/process.h"
 
@@ -16,5 +18,11 @@ std::string BinPath(const std::string& name);
 std::string TestBinPath(const std::string& name);
 // A DDS domain id private to this test process (tests run in parallel).
 int TestDomain();
+
+// Runs argv to its end (at most `timeout`, then 30 s to exit); its stdout
+// lines, and its exit code in `rc` (-1 when it did not exit).
+std::vector<std::string> RunCommand(const std::vector<std::string>& argv, std::chrono::seconds timeout, int& rc);
+// The lines joined with '\n', for failure messages.
+std::string JoinLines(const std::vector<std::string>& lines);
 
 }  // namespace rockex::test

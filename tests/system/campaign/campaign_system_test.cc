@@ -24,19 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::vector<std::string> RunCmd(const std::vector<std::string>& argv, std::chrono::seconds timeout, int& rc) {
-  test::Process p(argv);
-  auto lines = p.ReadAll(timeout);
-  const auto status = p.Wait(30s);
-  rc = status ? *status : -1;
-  return lines;
-}
-
-std::string Join(const std::vector<std::string>& lines) {
-  std::string all;
-  for (const auto& l : lines) all += l + "\n";
-  return all;
-}
+using test::RunCommand;
+std::string Join(const std::vector<std::string>& lines) { return test::JoinLines(lines); }
 
 std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& path) {
   std::ifstream f(path);
@@ -84,19 +73,19 @@ TEST(CampaignSystem, ThreeTrialsEachEndWithAVerdict) {
     return argv;
   };
   int rc = -1;
-  auto out = RunCmd(with({"collect", "--spawn-rig", "--sim-small", "--episodes", "4", "--steps", "20", "--out",
+  auto out = RunCommand(with({"collect", "--spawn-rig", "--sim-small", "--episodes", "4", "--steps", "20", "--out",
                        (dir / "rec").string(), "--seed", "11", "--limits", "0.02,0.02,0.05"}),
                  600s, rc);
   ASSERT_EQ(rc, 0) << Join(out);
-  out = RunCmd({rockex, "dataset", "--in", (dir / "rec").string(), "--out", (dir / "train.csv").string()}, 120s, rc);
+  out = RunCommand({rockex, "dataset", "--in", (dir / "rec").string(), "--out", (dir / "train.csv").string()}, 120s, rc);
   ASSERT_EQ(rc, 0) << Join(out);
-  out = RunCmd({rockex, "train", "--data", (dir / "train.csv").string(), "--out", (dir / "m.pb").string(), "--restarts",
+  out = RunCommand({rockex, "train", "--data", (dir / "train.csv").string(), "--out", (dir / "m.pb").string(), "--restarts",
              "1"},
             300s, rc);
   ASSERT_EQ(rc, 0) << Join(out);
 
   const fs::path camp = dir / "campaign";
-  out = RunCmd(with({"campaign", "--condition", "train-rocks-flat", "--trials", "3", "--model", (dir / "m.pb").string(),
+  out = RunCommand(with({"campaign", "--condition", "train-rocks-flat", "--trials", "3", "--model", (dir / "m.pb").string(),
                   "--controller", "gp", "--small", "--out", camp.string(), "--seed", "3", "--trial-timeout", "240"}),
             900s, rc);
   const std::string all = Join(out);

@@ -28,19 +28,8 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::vector<std::string> RunCmd(const std::vector<std::string>& argv, std::chrono::seconds timeout, int& rc) {
-  test::Process p(argv);
-  auto lines = p.ReadAll(timeout);
-  const auto status = p.Wait(30s);
-  rc = status ? *status : -1;
-  return lines;
-}
-
-std::string Join(const std::vector<std::string>& lines) {
-  std::string all;
-  for (const auto& l : lines) all += l + "\n";
-  return all;
-}
+using test::RunCommand;
+std::string Join(const std::vector<std::string>& lines) { return test::JoinLines(lines); }
 
 std::string ReadFile(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -137,12 +126,12 @@ class Reproducible : public ::testing::Test {
   }
   void Collect(const std::string& name) {
     int rc = -1;
-    const auto out = RunCmd(Rockex({"collect", "--spawn-rig", "--sim-small", "--episodes", "4", "--steps", "20",
+    const auto out = RunCommand(Rockex({"collect", "--spawn-rig", "--sim-small", "--episodes", "4", "--steps", "20",
                                     "--out", (dir_ / name).string(), "--seed", "11"},
                                    name + std::to_string(::getpid())),
                             900s, rc);
     ASSERT_EQ(rc, 0) << Join(out);
-    const auto ds = RunCmd({test::BinPath("rockex"), "dataset", "--in", (dir_ / name).string(), "--out",
+    const auto ds = RunCommand({test::BinPath("rockex"), "dataset", "--in", (dir_ / name).string(), "--out",
                             (dir_ / (name + ".csv")).string()},
                            300s, rc);
     ASSERT_EQ(rc, 0) << Join(ds);
@@ -176,7 +165,7 @@ TEST_F(Reproducible, A_CollectUnderLoadGivesTheSameDataset) {
   EXPECT_GT(a.size(), 1000u);
   EXPECT_EQ(a, b) << "datasets of one seed differ (rec_a.csv, rec_b.csv in " << dir_ << ")";
   int rc = -1;
-  const auto out = RunCmd({test::BinPath("rockex"), "train", "--data", (dir_ / "rec_a.csv").string(), "--out",
+  const auto out = RunCommand({test::BinPath("rockex"), "train", "--data", (dir_ / "rec_a.csv").string(), "--out",
                            (dir_ / "m.pb").string(), "--restarts", "1"},
                           600s, rc);
   ASSERT_EQ(rc, 0) << Join(out);
@@ -186,7 +175,7 @@ TEST_F(Reproducible, B_LambdaStudyOnTheSameRecordingsIsTheSame) {
   ASSERT_TRUE(fs::exists(dir_ / "m.pb"));
   for (const char* name : {"study_a", "study_b"}) {
     int rc = -1;
-    const auto out = RunCmd({test::BinPath("rockex"), "lambda-study", "--model", (dir_ / "m.pb").string(),
+    const auto out = RunCommand({test::BinPath("rockex"), "lambda-study", "--model", (dir_ / "m.pb").string(),
                              "--recordings", (dir_ / "rec_a").string(), "--no-plot", "--out", (dir_ / name).string()},
                             600s, rc);
     ASSERT_EQ(rc, 0) << Join(out);
@@ -231,7 +220,7 @@ TEST_F(Reproducible, D_AServiceKilledMidTrialAbortsThatTrialAndTheCampaignGoesOn
     ASSERT_TRUE(p.WaitFor("trial 1/3", 600s));
     std::this_thread::sleep_for(1500ms);
     int rc = -1;
-    RunCmd({"/usr/bin/pkill", "-KILL", "-f", "rockex-estimator .*--rig " + rig}, 10s, rc);
+    RunCommand({"/usr/bin/pkill", "-KILL", "-f", "rockex-estimator .*--rig " + rig}, 10s, rc);
     ASSERT_EQ(rc, 0) << "no estimator of rig " << rig << " to kill";
   });
   EXPECT_NE(all.find("estimator died during trial 2"), std::string::npos) << all;
@@ -289,7 +278,7 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
   const std::string rig = "replay" + std::to_string(::getpid());
   {
     int rc = -1;
-    const auto out = RunCmd(Rockex({"campaign", "--condition", "train-rocks-flat", "--trials", "1", "--model",
+    const auto out = RunCommand(Rockex({"campaign", "--condition", "train-rocks-flat", "--trials", "1", "--model",
                                     (dir_ / "m.pb").string(), "--controller", "gp", "--small", "--record", "--out",
                                     (dir_ / "live").string(), "--seed", "5", "--trial-timeout", "300"},
                                    rig),
@@ -320,7 +309,7 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
   ASSERT_TRUE(estimator->WaitFor("ready", 60s));
   {
     int rc = -1;
-    const auto out = RunCmd({test::BinPath("rockex"), "--domain", domain, "--rig", rig, "replay", ep1[0].string(),
+    const auto out = RunCommand({test::BinPath("rockex"), "--domain", domain, "--rig", rig, "replay", ep1[0].string(),
                              "--topics", "RockPose,BucketState,BucketCommand,EpisodeEvent"},
                             600s, rc);
     ASSERT_EQ(rc, 0) << Join(out);

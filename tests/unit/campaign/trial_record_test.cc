@@ -101,8 +101,8 @@ TEST(TrialRecord, SameMessagesInAnyInterleavingGiveTheSameRecord) {
   EXPECT_EQ(ta.back().truth.stamp_ns, 6000 * kMs) << "the verdict's sample ends the trajectory";
   EXPECT_NEAR(ta.back().t_s, 5.0, 1e-12);
   for (std::size_t i = 0; i + 1 < ta.size(); ++i) EXPECT_FALSE(ta[i].truth.at_rest) << i;
-  EXPECT_EQ(ta[1].stage, "STAGE_APPROACH");
-  EXPECT_EQ(ta.back().stage, "STAGE_DONE");
+  EXPECT_EQ(ta[1].stage, rockex_STAGE_APPROACH);
+  EXPECT_EQ(ta.back().stage, rockex_STAGE_DONE);
   EXPECT_DOUBLE_EQ(a.length_estimate_m(), 0.15 - 0.005 * 5);
   ASSERT_TRUE(a.final_truth());
   EXPECT_TRUE(a.final_truth()->rock_in_bucket);
