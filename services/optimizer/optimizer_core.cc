@@ -35,7 +35,7 @@ OptimizerCore::OptimizerCore(std::unique_ptr<control::CaptureController> control
   }
 }
 
-void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns, int64_t begin_stamp_ns) {
+void OptimizerCore::StartEpisode(uint32_t episode, int64_t /*now_ns*/, int64_t begin_stamp_ns) {
   // One writer (the rig) sends the BEGINs in order: once one starts, an
   // earlier episode's late BEGIN cannot follow, and episode numbers may be
   // reused by the next campaign.
@@ -48,7 +48,7 @@ void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns, int64_t begin
   estimate_.reset();
   sync_pending_ = true;
   begin_stamp_ns_ = begin_stamp_ns;
-  if (BucketOfThisScene()) IssueSync(now_ns);
+  if (BucketOfThisScene()) IssueSync();
 }
 
 void OptimizerCore::OnEpisodeEvent(const estimator::EpisodeEventSample& event, int64_t now_ns) {
@@ -75,11 +75,11 @@ void OptimizerCore::OnEpisodeEvent(const estimator::EpisodeEventSample& event, i
   reports_.push_back(r);
 }
 
-void OptimizerCore::IssueSync(int64_t now_ns) {
+void OptimizerCore::IssueSync() {
   sync_pending_ = false;
   control::BucketMove stop;
   stop.kind = control::MoveKind::kStop;
-  const uint64_t id = Issue(CommandKind::kStop, stop, now_ns);
+  const uint64_t id = Issue(CommandKind::kStop, stop);
   ControllerReport r;
   r.stamp_ns = RigNow();
   r.episode = episode_;
@@ -93,14 +93,15 @@ void OptimizerCore::IssueSync(int64_t now_ns) {
 void OptimizerCore::OnBucketState(const estimator::BucketStateSample& state, int64_t now_ns) {
   bucket_ = state;
   bucket_rx_ns_ = now_ns;
+  if (in_flight_ != 0 && !completed_rx_ns_ && state.last_completed_command_id >= in_flight_) completed_rx_ns_ = now_ns;
   if (!active_) return;
   if (sync_pending_) {
-    if (BucketOfThisScene()) IssueSync(now_ns);
+    if (BucketOfThisScene()) IssueSync();
     return;
   }
   if (in_flight_ == 0) return;
   if (state.last_rejected_command_id == in_flight_ && state.last_completed_command_id < in_flight_) {
-    Fail("command " + std::to_string(in_flight_) + " refused by the arm: " + state.reason, now_ns);
+    Fail("command " + std::to_string(in_flight_) + " refused by the arm: " + state.reason);
     return;
   }
   if (state.mode == BucketMode::kHolding || state.mode == BucketMode::kFault) {
@@ -118,8 +119,15 @@ void OptimizerCore::OnEstimate(const estimator::Estimate& estimate, int64_t now_
 
 void OptimizerCore::Poll(int64_t now_ns) {
   if (!active_ || in_flight_ == 0) return;
-  if (static_cast<double>(now_ns - sent_ns_) * 1e-9 > config_.step_timeout_s) {
-    Decide(now_ns, Fmt("no estimate for the command in flight within %.1f s", config_.step_timeout_s));
+  if (completed_rx_ns_) {
+    // The estimator's time, from the completion: how long the arm (or a
+    // simulator slowed by a busy machine) took to execute the step is not.
+    if (static_cast<double>(now_ns - *completed_rx_ns_) * 1e-9 > config_.step_timeout_s) {
+      Decide(now_ns, Fmt("no estimate for command %.0f within %.1f s of its completion",
+                         static_cast<double>(in_flight_), config_.step_timeout_s));
+    }
+  } else if (static_cast<double>(now_ns - bucket_rx_ns_) * 1e-9 > config_.max_bucket_silence_s) {
+    Decide(now_ns, "");  // the arm went silent mid-step: a STOP for a stale bucket state
   }
 }
 
@@ -175,9 +183,9 @@ void OptimizerCore::Decide(int64_t now_ns, const std::string& why_no_estimate) {
 
   uint64_t id = 0;
   switch (d.command.kind) {
-    case control::MoveKind::kRelative: id = Issue(CommandKind::kRelative, d.command, now_ns); break;
-    case control::MoveKind::kAbsolute: id = Issue(CommandKind::kAbsolute, d.command, now_ns); break;
-    case control::MoveKind::kStop: id = Issue(CommandKind::kStop, d.command, now_ns); break;
+    case control::MoveKind::kRelative: id = Issue(CommandKind::kRelative, d.command); break;
+    case control::MoveKind::kAbsolute: id = Issue(CommandKind::kAbsolute, d.command); break;
+    case control::MoveKind::kStop: id = Issue(CommandKind::kStop, d.command); break;
     case control::MoveKind::kNone: break;
   }
   ControllerReport r;
@@ -209,10 +217,10 @@ void OptimizerCore::Decide(int64_t now_ns, const std::string& why_no_estimate) {
   if (!active_) in_flight_ = 0;
 }
 
-void OptimizerCore::Fail(const std::string& reason, int64_t now_ns) {
+void OptimizerCore::Fail(const std::string& reason) {
   control::BucketMove stop;
   stop.kind = control::MoveKind::kStop;
-  const uint64_t id = Issue(CommandKind::kStop, stop, now_ns);
+  const uint64_t id = Issue(CommandKind::kStop, stop);
   ControllerReport r;
   r.stamp_ns = RigNow();
   r.episode = episode_;
@@ -226,7 +234,7 @@ void OptimizerCore::Fail(const std::string& reason, int64_t now_ns) {
   estimate_.reset();
 }
 
-uint64_t OptimizerCore::Issue(CommandKind kind, const control::BucketMove& move, int64_t now_ns) {
+uint64_t OptimizerCore::Issue(CommandKind kind, const control::BucketMove& move) {
   estimator::BucketCommandSample c;
   c.command_id = next_id_++;
   c.kind = kind;
@@ -237,7 +245,7 @@ uint64_t OptimizerCore::Issue(CommandKind kind, const control::BucketMove& move,
   c.issued_ns = RigNow();
   commands_.push_back(c);
   in_flight_ = c.command_id;
-  sent_ns_ = now_ns;
+  completed_rx_ns_.reset();
   estimate_.reset();
   return c.command_id;
 }

@@ -26,8 +26,11 @@
 //    machine fails the episode after max_stale_steps of them).
 //  - Faults: BucketState HOLDING/FAULT while k is in flight, or k refused by
 //    the arm (last_rejected_command_id == k) -> FAILED and STOP with the
-//    reason; no estimate for k within step_timeout_s -> the decision is
-//    made with no estimate (a STOP with the reason).
+//    reason; no estimate for k within step_timeout_s of k's completion ->
+//    the decision is made with no estimate (a STOP with the reason); no
+//    bucket state for max_bucket_silence_s while k executes -> a STOP for a
+//    stale bucket. (The step timeout once ran from the command's issue: a
+//    long approach move on a simulator slowed by a busy machine outran it.)
 //  - DONE / FAILED end the episode (final ControllerState); EpisodeEvent
 //    END ends it too. Nothing is issued outside an episode.
 #pragma once
@@ -47,7 +50,7 @@ namespace rockex::optimizer {
 struct OptimizerCoreConfig {
   double max_estimate_age_s = 0.5;     // rig clock, > 0
   double max_bucket_silence_s = 3.0;   // caller's clock, > 0
-  double step_timeout_s = 15.0;        // caller's clock, > 0: no estimate for the command in flight
+  double step_timeout_s = 15.0;        // caller's clock, > 0: no estimate this long after the step's completion
   uint64_t first_command_id = 1;       // > 0; ids increase strictly from here
 };
 
@@ -96,9 +99,9 @@ class OptimizerCore {
  private:
   void TryDecide(int64_t now_ns);
   void Decide(int64_t now_ns, const std::string& why_no_estimate);
-  void Fail(const std::string& reason, int64_t now_ns);
-  uint64_t Issue(estimator::CommandKind kind, const control::BucketMove& move, int64_t now_ns);
-  void IssueSync(int64_t now_ns);
+  void Fail(const std::string& reason);
+  uint64_t Issue(estimator::CommandKind kind, const control::BucketMove& move);
+  void IssueSync();
   // The bucket state is of the current scene (see StartEpisode).
   bool BucketOfThisScene() const { return bucket_ && bucket_->stamp_ns >= begin_stamp_ns_; }
   int64_t RigNow() const { return bucket_ ? bucket_->stamp_ns : 0; }
@@ -116,7 +119,7 @@ class OptimizerCore {
   std::set<uint32_t> ended_early_;
   uint64_t next_id_;
   uint64_t in_flight_ = 0;
-  int64_t sent_ns_ = 0;
+  std::optional<int64_t> completed_rx_ns_;  // caller's clock when command in_flight_ was seen completed
   std::optional<estimator::BucketStateSample> bucket_;
   int64_t bucket_rx_ns_ = 0;
   std::optional<estimator::Estimate> estimate_;  // for in_flight_

@@ -228,6 +228,45 @@ TEST_F(OptimizerCoreTest, NoEstimateWithinTheStepTimeoutGivesAStop) {
   EXPECT_NE(core_.TakeReports().back().reason.find("no estimate"), std::string::npos);
 }
 
+// A step that takes long on the wall clock to execute (a long approach move
+// on a simulator slowed by a busy machine) is not an estimator timeout: the
+// step timeout runs from the completion. A silent arm mid-step still stops.
+TEST_F(OptimizerCoreTest, TheStepTimeoutRunsFromTheCompletionAndASilentArmStops) {
+  const auto sync = Start();
+  Execute(sync);
+  core_.OnEstimate(TrueEstimate(sync.command_id), now_);
+  auto cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);  // the first approach move
+  const auto move = cs[0];
+  core_.TakeReports();
+  for (int s = 1; s <= 30; ++s) {  // 30 s executing, a moving state every second
+    now_ += kS;
+    core_.OnBucketState(Bucket(sync.command_id), now_);
+    core_.Poll(now_);
+  }
+  EXPECT_TRUE(core_.TakeCommands().empty()) << "a STOP while the arm was still executing";
+  Execute(move);  // completed now
+  core_.Poll(now_ + 14 * kS);
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  core_.Poll(now_ + 16 * kS);
+  cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_NE(core_.TakeReports().back().reason.find("of its completion"), std::string::npos);
+
+  // The STOP is in flight, the arm reports once (not its completion) and
+  // then says nothing for longer than max_bucket_silence_s (3 s).
+  const int64_t t1 = now_ + 16 * kS;
+  core_.OnBucketState(Bucket(move.command_id), t1);
+  core_.Poll(t1 + 2 * kS);
+  EXPECT_TRUE(core_.TakeCommands().empty());
+  core_.Poll(t1 + 4 * kS);
+  cs = core_.TakeCommands();
+  ASSERT_EQ(cs.size(), 1u);
+  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(core_.TakeReports().back().note, DecisionNote::kBucketSilent);
+}
+
 TEST_F(OptimizerCoreTest, EpisodeEndStopsIssuingAndABeginRestartsWithASync) {
   const auto sync = Start();
   core_.OnEpisodeEvent({1, false, rig_ns_}, now_);
