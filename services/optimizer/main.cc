@@ -274,7 +274,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-bucket-silence-s", o.core.max_bucket_silence_s, "bucket state stale after this (wall s)")
       ->check(util::Positive())
       ->capture_default_str();
-  app.add_option("--step-timeout-s", o.core.step_timeout_s, "STOP when no estimate for the command in flight (wall s)")
+  app.add_option("--step-timeout-s", o.core.step_timeout_s,
+                 "STOP when no estimate comes this long after the step completed (wall s)")
       ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--model-server", o.model_server, "model server id (default: any live one, with failover)");
