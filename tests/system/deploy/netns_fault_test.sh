@@ -13,7 +13,8 @@
 #     bounded), and still at rest at the restart. Commands are single bounded
 #     steps (duration_s <= 1 s of rig time in ENGAGE), so the arm driver needs no command
 #     watchdog: the move in flight ends by itself. While the estimator or
-#     the optimizer is dead, no new move begins (the optimizer waits for the
+#     the optimizer is dead, no new move begins but the one already sent at
+#     the kill (within 0.5 s of it) (the optimizer waits for the
 #     estimate of the command in flight; a dead optimizer sends nothing).
 #     While the mocap bridge is dead the estimator publishes predict-only
 #     estimates and the optimizer may go on for up to --max-lost-steps (5)
@@ -139,9 +140,20 @@ for line in open(os.path.join(d, "faults.txt")):
     if stop_s is None: errors.append(f"{service}: the arm never came to rest before the restart")
     if rig_stop is None or rig_stop > bound:
         errors.append(f"{service}: arm not at rest within {bound} s of rig time after the kill ({rig_stop})")
+    # A message the victim had already sent when the kill landed is not a
+    # move begun while it was dead: the kill instant is taken just before
+    # the signal, and an estimate (or command) published in those
+    # milliseconds starts one move right after it (seen: the optimizer's
+    # decision 3 ms after t_kill on the estimator's last estimate). So one
+    # move within IN_FLIGHT_S of the kill is the one in flight; every other
+    # counts. A dead estimator or optimizer can cause no second one.
+    IN_FLIGHT_S = 0.5
+    in_flight = [x for x in new_moves if x < IN_FLIGHT_S][:1] if service != "mocap_bridge" else []
+    counted = [x for x in new_moves if x not in in_flight]
     allowed = max_lost if service == "mocap_bridge" else 0
-    if len(new_moves) > allowed:
-        errors.append(f"{service}: {len(new_moves)} moves begun while it was dead (allowed {allowed})")
+    if len(counted) > allowed:
+        errors.append(f"{service}: {len(counted)} moves begun while it was dead (allowed {allowed}; "
+                      f"{len(in_flight)} in flight at the kill not counted)")
     if at_restart not in rest: errors.append(f"{service}: arm {at_restart} at the restart")
 rows = list(csv.DictReader(open(os.path.join(d, "rig1", "campaign", "trials.csv"))))
 if len(rows) != trials: errors.append(f"{len(rows)} trials in trials.csv, want {trials}")
