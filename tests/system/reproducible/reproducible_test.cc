@@ -240,7 +240,8 @@ TEST_F(Reproducible, D_AServiceKilledMidTrialAbortsThatTrialAndTheCampaignGoesOn
 }
 
 // Every message of `topics` (by dds_topic) in the recordings of `dir` whose
-// file name contains `episode_tag`, as (topic, payload) in log order.
+// file name contains `episode_tag` ("": all), as (topic, payload), files in
+// name order and each in log order.
 std::vector<std::pair<std::string, std::string>> Messages(const fs::path& dir, const std::string& episode_tag,
                                                           const std::set<std::string>& topics) {
   std::vector<fs::path> files;
@@ -285,12 +286,17 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
                             900s, rc);
     ASSERT_EQ(rc, 0) << Join(out);
   }
+  // Both episodes' files, in order: which file a message lands in depends on
+  // when it reached the recorder (the reset's frame is stamped at the BEGIN
+  // and may be recorded before it), so the replay feeds them all and the
+  // comparison is over the whole recording.
   const fs::path live = dir_ / "live" / "recordings";
-  std::vector<fs::path> ep1;
+  std::vector<fs::path> files;
   for (const auto& e : fs::directory_iterator(live)) {
-    if (e.path().filename().string().find("ep0001") != std::string::npos) ep1.push_back(e.path());
+    if (e.path().extension() == ".mcap") files.push_back(e.path());
   }
-  ASSERT_EQ(ep1.size(), 1u) << "one recording of episode 1 in " << live;
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(files.size(), 2u) << "the start-up episode and the trial in " << live;
 
   // A second rig stack of just the estimator, on another domain.
   const std::string domain = std::to_string(test::TestDomain() + 1);
@@ -307,11 +313,11 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
   ASSERT_TRUE(model->WaitFor("ready", 60s));
   auto estimator = service("estimator", {"--predict-timeout-ms", "5000", "--wait-for-server-s", "10"});
   ASSERT_TRUE(estimator->WaitFor("ready", 60s));
-  {
+  for (const auto& f : files) {
     int rc = -1;
-    const auto out = RunCommand({test::BinPath("rockex"), "--domain", domain, "--rig", rig, "replay", ep1[0].string(),
-                             "--topics", "RockPose,BucketState,BucketCommand,EpisodeEvent"},
-                            600s, rc);
+    const auto out = RunCommand({test::BinPath("rockex"), "--domain", domain, "--rig", rig, "replay", f.string(),
+                                 "--topics", "RockPose,BucketState,BucketCommand,EpisodeEvent"},
+                                600s, rc);
     ASSERT_EQ(rc, 0) << Join(out);
   }
   std::this_thread::sleep_for(1s);  // the last estimate, then the recorder's last samples
@@ -321,7 +327,7 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
   ASSERT_TRUE(recorder->Wait(30s));
 
   const std::set<std::string> inputs = {"RockPose", "BucketState", "BucketCommand", "EpisodeEvent"};
-  const auto a = Messages(live, "ep0001", inputs), b = Messages(again, "ep0001", inputs);
+  const auto a = Messages(live, "", inputs), b = Messages(again, "", inputs);
   ASSERT_GT(a.size(), 100u);
   std::map<std::string, std::vector<std::string>> by_a, by_b;
   for (const auto& [t, d] : a) by_a[t].push_back(d);
@@ -330,7 +336,7 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
     EXPECT_EQ(by_a[t].size(), by_b[t].size()) << t;
     EXPECT_TRUE(by_a[t] == by_b[t]) << t << ": replayed samples differ from the recorded ones";
   }
-  const auto est_a = Messages(live, "ep0001", {"RockEstimate"}), est_b = Messages(again, "ep0001", {"RockEstimate"});
+  const auto est_a = Messages(live, "", {"RockEstimate"}), est_b = Messages(again, "", {"RockEstimate"});
   ASSERT_GT(est_a.size(), 3u);
   ASSERT_EQ(est_a.size(), est_b.size());
   for (std::size_t i = 0; i < est_a.size(); ++i) {
