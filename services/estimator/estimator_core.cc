@@ -54,7 +54,7 @@ EstimatorCore::EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig conf
       poses_(SecondsToNs(config_.pose_buffer_s)) {}
 
 void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t now_ns) {
-  commands_[command.command_id] = CommandRecord{command};
+  commands_[command.command_id] = command;
   while (commands_.size() > 64) commands_.erase(commands_.begin());
   if (pending_ && !pending_->command && pending_->command_id == command.command_id) {
     pending_->command = commands_[command.command_id];
@@ -216,10 +216,10 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   std::optional<rig::BucketMotion> motion;
   std::optional<Pose> start = step.previous_end;
   if (step.command) {
-    if (auto p = PoseAtOrBefore(step.command->command.issued_ns)) start = p;
+    if (auto p = PoseAtOrBefore(step.command->issued_ns)) start = p;
   }
-  if (step.command && step.command->command.kind == CommandKind::kRelative) {
-    const auto& c = step.command->command;
+  if (step.command && step.command->kind == CommandKind::kRelative) {
+    const auto& c = *step.command;
     motion = rig::BucketMotion{c.dx_m, c.dz_m, c.dtheta_rad};
   } else if (start) {
     motion = rig::BucketMotion{end.x_m - start->x_m, end.z_m - start->z_m,

@@ -119,12 +119,9 @@ class EstimatorCore {
   struct Pose {
     double x_m = 0.0, z_m = 0.0, theta_rad = 0.0;
   };
-  struct CommandRecord {
-    BucketCommandSample command;
-  };
   struct PendingStep {
     uint64_t command_id = 0;
-    std::optional<CommandRecord> command;
+    std::optional<BucketCommandSample> command;
     std::optional<Pose> previous_end;  // the last completion before this one
     BucketStateSample end;
     int64_t deadline_ns = 0;
@@ -147,7 +144,7 @@ class EstimatorCore {
   std::function<ModelIdentity()> identity_;
   ukf::GpUkf ukf_;
   PoseBuffer poses_;
-  std::map<uint64_t, CommandRecord> commands_;
+  std::map<uint64_t, BucketCommandSample> commands_;
   int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)
   std::deque<BucketStateSample> states_;
   std::optional<Pose> last_end_;

@@ -32,23 +32,7 @@ std::vector<std::map<std::string, std::string>> ReadCsv(const fs::path& path) {
   std::string line;
   std::vector<std::string> header;
   std::vector<std::map<std::string, std::string>> rows;
-  auto split = [](const std::string& s) {
-    std::vector<std::string> out;
-    std::string cur;
-    bool quoted = false;
-    for (char c : s) {
-      if (c == '"') {
-        quoted = !quoted;
-      } else if (c == ',' && !quoted) {
-        out.push_back(cur);
-        cur.clear();
-      } else {
-        cur += c;
-      }
-    }
-    out.push_back(cur);
-    return out;
-  };
+  const auto split = test::SplitCsvLine;
   if (!std::getline(f, line)) return rows;
   header = split(line);
   while (std::getline(f, line)) {

@@ -36,22 +36,7 @@ std::string ReadFile(const fs::path& p) {
   return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
-std::vector<std::string> SplitCsv(const std::string& s) {
-  std::vector<std::string> out;
-  std::string cur;
-  bool quoted = false;
-  for (char c : s) {
-    if (c == '"') quoted = !quoted;
-    if (c == ',' && !quoted) {
-      out.push_back(cur);
-      cur.clear();
-    } else {
-      cur += c;
-    }
-  }
-  out.push_back(cur);
-  return out;
-}
+using test::SplitCsvLine;
 
 // The CSV's lines with the named columns removed (wall-clock ones).
 std::vector<std::string> CsvWithout(const fs::path& p, const std::vector<std::string>& drop) {
@@ -60,7 +45,7 @@ std::vector<std::string> CsvWithout(const fs::path& p, const std::vector<std::st
   std::vector<std::string> out;
   std::vector<bool> keep;
   while (std::getline(f, line)) {
-    const auto cells = SplitCsv(line);
+    const auto cells = SplitCsvLine(line);
     if (keep.empty()) {
       for (const auto& c : cells) keep.push_back(std::find(drop.begin(), drop.end(), c) == drop.end());
     }
@@ -82,7 +67,7 @@ std::map<std::string, std::string> Row(std::size_t k, const fs::path& p) {
   for (std::size_t i = 0; i <= k; ++i) {
     if (!std::getline(f, line)) line.clear();
   }
-  const auto h = SplitCsv(head), c = SplitCsv(line);
+  const auto h = SplitCsvLine(head), c = SplitCsvLine(line);
   std::map<std::string, std::string> row;
   for (std::size_t i = 0; i < h.size(); ++i) row[h[i]] = i < c.size() ? c[i] : "";
   return row;
