@@ -3,12 +3,15 @@
 // the rig to a seeded scenario and runs the full stack of services as
 // separate processes until the controller finishes; the verdict comes from
 // ground truth. Writes trials.csv and summary.json, a progress line per trial.
+// --parallel K runs K such rigs at once against one model server.
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <mutex>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -54,6 +57,7 @@ struct CampaignOptions {
   double capture_radius_m = 0.13;
   std::vector<std::string> optimizer_args;  // passed through to rockex-optimizer
   bool stop_on_fault = false;  // a dead service ends the campaign instead of aborting one trial
+  int parallel = 1;            // rigs at once, one model server for all
 };
 
 struct TrialResult {
@@ -262,6 +266,46 @@ std::string Num(double v) {
   return b;
 }
 
+constexpr const char* kTrialsHeader =
+    "trial,condition,controller,rock_id,rock_length_m,seed,rock_x_m,final_stage,steps,r_r_m,length_estimate_m,"
+    "rock_in_bucket,rock_clearance_m,success,aborted,reason,counters,wall_s,rig\n";
+constexpr const char* kTrajectoryHeader =
+    "trial,rock_id,rock_length_m,t_s,stage,bucket_x_m,bucket_z_m,bucket_theta_rad,rock_x_m,rock_z_m,"
+    "rock_theta_rad,rock_in_bucket,rock_clearance_m\n";
+
+// One rig of a campaign: its services (none with --no-spawn), the campaign's
+// link to it, and the episode to end before its next trial.
+struct CampaignRig {
+  std::string name;
+  std::unique_ptr<cli::RigStack> stack;
+  std::unique_ptr<RigLink> link;
+  uint32_t last_episode = 0;  // 0: the simulator's start-up scenario
+};
+
+struct FinishedTrial {
+  TrialResult result;
+  std::string rig;
+};
+
+void WriteTrialRow(std::ostream& csv, std::ostream& traj, const CampaignOptions& o, const FinishedTrial& f) {
+  const TrialResult& r = f.result;
+  const auto& sc = r.scenario;
+  const int k = sc.trial;
+  csv << k << "," << o.condition << "," << o.controller << "," << sc.rock_id << "," << Num(r.rock_length_m) << ","
+      << sc.seed << "," << Num(sc.rock_x_m) << "," << r.final_stage << "," << r.steps << "," << Num(r.r_r_m) << ","
+      << Num(r.length_estimate_m) << "," << (r.rock_in_bucket ? 1 : 0) << "," << Num(r.clearance_m) << ","
+      << (r.verdict.success ? 1 : 0) << "," << (r.aborted.empty() ? "" : r.aborted) << ",\"" << r.verdict.reason
+      << (r.reason.empty() || r.reason == r.verdict.reason ? "" : "; " + r.reason) << "\"," << r.counters.ToString()
+      << "," << Num(r.wall_s) << "," << f.rig << "\n";
+  for (const auto& pt : r.trajectory) {
+    const auto& g = pt.truth;
+    traj << k << "," << sc.rock_id << "," << Num(r.rock_length_m) << "," << Num(pt.t_s) << ","
+         << dds::ToString(pt.stage) << "," << Num(g.bucket_x_m) << "," << Num(g.bucket_z_m) << ","
+         << Num(g.bucket_theta_rad) << "," << Num(g.rock_x_m) << "," << Num(g.rock_z_m) << ","
+         << Num(g.rock_theta_rad) << "," << (g.rock_in_bucket ? 1 : 0) << "," << Num(g.rock_clearance_m) << "\n";
+  }
+}
+
 int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   const campaign::Condition condition = campaign::ParseCondition(o.condition);
   if (o.model.empty() && !o.no_spawn) {
@@ -271,131 +315,212 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
                          "either controller)\n");
     return util::kUsageError;
   }
+  if (o.parallel > 1 && o.no_spawn) {
+    std::fprintf(stderr, "rockex campaign: error: --parallel starts its own rigs; it cannot be used with --no-spawn\n");
+    return util::kUsageError;
+  }
+  const int rig_count = std::min(o.parallel, o.trials);
   fs::create_directories(o.out);
   dds::Shutdown::Install();
-  std::unique_ptr<cli::RigStack> stack;
+  const fs::path log_root = fs::path(o.out) / "logs";
+  // Declared before the rigs: their links' readers go before it.
+  dds::Participant p(common.domain, common.dds_config);
+  // One model server for every rig: the compute node of the deployment.
+  std::unique_ptr<cli::RigStack> compute;
+  std::vector<CampaignRig> rigs(rig_count);
+  for (int i = 0; i < rig_count; ++i) rigs[i].name = rig_count == 1 ? common.rig : common.rig + "-" + std::to_string(i + 1);
   if (!o.no_spawn) {
-    cli::RigStackOptions so;
-    so.domain = common.domain;
-    so.rig = common.rig;
-    so.dds_config = common.dds_config;
-    so.log_dir = (fs::path(o.out) / "logs").string();
-    so.model_path = o.model.empty() ? "" : fs::absolute(o.model).string();
-    so.spawn_model_server = !o.model.empty();
-    so.estimator = true;
-    so.controller = o.controller;
-    so.small_pit = o.small_pit;
-    so.cache_dir = o.cache_dir;
-    so.recorder = o.record;
-    so.record_dir = (fs::path(o.out) / "recordings").string();
+    cli::RigStackOptions base;
+    base.domain = common.domain;
+    base.dds_config = common.dds_config;
+    base.controller = o.controller;
+    base.small_pit = o.small_pit;
+    base.cache_dir = o.cache_dir;
     // "Just behind the rock" (Fig. 3a) for this bucket: its cutting edge is
     // 0.16 m ahead of the capture point, so the capture point stops about
     // 0.16 + lambda/2 + a margin behind the rock's centre.
-    so.optimizer_args = {"--approach-offset-x", std::to_string(o.approach_offset_x_m), "--r-s",
-                         std::to_string(o.capture_radius_m)};
+    base.optimizer_args = {"--approach-offset-x", std::to_string(o.approach_offset_x_m), "--r-s",
+                           std::to_string(o.capture_radius_m)};
     // The scripted baseline (the paper's Fig. 1 heuristic) pushes straight
     // ahead until the rock, if it did not move, would be 0.03 m from the
     // capture point: as deep into the bucket as the soil lets it, then scoops.
-    so.optimizer_args.push_back("--push-distance");
-    so.optimizer_args.push_back(std::to_string(o.approach_offset_x_m - 0.03));
-    so.optimizer_args.insert(so.optimizer_args.end(), o.optimizer_args.begin(), o.optimizer_args.end());
-    stack = std::make_unique<cli::RigStack>(so);
-    std::printf("campaign %s: starting the rig stack (logs in %s)\n", o.condition.c_str(), so.log_dir.c_str());
-    std::fflush(stdout);
-    stack->Start();
-  }
-  dds::Participant p(common.domain, common.dds_config);
-  const std::string part = dds::RigPartition(common.rig);
-  RigLink rig(p, part);
-  if (!rig.reset.WaitForServer(60s)) {
-    std::fprintf(stderr, "rockex campaign: error: no rig_sim answers resets on %s\n", part.c_str());
-    return 1;
-  }
-  // A child that exited; with --no-spawn nothing is watched.
-  auto dead = [&]() -> std::string { return stack ? stack->Dead() : std::string(); };
+    base.optimizer_args.push_back("--push-distance");
+    base.optimizer_args.push_back(std::to_string(o.approach_offset_x_m - 0.03));
+    base.optimizer_args.insert(base.optimizer_args.end(), o.optimizer_args.begin(), o.optimizer_args.end());
 
-  std::ofstream csv(fs::path(o.out) / "trials.csv");
-  csv << "trial,condition,controller,rock_id,rock_length_m,seed,rock_x_m,final_stage,steps,r_r_m,"
-         "length_estimate_m,rock_in_bucket,rock_clearance_m,success,aborted,reason,counters,wall_s\n";
-  std::ofstream traj(fs::path(o.out) / "trajectories.csv");
-  traj << "trial,rock_id,rock_length_m,t_s,stage,bucket_x_m,bucket_z_m,bucket_theta_rad,rock_x_m,rock_z_m,"
-          "rock_theta_rad,rock_in_bucket,rock_clearance_m\n";
-  int successes = 0, ran = 0, aborted = 0, anomalous = 0;
-  std::vector<std::string> aborted_services;
-  // A dead service is restarted before the next trial (or, with
-  // --stop-on-fault, ends the campaign).
-  auto recover = [&](const std::string& who, int trial) -> bool {
-    // On the progress stream: the operator sees it between the trial lines.
-    std::printf("%s died during trial %d (see its log)%s\n", who.c_str(), trial + 1,
-                o.stop_on_fault ? "; stopping (--stop-on-fault)" : "; restarting it");
+    cli::RigStackOptions co = base;
+    co.rig = common.rig;
+    co.rig_services = false;
+    co.log_dir = log_root.string();
+    co.model_path = fs::absolute(o.model).string();
+    co.model_server_id = "model-" + common.rig;
+    compute = std::make_unique<cli::RigStack>(co);
+    std::printf("campaign %s: starting the model server and %d rig stack%s (logs in %s)\n", o.condition.c_str(),
+                rig_count, rig_count == 1 ? "" : "s", log_root.c_str());
     std::fflush(stdout);
-    if (o.stop_on_fault || !stack) return false;
+    compute->Start();
+    for (auto& rig : rigs) {
+      cli::RigStackOptions so = base;
+      so.rig = rig.name;
+      so.spawn_model_server = false;
+      so.log_dir = (rig_count == 1 ? log_root : log_root / rig.name).string();
+      so.recorder = o.record;
+      so.record_dir = (rig_count == 1 ? fs::path(o.out) / "recordings" : fs::path(o.out) / "recordings" / rig.name)
+                          .string();
+      rig.stack = std::make_unique<cli::RigStack>(so);
+      rig.stack->Start();
+    }
+  }
+  for (auto& rig : rigs) {
+    rig.link = std::make_unique<RigLink>(p, dds::RigPartition(rig.name));
+    if (!rig.link->reset.WaitForServer(60s)) {
+      std::fprintf(stderr, "rockex campaign: error: no rig_sim answers resets on %s\n",
+                   dds::RigPartition(rig.name).c_str());
+      return 1;
+    }
+  }
+
+  std::mutex mu;  // guards everything below that the rig workers share, and the compute stack
+  std::ofstream csv(fs::path(o.out) / "trials.csv");
+  csv << kTrialsHeader;
+  std::ofstream traj(fs::path(o.out) / "trajectories.csv");
+  traj << kTrajectoryHeader;
+  std::vector<std::optional<FinishedTrial>> finished(o.trials);
+  int next_trial = 0, done_trials = 0, successes = 0, ran = 0, aborted = 0, anomalous = 0, exit_code = 0;
+  bool stop = false;
+  std::vector<std::string> aborted_services;
+
+  // A service of `rig` (or the shared model server) that exited; with
+  // --no-spawn nothing is watched.
+  auto dead = [&](CampaignRig& rig) -> std::string {
+    if (compute) {
+      std::lock_guard lock(mu);
+      if (std::string who = compute->Dead(); !who.empty()) return who;
+    }
+    return rig.stack ? rig.stack->Dead() : std::string();
+  };
+  // A dead service is restarted before the rig's next trial (or, with
+  // --stop-on-fault, ends the campaign).
+  auto recover = [&](CampaignRig& rig, const std::string& who, int trial) -> bool {
+    {
+      std::lock_guard lock(mu);
+      // On the progress stream: the operator sees it between the trial lines.
+      std::printf("%s%s died during trial %d (see its log)%s\n", who.c_str(),
+                  rig_count > 1 && who != "model_server" ? (" of " + rig.name).c_str() : "", trial + 1,
+                  o.stop_on_fault ? "; stopping (--stop-on-fault)" : "; restarting it");
+      std::fflush(stdout);
+    }
+    if (o.stop_on_fault || !rig.stack) return false;
     try {
-      stack->Restart(who);
+      if (who == "model_server") {
+        std::lock_guard lock(mu);
+        if (!compute->Dead().empty()) compute->Restart(who);  // another rig may have restarted it already
+      } else {
+        rig.stack->Restart(who);
+      }
     } catch (const std::exception& e) {
       std::fprintf(stderr, "rockex campaign: error: restarting %s: %s\n", who.c_str(), e.what());
       return false;
     }
     return true;
   };
-  for (int k = 0; k < o.trials && !dds::Shutdown::Requested(); ++k) {
-    // The simulator's default placement: 0.60 m in the full pit, 0.45 m in the small one.
-    const double nominal_x = std::isfinite(o.rock_x_m) ? o.rock_x_m : (o.small_pit ? 0.45 : 0.60);
-    const auto sc = campaign::MakeTrial(condition, k, o.seed, nominal_x);
-    if (const std::string who = dead(); !who.empty() && !recover(who, k - 1)) break;
-    std::string why;
-    // Episode k (0: the simulator's start-up scenario) ends before trial k+1 begins.
-    if (!QuiesceRig(static_cast<uint32_t>(k), rig.events, rig.commands, rig.bucket, rig.next_command_id, why)) {
-      std::fprintf(stderr, "rockex campaign: error: before trial %d: %s\n", k + 1, why.c_str());
-      return 1;
+  auto fail = [&](int code) {
+    std::lock_guard lock(mu);
+    stop = true;
+    if (exit_code == 0) exit_code = code;
+  };
+
+  // Each rig takes the next trial as soon as it is free. A trial is a
+  // function of the campaign seed and its index alone (the reset rebuilds
+  // the world, every service starts a new episode at its BEGIN), so which
+  // rig runs it, and after which trial, does not change its verdict.
+  auto worker = [&](CampaignRig& rig) {
+    int previous = -1;
+    for (;;) {
+      int k = 0;
+      {
+        std::lock_guard lock(mu);
+        if (stop || next_trial >= o.trials || dds::Shutdown::Requested()) return;
+        k = next_trial++;
+      }
+      // The simulator's default placement: 0.60 m in the full pit, 0.45 m in the small one.
+      const double nominal_x = std::isfinite(o.rock_x_m) ? o.rock_x_m : (o.small_pit ? 0.45 : 0.60);
+      const auto sc = campaign::MakeTrial(condition, k, o.seed, nominal_x);
+      if (const std::string who = dead(rig); !who.empty() && !recover(rig, who, previous)) return fail(1);
+      std::string why;
+      // The rig's last episode ends before this trial begins.
+      if (!QuiesceRig(rig.last_episode, rig.link->events, rig.link->commands, rig.link->bucket,
+                      rig.link->next_command_id, why)) {
+        std::fprintf(stderr, "rockex campaign: error: %s before trial %d: %s\n", rig.name.c_str(), k + 1, why.c_str());
+        return fail(1);
+      }
+      FinishedTrial f{RunTrial(sc, o.trial_timeout_s, *rig.link, [&] { return dead(rig); }), rig.name};
+      rig.last_episode = static_cast<uint32_t>(k + 1);
+      previous = k;
+      const TrialResult& r = f.result;
+      if (r.reset_failed) {
+        std::fprintf(stderr, "rockex campaign: error: trial %d: %s\n", k + 1, r.reason.c_str());
+        return fail(1);
+      }
+      {
+        std::lock_guard lock(mu);
+        if (!r.aborted.empty()) {
+          ++aborted;
+          aborted_services.push_back(r.aborted);
+        } else {
+          ++ran;
+          if (r.verdict.success) ++successes;
+        }
+        if (r.counters.Anomalous()) ++anomalous;
+        ++done_trials;
+        WriteTrialRow(csv, traj, o, f);  // in the order trials finish; sorted at the end
+        csv.flush();
+        traj.flush();
+        std::printf("trial %d/%d  %-12s %-9s %-12s steps %3d  r_R %s m  lambda_hat %s m  %s (%s)  %.0f s  [%d/%d]%s%s\n",
+                    k + 1, o.trials, sc.rock_id.c_str(), sc.soil.c_str(), r.final_stage.c_str(), r.steps,
+                    Num(r.r_r_m).c_str(), Num(r.length_estimate_m).c_str(),
+                    !r.aborted.empty() ? "ABORTED" : (r.verdict.success ? "SUCCESS" : "failure"),
+                    r.verdict.reason.c_str(), r.wall_s, successes, ran,
+                    rig_count > 1 ? ("  " + rig.name + ", " + std::to_string(done_trials) + " done").c_str() : "",
+                    r.counters.Anomalous() ? ("  [" + r.counters.ToString() + "]").c_str() : "");
+        std::fflush(stdout);
+        finished[k] = std::move(f);
+      }
+      if (!r.aborted.empty() && !recover(rig, r.aborted, k)) return fail(1);
     }
-    const TrialResult r = RunTrial(sc, o.trial_timeout_s, rig, dead);
-    if (r.reset_failed) {
-      std::fprintf(stderr, "rockex campaign: error: trial %d: %s\n", k + 1, r.reason.c_str());
-      return 1;
-    }
-    if (!r.aborted.empty()) {
-      ++aborted;
-      aborted_services.push_back(r.aborted);
-    } else {
-      ++ran;
-      if (r.verdict.success) ++successes;
-    }
-    if (r.counters.Anomalous()) ++anomalous;
-    csv << k << "," << o.condition << "," << o.controller << "," << sc.rock_id << "," << Num(r.rock_length_m) << ","
-        << sc.seed << "," << Num(sc.rock_x_m) << "," << r.final_stage << "," << r.steps << "," << Num(r.r_r_m) << ","
-        << Num(r.length_estimate_m) << "," << (r.rock_in_bucket ? 1 : 0) << "," << Num(r.clearance_m) << ","
-        << (r.verdict.success ? 1 : 0) << "," << (r.aborted.empty() ? "" : r.aborted) << ",\"" << r.verdict.reason
-        << (r.reason.empty() || r.reason == r.verdict.reason ? "" : "; " + r.reason) << "\"," << r.counters.ToString()
-        << "," << Num(r.wall_s) << "\n";
-    csv.flush();
-    for (const auto& pt : r.trajectory) {
-      const auto& g = pt.truth;
-      traj << k << "," << sc.rock_id << "," << Num(r.rock_length_m) << "," << Num(pt.t_s) << "," << dds::ToString(pt.stage)
-           << ","
-           << Num(g.bucket_x_m) << "," << Num(g.bucket_z_m) << "," << Num(g.bucket_theta_rad) << "," << Num(g.rock_x_m)
-           << "," << Num(g.rock_z_m) << "," << Num(g.rock_theta_rad) << "," << (g.rock_in_bucket ? 1 : 0) << ","
-           << Num(g.rock_clearance_m) << "\n";
-    }
-    traj.flush();
-    std::printf("trial %d/%d  %-12s %-9s %-12s steps %3d  r_R %s m  lambda_hat %s m  %s (%s)  %.0f s  [%d/%d]%s\n",
-                k + 1, o.trials, sc.rock_id.c_str(), sc.soil.c_str(), r.final_stage.c_str(), r.steps,
-                Num(r.r_r_m).c_str(), Num(r.length_estimate_m).c_str(),
-                !r.aborted.empty() ? "ABORTED" : (r.verdict.success ? "SUCCESS" : "failure"),
-                r.verdict.reason.c_str(), r.wall_s, successes, ran,
-                r.counters.Anomalous() ? ("  [" + r.counters.ToString() + "]").c_str() : "");
-    std::fflush(stdout);
-    if (!r.aborted.empty() && !recover(r.aborted, k)) break;
+  };
+  if (rig_count == 1) {
+    worker(rigs[0]);
+  } else {
+    std::vector<std::thread> threads;
+    for (auto& rig : rigs) threads.emplace_back(worker, std::ref(rig));
+    for (auto& t : threads) t.join();
   }
+  // In trial order, so that a parallel campaign writes what a sequential one does.
+  csv.close();
+  traj.close();
+  {
+    std::ofstream sorted_csv(fs::path(o.out) / "trials.csv");
+    std::ofstream sorted_traj(fs::path(o.out) / "trajectories.csv");
+    sorted_csv << kTrialsHeader;
+    sorted_traj << kTrajectoryHeader;
+    for (const auto& f : finished) {
+      if (f) WriteTrialRow(sorted_csv, sorted_traj, o, *f);
+    }
+  }
+  if (exit_code != 0) return exit_code;
   if (ran == 0) return 1;
   const auto ci = campaign::Wilson95(successes, ran);
+  std::vector<std::string> rig_names;
+  for (const auto& rig : rigs) rig_names.push_back(rig.name);
   // The success rate counts judged trials only: an aborted trial (a service
   // died) is not a controller failure; it is listed beside the rate.
   nlohmann::json summary{{"condition", o.condition}, {"controller", o.controller}, {"trials", ran},
                          {"successes", successes},   {"success_rate", static_cast<double>(successes) / ran},
                          {"wilson95", {ci.low, ci.high}}, {"aborted", aborted},
                          {"aborted_services", aborted_services}, {"trials_with_anomalies", anomalous},
-                         {"seed", o.seed}, {"model", o.model}};
+                         {"seed", o.seed}, {"model", o.model}, {"optimizer_args", o.optimizer_args},
+                         {"rigs", rig_names}};
   std::ofstream(fs::path(o.out) / "summary.json") << summary.dump(2) << "\n";
   std::printf("\n%-24s %-9s %7s %9s %16s\n", "condition", "control", "trials", "success", "Wilson 95%");
   std::printf("%-24s %-9s %7d %9.2f     [%.2f, %.2f]\n", o.condition.c_str(), o.controller.c_str(), ran,
@@ -404,7 +529,6 @@ int RunCampaign(const CampaignOptions& o, const util::CommonOptions& common) {
   if (anomalous > 0) std::printf("%d trial(s) with anomalies: see the counters column of trials.csv\n", anomalous);
   std::printf("wrote %s/trials.csv, %s/trajectories.csv and %s/summary.json\n", o.out.c_str(), o.out.c_str(),
               o.out.c_str());
-  traj.close();
   if (cli::RunPlotScript("campaign", "campaign_plot.py", {o.out})) {
     std::printf("figure: %s/fig8_trajectories.png\n", o.out.c_str());
   }
@@ -436,6 +560,11 @@ const cli::Registrar kCampaign{
       app.add_flag("--record", o->record, "also run the recorder (MCAP under OUT/recordings)");
       app.add_option("--cache-dir", o->cache_dir, "settled-soil cache directory for rig_sim");
       app.add_flag("--no-spawn", o->no_spawn, "use services already running on this domain/rig");
+      app.add_option("--parallel", o->parallel,
+                     "rigs at once (each its own simulator and services, one model server for all); the verdicts "
+                     "are those of a sequential run")
+          ->check(CLI::Range(1, 16))
+          ->capture_default_str();
       app.add_flag("--stop-on-fault", o->stop_on_fault,
                    "stop the campaign when a service dies (default: the trial is recorded as aborted, the "
                    "service restarted, and the campaign goes on)");

@@ -71,8 +71,10 @@ void RigStack::Start() {
   if (options_.recorder) Spawn("recorder", {Bin("recorder"), "--out", options_.record_dir}, "recording");
   if (options_.spawn_model_server && !options_.model_path.empty()) {
     Spawn("model_server", {Bin("model_server"), "--model", options_.model_path, "--server-id",
-                           "model-" + options_.rig}, "ready");
+                           options_.model_server_id.empty() ? "model-" + options_.rig : options_.model_server_id},
+          "ready");
   }
+  if (!options_.rig_services) return;
   // Simulator and bridge must agree on the mocap-to-world calibration, as a
   // real Motive and its bridge do (Motive is Y-up).
   const std::string calibration = (fs::path(options_.log_dir) / "calibration.txt").string();

@@ -27,6 +27,10 @@ struct RigStackOptions {
   // Model server: started here when model_path is set and spawn_model_server.
   bool spawn_model_server = true;
   std::string model_path;
+  std::string model_server_id;     // default "model-<rig>"
+  // false: no rig at all, only the model server (a compute node's stack,
+  // shared by the rig stacks of a parallel campaign).
+  bool rig_services = true;
   // Which services to run.
   bool estimator = true;
   bool optimizer = true;

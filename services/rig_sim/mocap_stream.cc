@@ -41,12 +41,13 @@ MocapStream::MocapStream(MocapConfig config) : config_(std::move(config)) {
 
 int64_t MocapStream::BoundaryIndex(int64_t t_ns) const {
   // long double: 64-bit mantissa, exact for t * rate up to ~1.8e19.
-  const long double x = (static_cast<long double>(t_ns) + 0.5L) * static_cast<long double>(config_.rate_hz) / 1e9L;
+  const long double x = (static_cast<long double>(t_ns - origin_ns_) + 0.5L) * static_cast<long double>(config_.rate_hz) / 1e9L;
   return static_cast<int64_t>(std::floor(x));
 }
 
 void MocapStream::Restart(int64_t now_ns, uint32_t episode) {
   episode_ = episode;
+  origin_ns_ = now_ns;
   last_boundary_ = BoundaryIndex(now_ns);
 }
 
@@ -68,7 +69,7 @@ natnet::Frame MocapStream::Make(int64_t now_ns, const sim::Pose2& rock) {
   SplitMix64(state);
   state ^= (static_cast<uint64_t>(episode_) << 32) ^ 0x5851F42D4C957F2DULL;
   SplitMix64(state);
-  state ^= static_cast<uint64_t>(now_ns);
+  state ^= static_cast<uint64_t>(now_ns - origin_ns_);
   SplitMix64(state);
   // Box-Muller: two pairs of uniforms give four normals (three used).
   const double u1 = Uniform(state), u2 = Uniform(state), u3 = Uniform(state), u4 = Uniform(state);

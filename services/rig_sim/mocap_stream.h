@@ -4,25 +4,28 @@
 //
 // Timing rule (lock-step: frames come out as the physics passes the times,
 // so faster than real time when the physics is). Mocap boundaries are the
-// rig times k / rate_hz, k integer. After a servo step that ended at rig time
-// t (ns), a frame is produced when the step crossed at least one boundary,
-// i.e. floor(t * rate) > floor(t_prev * rate) with t_prev the end of the
-// previous step (a boundary within 0.5 ns after t counts as crossed). The
+// times k / rate_hz after the episode's start (the rig time given to
+// Restart), k integer. After a servo step that ended at rig time t (ns), a
+// frame is produced when the step crossed at least one boundary, i.e.
+// floor((t - t0) * rate) > floor((t_prev - t0) * rate) with t_prev the end of
+// the previous step (a boundary within 0.5 ns after t counts as crossed). The
 // frame is the pose AT t, stamped t: the physics has no pose at the boundary
 // itself, and the estimator wants "the rock pose stamped at the end of the
 // step". So with 125 Hz servo and 120 Hz mocap, 24 of every 25 steps carry a
-// frame, among them every step ending on a whole 1/120 s (e.g. every whole
-// second, where 1 s commands end); when the servo period is longer than the
-// mocap period the frame rate is the servo rate. Flush() adds a frame at t
-// unless one was already produced at t (after a command's last setpoint, so
-// the end of every command has a frame stamped at its end). A reset always
-// produces a frame, and so does every idle repeat (Force).
+// frame, among them every step ending a whole 1/120 s after the start (e.g.
+// every whole second, where 1 s commands end); when the servo period is
+// longer than the mocap period the frame rate is the servo rate. Flush() adds
+// a frame at t unless one was already produced at t (after a command's last
+// setpoint, so the end of every command has a frame stamped at its end). A
+// reset always produces a frame, and so does every idle repeat (Force).
 //
-// Noise and dropouts are a pure function of (seed, episode, stamp_ns):
-// x, z, theta get independent N(0, noise^2) and the body is "not tracked"
-// (params bit cleared, pose still the noisy one) with probability
-// dropout_prob, so the stream is reproducible for a seed whatever the
-// wall-clock timing of the idle flushes.
+// Noise and dropouts are a pure function of (seed, episode, t - t0): x, z,
+// theta get independent N(0, noise^2) and the body is "not tracked" (params
+// bit cleared, pose still the noisy one) with probability dropout_prob. So
+// an episode's stream is the same whatever the wall-clock timing of the idle
+// flushes and whatever rig time it starts at: the rig clock runs on across
+// resets, and an episode must not depend on how long the ones before it took
+// (the trials of a parallel campaign run after different predecessors).
 #pragma once
 
 #include <cstdint>
@@ -54,8 +57,8 @@ class MocapStream {
   // Throws std::invalid_argument for a field outside its range above.
   explicit MocapStream(MocapConfig config);
 
-  // Restarts the boundary bookkeeping at rig time now_ns (start, reset) and
-  // sets the episode that seeds the noise. Frame numbers keep increasing
+  // Restarts the boundary bookkeeping at rig time now_ns (start, reset: the
+  // episode's t0) and sets the episode that seeds the noise. Frame numbers keep increasing
   // (the bridge drops frames whose number does not increase).
   void Restart(int64_t now_ns, uint32_t episode);
 
@@ -69,7 +72,7 @@ class MocapStream {
   // rig time, so a second frame with that stamp carries the new rock).
   natnet::Frame Force(int64_t now_ns, const sim::Pose2& rock) { return Make(now_ns, rock); }
 
-  // The boundary index floor(t * rate_hz) of rig time t_ns (0.5 ns tolerance).
+  // The boundary index floor((t - t0) * rate_hz) of rig time t_ns (0.5 ns tolerance).
   int64_t BoundaryIndex(int64_t t_ns) const;
 
   const MocapConfig& config() const { return config_; }
@@ -84,6 +87,7 @@ class MocapStream {
   MocapCounters counters_;
   uint32_t episode_ = 0;
   uint32_t next_frame_number_ = 1;
+  int64_t origin_ns_ = 0;  // t0: the rig time of the last Restart
   int64_t last_boundary_ = 0;
   int64_t last_frame_ns_ = -1;
 };

@@ -2,7 +2,8 @@
 // model, seed, flags): each is run twice, every service its own process on
 // real DDS and real NatNet UDP, the second time while two busy processes
 // keep both cores loaded, and the outputs must be identical apart from
-// wall-clock columns. A service killed with SIGKILL in the middle of a trial
+// wall-clock columns; a campaign on two rigs at once gives the verdicts of
+// the sequential one. A service killed with SIGKILL in the middle of a trial
 // makes that trial "aborted" (named, not counted in the success rate), the
 // service is restarted and the campaign goes on.
 #include <gtest/gtest.h>
@@ -123,12 +124,13 @@ class Reproducible : public ::testing::Test {
   }
   // A small-pit campaign; its stdout.
   std::string Campaign(const std::string& name, const std::string& controller, int trials,
-                       const std::function<void(test::Process&)>& during = {}) {
+                       const std::function<void(test::Process&)>& during = {}, std::vector<std::string> extra = {}) {
     const std::string rig = name + std::to_string(::getpid());
-    test::Process p(Rockex({"campaign", "--condition", "train-rocks-flat", "--trials", std::to_string(trials),
-                            "--model", (dir_ / "m.pb").string(), "--controller", controller, "--small", "--out",
-                            (dir_ / name).string(), "--seed", "77", "--trial-timeout", "300"},
-                           rig));
+    std::vector<std::string> args{"campaign", "--condition", "train-rocks-flat", "--trials", std::to_string(trials),
+                                  "--model", (dir_ / "m.pb").string(), "--controller", controller, "--small", "--out",
+                                  (dir_ / name).string(), "--seed", "77", "--trial-timeout", "300"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    test::Process p(Rockex(args, rig));
     if (during) during(p);
     const auto lines = p.ReadAll(1200s);
     const auto rc = p.Wait(30s);
@@ -194,6 +196,24 @@ TEST_F(Reproducible, C_CampaignsUnderLoadGiveTheSameTrialsAndTrajectories) {
       EXPECT_NE(row.at("counters").find("no_pose=0 "), std::string::npos) << row.at("counters");
     }
   }
+}
+
+// Trial 2 runs on a rig of its own, as that rig's first trial, while trial 1
+// runs on the other: a trial's verdict and trajectory must not depend on the
+// rig or on the trials before it on that rig (the rig clock runs on across
+// resets; each rig_sim, estimator and optimizer has its own history).
+TEST_F(Reproducible, C2_AParallelCampaignGivesTheVerdictsOfTheSequentialOne) {
+  ASSERT_TRUE(fs::exists(dir_ / "camp_gp_a" / "trials.csv")) << "runs after C";
+  const std::string out = Campaign("camp_gp_parallel", "gp", 2, {}, {"--parallel", "2"});
+  EXPECT_NE(out.find("2 rig stacks"), std::string::npos) << out;
+  const auto seq = CsvWithout(dir_ / "camp_gp_a" / "trials.csv", {"wall_s", "rig"});
+  ASSERT_EQ(seq.size(), 3u);
+  EXPECT_EQ(seq, CsvWithout(dir_ / "camp_gp_parallel" / "trials.csv", {"wall_s", "rig"}));
+  EXPECT_EQ(ReadFile(dir_ / "camp_gp_a" / "trajectories.csv"),
+            ReadFile(dir_ / "camp_gp_parallel" / "trajectories.csv"));
+  std::set<std::string> rigs;
+  for (std::size_t k = 0; k < 2; ++k) rigs.insert(Row(k, dir_ / "camp_gp_parallel" / "trials.csv").at("rig"));
+  EXPECT_EQ(rigs.size(), 2u) << "each trial on its own rig";
 }
 
 TEST_F(Reproducible, D_AServiceKilledMidTrialAbortsThatTrialAndTheCampaignGoesOn) {

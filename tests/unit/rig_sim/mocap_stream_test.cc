@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 #include "natnet/frame_encoder.h"
@@ -80,10 +81,13 @@ TEST(MocapStream, FlushSendsOncePerStampAndFrameNumbersKeepIncreasing) {
   // The 16 ms step crosses 8.33 ms: a frame.
   auto c = m.AfterStep(2 * kServoNs, {});
   ASSERT_TRUE(c);
-  // Reset at the same rig time: the flush is not repeated, and numbers continue.
+  // Reset at the same rig time: the flush is not repeated, and numbers
+  // continue. Boundaries now count from the reset: 8 ms after it none is
+  // crossed, 16 ms after it 8.33 ms is.
   m.Restart(2 * kServoNs, 1);
   EXPECT_FALSE(m.Flush(2 * kServoNs, {}));
-  auto d = m.AfterStep(3 * kServoNs, {});
+  EXPECT_FALSE(m.AfterStep(3 * kServoNs, {}));
+  auto d = m.AfterStep(4 * kServoNs, {});
   ASSERT_TRUE(d);
   EXPECT_EQ(a->frame_number, 1u);
   EXPECT_EQ(b->frame_number, 2u);
@@ -156,6 +160,34 @@ TEST(MocapStream, NoiseIsAFunctionOfSeedEpisodeAndStamp) {
   EXPECT_NE(f0->rigid_bodies[0].position_m, fe->rigid_bodies[0].position_m);
 }
 
+// The rig clock runs on across resets, so one episode can start at any rig
+// time (after shorter or longer episodes before it, on another rig of a
+// parallel campaign): its frames, which steps carry one and their noise, are
+// the same, only their stamps are shifted.
+TEST(MocapStream, AnEpisodeStreamsTheSameFramesWhateverRigTimeItStartsAt) {
+  MocapConfig c;
+  c.noise_m = 0.001;
+  c.noise_rad = 0.01;
+  c.dropout_prob = 0.2;
+  MocapStream early(c), late(c);
+  const int64_t t_early = 5 * kServoNs + 1'000'000;             // a reset advances the clock by 1 ms
+  const int64_t t_late = 12345 * kServoNs + 3 * 1'000'000 + 17;  // any other phase of the 120 Hz grid
+  early.Restart(t_early, 4);
+  late.Restart(t_late, 4);
+  int frames = 0;
+  for (int k = 0; k <= 200; ++k) {
+    const sim::Pose2 rock{0.5 + 1e-4 * k, 0.1, 0.01 * k};
+    auto fa = k == 0 ? std::optional(early.Force(t_early, rock)) : early.AfterStep(t_early + k * kServoNs, rock);
+    auto fb = k == 0 ? std::optional(late.Force(t_late, rock)) : late.AfterStep(t_late + k * kServoNs, rock);
+    ASSERT_EQ(fa.has_value(), fb.has_value()) << k;
+    if (!fa) continue;
+    ++frames;
+    EXPECT_EQ(fa->rigid_bodies, fb->rigid_bodies) << k;
+    EXPECT_EQ(static_cast<int64_t>(fb->camera_mid_exposure_ticks - fa->camera_mid_exposure_ticks), t_late - t_early);
+  }
+  EXPECT_EQ(frames, 1 + 192);  // the reset's frame, then 24 of every 25 steps
+}
+
 TEST(MocapStream, DropoutsClearTrackingAtTheConfiguredRate) {
   MocapConfig c;
   c.dropout_prob = 0.2;
@@ -178,8 +210,8 @@ TEST(MocapStream, TimestampAndPoseSurviveNatNetEncoding) {
   MocapConfig c;
   c.body_id = 5;
   MocapStream m(c);
-  const int64_t t = 123'456'000'000'000LL;  // 1.4 days of rig time, on a 120 Hz boundary
-  m.Restart(t - kServoNs, 0);
+  const int64_t t = 123'456'000'000'000LL;  // 1.4 days of rig time
+  m.Restart(t - 2 * kServoNs, 0);            // t is 16 ms into the episode: past its first 120 Hz boundary
   auto f = m.AfterStep(t, {0.61, 0.095, -0.4});
   ASSERT_TRUE(f);
   for (const char* v : {"3.0", "4.1"}) {
