@@ -17,6 +17,7 @@ struct DatasetOptions {
   std::string out;
   double max_pose_gap_s = rig::kStepPoseToleranceS;
   std::string source;
+  std::string stage;
   long min_rows = 1;
 };
 
@@ -39,12 +40,14 @@ int RunDataset(const DatasetOptions& o) {
   recorder::ExtractOptions xo;
   xo.max_pose_gap_s = o.max_pose_gap_s;
   xo.command_source = o.source;
+  xo.stage = o.stage;
   const recorder::ExtractResult r = recorder::ExtractDataset(files, xo);
   const auto& c = r.counts;
   std::cout << "files " << c.files << ", messages " << c.messages << ", relative commands " << c.relative_commands
             << ", completed " << c.completed << ", refused " << c.refused << ", incomplete " << c.incomplete << "\n"
             << "left out: lost tracking " << c.lost_tracking << ", no pose " << c.no_pose << ", no rock length "
-            << c.no_rock_length << ", undecodable messages " << c.undecodable << "\n"
+            << c.no_rock_length << (o.stage.empty() ? "" : ", other stages " + std::to_string(c.other_stage))
+            << ", undecodable messages " << c.undecodable << "\n"
             << "rows " << c.rows << "\n";
   if (static_cast<long>(c.rows) < o.min_rows) {
     std::cerr << "rockex dataset: error: " << c.rows << " rows, fewer than --min-rows " << o.min_rows << "\n";
@@ -67,6 +70,9 @@ const cli::Registrar kDataset{
           ->check(util::Positive())
           ->capture_default_str();
       app.add_option("--source", o->source, "only commands whose source is this (e.g. collect); default: all");
+      app.add_option("--stage", o->stage,
+                     "only steps the controller decided in this stage (approach | engage | scoop): a campaign's "
+                     "recordings, for learning from its own attempts");
       app.add_option("--min-rows", o->min_rows, "exit 1 when fewer rows come out")->capture_default_str();
       return [o] { return RunDataset(*o); };
     }};

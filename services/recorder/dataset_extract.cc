@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -9,6 +10,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "dds/json.h"
 #include "dds/raw.h"
 #include "dds/sample.h"
 #include "dds/types.h"
@@ -17,9 +19,28 @@
 #include "rig/step_sampler.h"
 
 namespace rockex::recorder {
+namespace {
+
+// "engage" for STAGE_ENGAGE: the IDL's name, lower case, without the prefix.
+std::string StageName(rockex_ControllerStage s) {
+  std::string name = dds::ToString(s);
+  if (name.rfind("STAGE_", 0) == 0) name = name.substr(6);
+  for (char& ch : name) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return name;
+}
+
+}  // namespace
 
 DatasetExtractor::DatasetExtractor(ExtractOptions options) : options_(std::move(options)) {
   if (!(options_.max_pose_gap_s > 0.0)) throw std::invalid_argument("max_pose_gap_s must be > 0");
+  if (!options_.stage.empty()) {
+    bool known = false;
+    for (auto s : {rockex_STAGE_APPROACH, rockex_STAGE_ENGAGE, rockex_STAGE_SCOOP, rockex_STAGE_DONE,
+                   rockex_STAGE_FAILED}) {
+      known = known || StageName(s) == options_.stage;
+    }
+    if (!known) throw std::invalid_argument("unknown stage '" + options_.stage + "' (approach, engage, scoop, ...)");
+  }
 }
 
 void DatasetExtractor::Add(std::string_view dds_topic, std::span<const uint8_t> cdr) {
@@ -64,6 +85,13 @@ void DatasetExtractor::Add(std::string_view dds_topic, std::span<const uint8_t> 
       rock_length_m_ = e->rock_length_m;
       truth_length_m_ = 0.0;
     }
+  } else if (dds_topic == "ControllerState") {
+    dds::Owned<rockex_ControllerState> c;
+    if (!dds::DecodeCdr(cdr, c, &why)) {
+      ++counts_.undecodable;
+      return;
+    }
+    if (c->command_id != 0) stage_of_[{segment_, c->command_id}] = StageName(c->stage);
   } else if (dds_topic == "GroundTruth") {
     dds::Owned<rockex_GroundTruth> g;
     if (!dds::DecodeCdr(cdr, g, &why)) {
@@ -147,6 +175,12 @@ ExtractResult DatasetExtractor::Finish() const {
       ++n.lost_tracking;
       continue;
     }
+    std::string stage;
+    if (auto it = stage_of_.find({c.segment, c.id}); it != stage_of_.end()) stage = it->second;
+    if (!options_.stage.empty() && stage != options_.stage) {
+      ++n.other_stage;
+      continue;
+    }
     const auto p0 = b0.pose, p1 = b1.pose;
     const rig::BucketAction u = rig::ToAction(rig::BucketMotion{c.dx, c.dz, c.dtheta});
     const double x_rb0 = p0->x - s0.x, z_rb0 = p0->z - s0.z;
@@ -157,6 +191,7 @@ ExtractResult DatasetExtractor::Finish() const {
     r.dataset.rock_id.push_back(c.rock_id.empty() ? "unknown" : c.rock_id);
     r.step_start_ns.push_back(s0.stamp_ns);
     r.step_end_ns.push_back(s1.stamp_ns);
+    r.stage.push_back(stage);
   }
   const auto m = static_cast<Eigen::Index>(rows.size());
   r.dataset.inputs.resize(m, 8);

@@ -23,6 +23,12 @@
 //  - y = [x_rb(t1) - x_rb(t0), z_rb(t1) - z_rb(t0), wrap(theta_r(t1) - theta_r(t0))]
 //    with x_rb(t1) = x_rock(t1) - x_bucket(t1): the change of the rock's
 //    position relative to the bucket.
+//  - stage: the ControllerState that decided the command (same command_id,
+//    recorded in the same episode) names the controller's stage; with
+//    ExtractOptions::stage set, rows of other stages (and commands no
+//    ControllerState names, e.g. collect's) are left out and counted. The
+//    learning loop keeps the ENGAGE steps: where the controller takes the
+//    bucket, which random collection does not cover.
 // A step is left out and counted when any RockPose stamped in [t0, t1] has
 // tracking_valid false, or no frame near either end is tracked (lost tracking),
 // or when no RockPose is within max_pose_gap_s of t0 or t1 (no pose), or
@@ -32,6 +38,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <span>
 #include <string>
 #include <string_view>
@@ -45,6 +52,7 @@ namespace rockex::recorder {
 struct ExtractOptions {
   double max_pose_gap_s = rig::kStepPoseToleranceS;  // boundary pose tolerance (rig clock), > 0
   std::string command_source;     // "" : every writer's commands; else BucketCommand.source must equal it
+  std::string stage;              // "" : every step; else only steps decided in this stage ("engage", ...)
 };
 
 struct ExtractCounts {
@@ -58,6 +66,7 @@ struct ExtractCounts {
   uint64_t lost_tracking = 0;        // completed, left out: tracking lost during the step
   uint64_t no_pose = 0;              // completed, left out: no RockPose near t0 or t1
   uint64_t no_rock_length = 0;       // completed, left out: no episode/ground truth rock length
+  uint64_t other_stage = 0;          // completed, left out: decided in another stage (or none) than ExtractOptions::stage
   uint64_t rows = 0;
 };
 
@@ -65,6 +74,7 @@ struct ExtractResult {
   rig::Dataset dataset;              // with episode and rock_id columns
   ExtractCounts counts;
   std::vector<int64_t> step_start_ns, step_end_ns;  // t0, t1 per row (rig clock)
+  std::vector<std::string> stage;    // per row: "approach", "engage", "scoop", ... ("" when no ControllerState named it)
 };
 
 class DatasetExtractor {
@@ -98,6 +108,7 @@ class DatasetExtractor {
   };
   ExtractOptions options_;
   ExtractCounts counts_;
+  std::map<std::pair<int64_t, uint64_t>, std::string> stage_of_;  // (segment, command id) -> stage
   std::vector<State> states_;
   std::vector<Pose> poses_;
   std::vector<Command> commands_;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "util/csv.h"
 #include "util/process.h"
 
 namespace rockex::test {
@@ -22,8 +23,8 @@ int TestDomain();
 // Runs argv to its end (at most `timeout`, then 30 s to exit); its stdout
 // lines, and its exit code in `rc` (-1 when it did not exit).
 std::vector<std::string> RunCommand(const std::vector<std::string>& argv, std::chrono::seconds timeout, int& rc);
-// One CSV line's cells (a quoted cell may hold commas; the quotes are dropped).
-std::vector<std::string> SplitCsvLine(const std::string& line);
+// One CSV line's cells (util/csv.h).
+using util::SplitCsvLine;
 // The lines joined with '\n', for failure messages.
 std::string JoinLines(const std::vector<std::string>& lines);
 

@@ -216,6 +216,73 @@ TEST(DatasetExtract, AngleChangeIsWrapped) {
   EXPECT_EQ(r.dataset.inputs(0, 5), 0.0);
 }
 
+// A campaign's recording: the controller's ControllerState names each
+// command's stage. Three completed steps, decided in APPROACH, ENGAGE and
+// SCOOP, and one no ControllerState names: --stage engage keeps exactly the
+// ENGAGE one, the rest are counted; without a filter every row carries its stage.
+TEST(DatasetExtract, StageFilterKeepsExactlyTheStepsDecidedInThatStage) {
+  auto feed = [](DatasetExtractor& x) {
+    auto add = [&](const char* topic, const auto& sample) { x.Add(topic, EncodeCdr(sample)); };
+    rockex_EpisodeEvent b{};
+    b.kind = rockex_EPISODE_BEGIN;
+    b.episode = 3;
+    b.rock_length_m = 0.12;
+    add("EpisodeEvent", b);
+    rockex_BucketState s{};
+    rockex_RockPose p{};
+    p.tracking_valid = true;
+    p.x_m = 0.5;
+    add("BucketState", s);
+    add("RockPose", p);
+    const rockex_ControllerStage stages[] = {rockex_STAGE_APPROACH, rockex_STAGE_ENGAGE, rockex_STAGE_SCOOP};
+    for (uint64_t id = 1; id <= 4; ++id) {
+      if (id <= 3) {
+        rockex_ControllerState cs{};
+        cs.episode = 3;
+        cs.command_id = id;
+        cs.stage = stages[id - 1];
+        add("ControllerState", cs);
+      }
+      rockex_BucketCommand c{};
+      c.command_id = id;
+      c.kind = rockex_COMMAND_RELATIVE;
+      c.dx_m = 0.01 * static_cast<double>(id);
+      add("BucketCommand", c);
+      s.active_command_id = id;
+      add("BucketState", s);
+      s.stamp_ns += kS;
+      s.x_m += c.dx_m;
+      s.active_command_id = 0;
+      s.last_completed_command_id = id;
+      add("BucketState", s);
+      p.stamp_ns = s.stamp_ns;
+      p.x_m += 0.001;
+      add("RockPose", p);
+    }
+  };
+  DatasetExtractor all;
+  feed(all);
+  const ExtractResult everything = all.Finish();
+  ASSERT_EQ(everything.counts.rows, 4u);
+  EXPECT_EQ(everything.stage, (std::vector<std::string>{"approach", "engage", "scoop", ""}));
+  EXPECT_EQ(everything.counts.other_stage, 0u);
+
+  ExtractOptions only_engage;
+  only_engage.stage = "engage";
+  DatasetExtractor engage(only_engage);
+  feed(engage);
+  const ExtractResult r = engage.Finish();
+  ASSERT_EQ(r.counts.rows, 1u);
+  EXPECT_EQ(r.counts.other_stage, 3u);
+  EXPECT_EQ(r.stage, (std::vector<std::string>{"engage"}));
+  EXPECT_NEAR(r.dataset.inputs(0, 6), 0.02, 1e-12);  // dL_b of command 2, the ENGAGE one
+  for (int j = 0; j < 8; ++j) EXPECT_EQ(r.dataset.inputs(0, j), everything.dataset.inputs(1, j)) << j;
+
+  ExtractOptions unknown;
+  unknown.stage = "dig";
+  EXPECT_THROW(DatasetExtractor{unknown}, std::invalid_argument);
+}
+
 TEST(DatasetExtract, UndecodableBytesAreCountedNotFatal) {
   DatasetExtractor x;
   const std::vector<uint8_t> junk{0, 1, 0, 0, 1, 2};
@@ -225,7 +292,7 @@ TEST(DatasetExtract, UndecodableBytesAreCountedNotFatal) {
   const ExtractResult r = x.Finish();
   EXPECT_EQ(r.counts.undecodable, 2u);
   EXPECT_EQ(r.counts.rows, 0u);
-  EXPECT_THROW(DatasetExtractor(ExtractOptions{0.0, ""}), std::invalid_argument);
+  EXPECT_THROW(DatasetExtractor(ExtractOptions{0.0, "", ""}), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,0 +1,55 @@
+// The cells of a Table II (`rockex reproduce table2`): one per controller
+// variant and condition, summarised from that campaign's trials.csv. No DDS,
+// no I/O (the caller reads the files).
+#pragma once
+
+#include <map>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "campaign/plan.h"
+
+namespace rockex::campaign {
+
+// What a table needs of one trials.csv row (the campaign writes more).
+struct TrialOutcome {
+  int trial = 0;
+  std::string rock_id;
+  bool success = false;
+  bool aborted = false;  // a service died: not judged, not in the rate
+  std::string reason;    // the verdict's reason ("captured", "rock not in the bucket; ...")
+};
+
+// Parses a campaign's trials.csv text (columns by header name: trial,
+// rock_id, success, aborted, reason). Throws std::invalid_argument naming
+// `source` and the line for a missing column, a short row or a success cell
+// that is not 0 or 1.
+std::vector<TrialOutcome> ParseTrialsCsv(std::string_view text, const std::string& source);
+
+struct RockRate {
+  int trials = 0, successes = 0;
+};
+
+struct CellSummary {
+  int trials = 0;     // judged trials (aborted ones excluded)
+  int successes = 0;
+  int aborted = 0;
+  Interval wilson;    // Wilson95(successes, trials); [0, 0] when no trial was judged
+  // Failed trials by the first part of their reason (before "; "), e.g.
+  // "rock not in the bucket", "controller did not finish the scoop".
+  std::map<std::string, int> failures;
+  std::map<std::string, RockRate> per_rock;  // judged trials by rock
+  double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : 0.0; }
+};
+
+CellSummary Summarize(const std::vector<TrialOutcome>& trials);
+
+// "0.80 (16/20) [0.58, 0.92]"; "-" when no trial was judged.
+std::string FormatCell(const CellSummary& cell);
+
+// The paper's Table II success rate of its GP controller for a condition
+// (Sotiropoulos & Asada 2020): 1.00, 0.90, 0.85.
+double PaperRate(Condition c);
+
+}  // namespace rockex::campaign

@@ -1,0 +1,75 @@
+// Table II cells from a campaign's trials.csv: rates without aborted trials,
+// failure reasons by their first part, per-rock rates, clear errors on a
+// malformed file.
+#include "campaign/table.h"
+
+#include <gtest/gtest.h>
+
+namespace rockex::campaign {
+namespace {
+
+const char* kCsv =
+    "trial,condition,controller,rock_id,rock_length_m,seed,rock_x_m,final_stage,steps,r_r_m,length_estimate_m,"
+    "rock_in_bucket,rock_clearance_m,success,aborted,reason,counters,wall_s,rig\n"
+    "0,other-rocks-flat,gp,other_small,0.08,1,0.6,STAGE_DONE,12,0.1,0.09,1,0.02,1,,\"captured\",syncs=1 ,9,r-1\n"
+    "1,other-rocks-flat,gp,other_large,0.22,2,0.6,STAGE_DONE,30,0.2,0.2,0,,0,,\"rock not in the bucket; a, b\","
+    "syncs=1 ,9,r-2\n"
+    "2,other-rocks-flat,gp,other_small,0.08,3,0.6,STAGE_FAILED,80,0.3,0.1,0,,0,,\"controller did not finish the "
+    "scoop\",syncs=1 ,9,r-1\n"
+    "3,other-rocks-flat,gp,other_large,0.22,4,0.6,none,0,,,0,,0,estimator,\"aborted: estimator died\",,9,r-2\n"
+    "4,other-rocks-flat,gp,other_large,0.22,5,0.6,STAGE_DONE,20,0.1,0.2,0,,0,,\"rock not in the bucket\",,9,r-1\n";
+
+TEST(Table, SummarisesACampaignWithoutItsAbortedTrials) {
+  const auto trials = ParseTrialsCsv(kCsv, "t.csv");
+  ASSERT_EQ(trials.size(), 5u);
+  EXPECT_EQ(trials[1].reason, "rock not in the bucket; a, b");
+  const CellSummary c = Summarize(trials);
+  EXPECT_EQ(c.trials, 4);
+  EXPECT_EQ(c.successes, 1);
+  EXPECT_EQ(c.aborted, 1);
+  EXPECT_DOUBLE_EQ(c.rate(), 0.25);
+  const auto w = Wilson95(1, 4);
+  EXPECT_DOUBLE_EQ(c.wilson.low, w.low);
+  EXPECT_DOUBLE_EQ(c.wilson.high, w.high);
+  EXPECT_EQ(c.failures.at("rock not in the bucket"), 2);
+  EXPECT_EQ(c.failures.at("controller did not finish the scoop"), 1);
+  EXPECT_EQ(c.failures.size(), 2u);
+  EXPECT_EQ(c.per_rock.at("other_small").trials, 2);
+  EXPECT_EQ(c.per_rock.at("other_small").successes, 1);
+  EXPECT_EQ(c.per_rock.at("other_large").trials, 2);  // the aborted one is not judged
+  EXPECT_EQ(c.per_rock.at("other_large").successes, 0);
+  EXPECT_EQ(FormatCell(c), "0.25 (1/4) [0.05, 0.70]");
+}
+
+TEST(Table, AnEmptyCellHasNoRate) {
+  const CellSummary c = Summarize({});
+  EXPECT_EQ(c.trials, 0);
+  EXPECT_EQ(FormatCell(c), "-");
+}
+
+TEST(Table, MalformedFilesAreRejectedWithTheLine) {
+  EXPECT_THROW(ParseTrialsCsv("", "t.csv"), std::invalid_argument);
+  try {
+    ParseTrialsCsv("trial,rock_id,success,reason\n", "t.csv");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv:1: no column 'aborted'"), std::string::npos) << e.what();
+  }
+  try {
+    ParseTrialsCsv("trial,rock_id,success,aborted,reason\n0,a,1,,x\n1,b,yes,,x\n", "t.csv");
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("t.csv:3: success 'yes'"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(ParseTrialsCsv("trial,rock_id,success,aborted,reason\n0,a,1\n", "t.csv"), std::invalid_argument);
+  EXPECT_THROW(ParseTrialsCsv("trial,rock_id,success,aborted,reason\nx,a,1,,r\n", "t.csv"), std::invalid_argument);
+}
+
+TEST(Table, ThePapersRates) {
+  EXPECT_DOUBLE_EQ(PaperRate(Condition::kTrainRocksFlat), 1.00);
+  EXPECT_DOUBLE_EQ(PaperRate(Condition::kOtherRocksFlat), 0.90);
+  EXPECT_DOUBLE_EQ(PaperRate(Condition::kTrainRocksDisturbed), 0.85);
+}
+
+}  // namespace
+}  // namespace rockex::campaign
