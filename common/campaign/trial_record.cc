@@ -1,6 +1,7 @@
 // A trial's record by rig stamps (rules in trial_record.h).
 #include "campaign/trial_record.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -53,7 +54,8 @@ void TrialRecord::OnDecision(const rockex_ControllerState& d) {
 void TrialRecord::OnEstimate(const rockex_RockEstimate& e) {
   // RockEstimate carries no episode, its command id does: the counters take
   // the estimates of this episode's commands once the decisions are in.
-  estimates_.emplace(e.command_id, EstimateInfo{e.mean[4], e.note, static_cast<bool>(e.command_seen)});
+  estimates_.emplace(e.command_id,
+                     EstimateInfo{e.mean[4], e.note, static_cast<bool>(e.command_seen), e.model_version});
 }
 
 TrialCounters TrialRecord::counters() const {
@@ -98,6 +100,18 @@ std::optional<rockex_GroundTruth> TrialRecord::final_truth() const {
   if (it != truth_.end()) return it->second;
   if (!truth_.empty()) return truth_.rbegin()->second;  // late: the newest there is (counted)
   return std::nullopt;
+}
+
+std::string TrialRecord::model_versions() const {
+  uint32_t lo = std::numeric_limits<uint32_t>::max(), hi = 0;
+  for (const auto& d : decisions_) {
+    auto it = d.command_id != 0 ? estimates_.find(d.command_id) : estimates_.end();
+    if (it == estimates_.end() || it->second.model_version == 0) continue;
+    lo = std::min(lo, it->second.model_version);
+    hi = std::max(hi, it->second.model_version);
+  }
+  if (hi == 0) return "";
+  return lo == hi ? std::to_string(hi) : std::to_string(lo) + "-" + std::to_string(hi);
 }
 
 double TrialRecord::length_estimate_m() const {

@@ -91,6 +91,10 @@ class TrialRecord {
   std::vector<TrajectoryPoint> Trajectory() const;
   // The decisions' counters, and the estimates' for this episode's commands.
   TrialCounters counters() const;
+  // The model versions (ModelStatus.model_version, +1 per hot swap) that
+  // this episode's estimates were predicted with, e.g. "1", "2", "1-2" for
+  // a swap during the trial; "" without estimates. The trial's model.
+  std::string model_versions() const;
   uint32_t episode() const { return episode_; }
 
  private:
@@ -105,6 +109,7 @@ class TrialRecord {
     double length_m = 0;
     rockex_EstimateNote note = rockex_ESTIMATE_UPDATED;
     bool command_seen = true;
+    uint32_t model_version = 0;
   };
   uint64_t last_command_ = 0;
   std::map<uint64_t, EstimateInfo> estimates_;  // by command id (RockEstimate has no episode)

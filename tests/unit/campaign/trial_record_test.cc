@@ -181,3 +181,31 @@ TEST(TrialRecord, CountsOnlyThisEpisodesNotesAndDecisions) {
 
 }  // namespace
 }  // namespace rockex::campaign
+
+namespace rockex::campaign {
+namespace {
+
+// The model a trial was predicted with: the versions of this episode's
+// estimates (a hot swap mid-trial shows as a range); other episodes'
+// estimates and version 0 (no model) do not count.
+TEST(TrialRecord, ModelVersionsAreThoseOfThisEpisodesEstimates) {
+  TrialRecord r(kEpisode);
+  EXPECT_EQ(r.model_versions(), "");
+  for (uint64_t id : {101, 102, 103}) r.OnDecision(Decision(1000 * kMs * static_cast<int64_t>(id - 100), 0,
+                                                            rockex_STAGE_ENGAGE, id));
+  auto versioned = [](uint64_t id, uint32_t v) {
+    auto e = Estimate(id, 0.1);
+    e.model_version = v;
+    return e;
+  };
+  r.OnEstimate(versioned(55, 7));  // another episode's command
+  r.OnEstimate(versioned(101, 2));
+  EXPECT_EQ(r.model_versions(), "2");
+  r.OnEstimate(versioned(102, 0));  // e.g. predicted without a model
+  EXPECT_EQ(r.model_versions(), "2");
+  r.OnEstimate(versioned(103, 3));
+  EXPECT_EQ(r.model_versions(), "2-3");
+}
+
+}  // namespace
+}  // namespace rockex::campaign
