@@ -109,17 +109,19 @@ struct RigLink {
   uint64_t next_command_id = uint64_t{1} << 40;
 };
 
+// TrialResult::aborted of a trial cut short by SIGINT/SIGTERM.
+constexpr const char* kInterrupted = "interrupted";
+
 // One trial: reset to the scenario, wait for the controller's last decision
 // and then for what its record needs (campaign::TrialRecord: all by rig
 // stamps), or give up at the timeout. `dead` names a service that died
 // (checked every 200 ms): the trial is then aborted, not judged.
-TrialResult RunTrial(const campaign::TrialScenario& sc, double timeout_s, RigLink& rig,
+TrialResult RunTrial(const campaign::TrialScenario& sc, uint32_t episode, double timeout_s, RigLink& rig,
                      const std::function<std::string()>& dead) {
   TrialResult r;
   r.scenario = sc;
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed_s = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
-  const uint32_t episode = static_cast<uint32_t>(sc.trial + 1);
   // Drop what earlier trials left behind.
   rig.controller.Take(4096);
   rig.truth.Take(8192);
@@ -161,6 +163,10 @@ TrialResult RunTrial(const campaign::TrialScenario& sc, double timeout_s, RigLin
       break;
     }
     if (r.aborted = dead(); !r.aborted.empty()) break;
+    if (dds::Shutdown::Requested()) {  // SIGINT/SIGTERM: not judged, not counted
+      r.aborted = kInterrupted;
+      break;
+    }
     rig.controller.WaitForData(200ms);
     drain();
   }
@@ -169,7 +175,10 @@ TrialResult RunTrial(const campaign::TrialScenario& sc, double timeout_s, RigLin
   r.model_versions = record.model_versions();
   r.trajectory = record.Trajectory();
   r.length_estimate_m = record.length_estimate_m();
-  if (!r.aborted.empty()) {
+  if (r.aborted == kInterrupted) {
+    r.reason = "aborted: interrupted (SIGINT or SIGTERM)";
+    r.verdict = {false, r.reason};
+  } else if (!r.aborted.empty()) {
     r.reason = "aborted: " + r.aborted + " died during the trial";
     r.verdict = {false, r.reason};
   } else if (record.finished()) {
@@ -254,6 +263,7 @@ struct CampaignRunner::Impl {
   std::vector<CampaignRig> rigs;
   std::mutex mu;                      // the compute stack, and what the rig workers share in Run
   std::string model_server_id;
+  uint32_t episodes_used = 0;  // episode numbers of earlier runs: each run numbers its trials after them
 };
 
 CampaignRunner::CampaignRunner(CampaignConfig config, const util::CommonOptions& common)
@@ -354,6 +364,12 @@ RunSummary CampaignRunner::Run(campaign::Condition condition, int trials, uint64
   traj << kTrajectoryHeader;
   std::vector<std::optional<TrialResult>> finished(static_cast<std::size_t>(trials));
   RunSummary sum;
+  // Trial k is episode episode_base + k + 1 on whichever rig runs it: one
+  // number per trial across runs, so no service takes a later run's BEGIN
+  // for an episode it has already seen (the scene itself does not depend on
+  // the number: rig_sim seeds the mocap noise with the scenario's seed).
+  const uint32_t episode_base = impl_->episodes_used;
+  impl_->episodes_used += static_cast<uint32_t>(trials);
   int next_trial = 0, done_trials = 0;
   bool stop = false;
 
@@ -422,9 +438,10 @@ RunSummary CampaignRunner::Run(campaign::Condition condition, int trials, uint64
         std::fprintf(stderr, "rockex campaign: error: %s before trial %d: %s\n", rig.name.c_str(), k + 1, why.c_str());
         return fail();
       }
-      TrialResult r = RunTrial(sc, o.trial_timeout_s, *rig.link, [&] { return dead(rig); });
+      const auto episode = static_cast<uint32_t>(episode_base + k + 1);
+      TrialResult r = RunTrial(sc, episode, o.trial_timeout_s, *rig.link, [&] { return dead(rig); });
       r.rig = rig.name;
-      rig.last_episode = static_cast<uint32_t>(k + 1);
+      rig.last_episode = episode;
       previous = k;
       if (r.reset_failed) {
         std::fprintf(stderr, "rockex campaign: error: trial %d: %s\n", k + 1, r.reason.c_str());
@@ -455,6 +472,7 @@ RunSummary CampaignRunner::Run(campaign::Condition condition, int trials, uint64
         std::fflush(stdout);
         finished[static_cast<std::size_t>(k)] = std::move(r);
       }
+      if (aborted == kInterrupted) return;
       if (!aborted.empty() && !recover(rig, aborted, k)) return fail();
     }
   };

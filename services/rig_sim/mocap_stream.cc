@@ -45,8 +45,8 @@ int64_t MocapStream::BoundaryIndex(int64_t t_ns) const {
   return static_cast<int64_t>(std::floor(x));
 }
 
-void MocapStream::Restart(int64_t now_ns, uint32_t episode) {
-  episode_ = episode;
+void MocapStream::Restart(int64_t now_ns, uint64_t noise_key) {
+  noise_key_ = noise_key;
   origin_ns_ = now_ns;
   last_boundary_ = BoundaryIndex(now_ns);
 }
@@ -67,7 +67,7 @@ std::optional<natnet::Frame> MocapStream::Flush(int64_t now_ns, const sim::Pose2
 natnet::Frame MocapStream::Make(int64_t now_ns, const sim::Pose2& rock) {
   uint64_t state = config_.seed * 0xD1B54A32D192ED03ULL;
   SplitMix64(state);
-  state ^= (static_cast<uint64_t>(episode_) << 32) ^ 0x5851F42D4C957F2DULL;
+  state ^= noise_key_ ^ 0x5851F42D4C957F2DULL;
   SplitMix64(state);
   state ^= static_cast<uint64_t>(now_ns - origin_ns_);
   SplitMix64(state);

@@ -19,13 +19,16 @@
 // setpoint, so the end of every command has a frame stamped at its end). A
 // reset always produces a frame, and so does every idle repeat (Force).
 //
-// Noise and dropouts are a pure function of (seed, episode, t - t0): x, z,
+// Noise and dropouts are a pure function of (seed, key, t - t0), the key
+// given to Restart (rig_sim passes the scenario's seed): x, z,
 // theta get independent N(0, noise^2) and the body is "not tracked" (params
 // bit cleared, pose still the noisy one) with probability dropout_prob. So
 // an episode's stream is the same whatever the wall-clock timing of the idle
-// flushes and whatever rig time it starts at: the rig clock runs on across
-// resets, and an episode must not depend on how long the ones before it took
-// (the trials of a parallel campaign run after different predecessors).
+// flushes, whatever rig time it starts at and whatever its number: the rig
+// clock runs on across resets and episode numbers are the campaign's, and an
+// episode must not depend on the ones before it (the trials of a parallel
+// campaign run after different predecessors; `rockex learn` numbers a
+// round's trials after the last round's).
 #pragma once
 
 #include <cstdint>
@@ -58,9 +61,10 @@ class MocapStream {
   explicit MocapStream(MocapConfig config);
 
   // Restarts the boundary bookkeeping at rig time now_ns (start, reset: the
-  // episode's t0) and sets the episode that seeds the noise. Frame numbers keep increasing
-  // (the bridge drops frames whose number does not increase).
-  void Restart(int64_t now_ns, uint32_t episode);
+  // episode's t0) and sets the key that seeds the noise (the scenario's
+  // seed). Frame numbers keep increasing (the bridge drops frames whose
+  // number does not increase).
+  void Restart(int64_t now_ns, uint64_t noise_key);
 
   // After a step that ended at now_ns with the rock at `rock` (world): the
   // frame when the step crossed a mocap boundary (rule above), else nullopt.
@@ -85,7 +89,7 @@ class MocapStream {
 
   MocapConfig config_;
   MocapCounters counters_;
-  uint32_t episode_ = 0;
+  uint64_t noise_key_ = 0;
   uint32_t next_frame_number_ = 1;
   int64_t origin_ns_ = 0;  // t0: the rig time of the last Restart
   int64_t last_boundary_ = 0;

@@ -73,7 +73,7 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
   out.begin = begin_;
   out.truth = Truth();
   out.pose_report = PoseReport();
-  mocap_.Restart(clock_ns_, episode_);
+  mocap_.Restart(clock_ns_, scenario.seed);  // the scene's noise, whatever the episode's number
   out.mocap = mocap_.Force(clock_ns_, out.truth.rock);
   return out;
 }

@@ -1,6 +1,6 @@
 // MocapStream: a frame per mocap period of rig time stamped at the end of the
 // step it was taken at, no duplicate at one stamp, frame numbers that keep
-// increasing across restarts, seeded noise with the configured statistics,
+// increasing across restarts, noise seeded per scenario with the configured statistics,
 // dropouts at the configured rate, and timestamps that survive NatNet.
 #include "services/rig_sim/mocap_stream.h"
 
@@ -129,7 +129,7 @@ TEST(MocapStream, NoiseHasTheConfiguredStatisticsThroughTheCalibration) {
   EXPECT_NEAR(sxz / std::sqrt(sxx * szz), 0.0, 4.0 / std::sqrt(n));
 }
 
-TEST(MocapStream, NoiseIsAFunctionOfSeedEpisodeAndStamp) {
+TEST(MocapStream, NoiseIsAFunctionOfSeedKeyAndStamp) {
   MocapConfig c;
   c.noise_m = 0.001;
   c.dropout_prob = 0.3;
@@ -152,7 +152,7 @@ TEST(MocapStream, NoiseIsAFunctionOfSeedEpisodeAndStamp) {
   MocapStream d(c2);
   d.Restart(0, 0);
   MocapStream e(c);
-  e.Restart(0, 1);  // another episode
+  e.Restart(0, 1);  // another key (another scenario)
   const auto f0 = MocapStream(c).Flush(kServoNs, {0.5, 0.1, 0.0});
   const auto fd = d.Flush(kServoNs, {0.5, 0.1, 0.0});
   const auto fe = e.Flush(kServoNs, {0.5, 0.1, 0.0});
