@@ -52,6 +52,13 @@ std::vector<TrialOutcome> ParseTrialsCsv(std::string_view text, const std::strin
   return out;
 }
 
+std::string FailureCategory(const std::string& reason) {
+  const auto sep = reason.find("; ");
+  if (sep == std::string::npos) return reason;
+  const std::string detail = reason.substr(sep + 2);
+  return reason.substr(0, sep) + " (" + detail.substr(0, detail.find(':')) + ")";
+}
+
 CellSummary Summarize(const std::vector<TrialOutcome>& trials) {
   CellSummary c;
   for (const auto& t : trials) {
@@ -66,7 +73,7 @@ CellSummary Summarize(const std::vector<TrialOutcome>& trials) {
       ++c.successes;
       ++rock.successes;
     } else {
-      ++c.failures[t.reason.substr(0, t.reason.find("; "))];
+      ++c.failures[FailureCategory(t.reason)];
     }
   }
   if (c.trials > 0) c.wilson = Wilson95(c.successes, c.trials);

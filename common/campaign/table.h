@@ -36,12 +36,17 @@ struct CellSummary {
   int successes = 0;
   int aborted = 0;
   Interval wilson;    // Wilson95(successes, trials); [0, 0] when no trial was judged
-  // Failed trials by the first part of their reason (before "; "), e.g.
-  // "rock not in the bucket", "controller did not finish the scoop".
+  // Failed trials by FailureCategory of their reason.
   std::map<std::string, int> failures;
   std::map<std::string, RockRate> per_rock;  // judged trials by rock
   double rate() const { return trials > 0 ? static_cast<double>(successes) / trials : 0.0; }
 };
+
+// A failure reason without its numbers: the verdict's part, and the
+// controller's part up to its first ':' in parentheses, e.g.
+// "controller did not finish the scoop; rock too far: r_R 0.31 m > 0.30 m"
+// -> "controller did not finish the scoop (rock too far)".
+std::string FailureCategory(const std::string& reason);
 
 CellSummary Summarize(const std::vector<TrialOutcome>& trials);
 

@@ -31,14 +31,23 @@ TEST(Table, SummarisesACampaignWithoutItsAbortedTrials) {
   const auto w = Wilson95(1, 4);
   EXPECT_DOUBLE_EQ(c.wilson.low, w.low);
   EXPECT_DOUBLE_EQ(c.wilson.high, w.high);
-  EXPECT_EQ(c.failures.at("rock not in the bucket"), 2);
+  EXPECT_EQ(c.failures.at("rock not in the bucket"), 1);
+  EXPECT_EQ(c.failures.at("rock not in the bucket (a, b)"), 1);
   EXPECT_EQ(c.failures.at("controller did not finish the scoop"), 1);
-  EXPECT_EQ(c.failures.size(), 2u);
+  EXPECT_EQ(c.failures.size(), 3u);
   EXPECT_EQ(c.per_rock.at("other_small").trials, 2);
   EXPECT_EQ(c.per_rock.at("other_small").successes, 1);
   EXPECT_EQ(c.per_rock.at("other_large").trials, 2);  // the aborted one is not judged
   EXPECT_EQ(c.per_rock.at("other_large").successes, 0);
   EXPECT_EQ(FormatCell(c), "0.25 (1/4) [0.05, 0.70]");
+}
+
+TEST(Table, FailureCategoriesDropTheNumbers) {
+  EXPECT_EQ(FailureCategory("controller did not finish the scoop; rock too far: r_R 0.3074 m > 0.3000 m"),
+            "controller did not finish the scoop (rock too far)");
+  EXPECT_EQ(FailureCategory("controller did not finish the scoop; step limit reached"),
+            "controller did not finish the scoop (step limit reached)");
+  EXPECT_EQ(FailureCategory("rock not in the bucket"), "rock not in the bucket");
 }
 
 TEST(Table, AnEmptyCellHasNoRate) {
