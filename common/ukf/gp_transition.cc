@@ -7,6 +7,14 @@
 
 namespace rockex::ukf {
 
+namespace {
+void CheckLengthRange(double min_m, double max_m) {
+  if (!(min_m > 0.0) || !(max_m > min_m) || !std::isfinite(max_m)) {
+    throw std::invalid_argument("GpTransition: need 0 < min_length_m < max_length_m < inf");
+  }
+}
+}  // namespace
+
 GpTransition::GpTransition(gp::BatchPredictor& predictor, GpTransitionConfig config)
     : predictor_(predictor), config_(config) {
   if (!(config_.bucket_angle_variance >= 0.0) || !(config_.length_variance >= 0.0)) {
@@ -15,13 +23,16 @@ GpTransition::GpTransition(gp::BatchPredictor& predictor, GpTransitionConfig con
   if (!config_.target_noise_variance.allFinite() || (config_.target_noise_variance.array() < 0.0).any()) {
     throw std::invalid_argument("GpTransition: target_noise_variance must be finite and >= 0");
   }
-  if (!(config_.min_length_m > 0.0) || !(config_.max_length_m > config_.min_length_m) ||
-      !std::isfinite(config_.max_length_m)) {
-    throw std::invalid_argument("GpTransition: need 0 < min_length_m < max_length_m < inf");
-  }
+  CheckLengthRange(config_.min_length_m, config_.max_length_m);
   if (!(config_.variance_scale > 0.0) || !std::isfinite(config_.variance_scale)) {
     throw std::invalid_argument("GpTransition: variance_scale must be > 0 and finite");
   }
+}
+
+void GpTransition::SetLengthRange(double min_length_m, double max_length_m) {
+  CheckLengthRange(min_length_m, max_length_m);
+  config_.min_length_m = min_length_m;
+  config_.max_length_m = max_length_m;
 }
 
 FilterStatus GpTransition::Propagate(const Eigen::MatrixXd& sigma_points, const Eigen::VectorXd& control,

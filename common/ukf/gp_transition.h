@@ -48,10 +48,12 @@ struct GpTransitionConfig {
   double bucket_angle_variance = 1e-6;  // sigma_theta^2 (rad^2): bucket angle tracking error per step
   double length_variance = 0.0;         // sigma_lambda^2 (m^2): 0 in the paper (constant rock)
   // lambda_r range (GP-input clamp and, in GpUkf, mean projection), 0 <
-  // min < max: the rig's rocks, 0.05-0.22 m (paper Fig. 8; sim/rock.h
-  // kMin/kMaxRockLength_m). A wider range lets a closed loop drift to
-  // lengths no rock has (0.3-0.45 m seen for a 0.10 m rock) where the GP,
-  // trained on two lengths, only reverts to its prior mean.
+  // min < max. The estimator sets it to the model's training range of
+  // lambda_r (ModelStatus or the model file; estimator_core.h): outside it
+  // the GP, trained on a few lengths, only reverts to its prior mean, and a
+  // wider range let a closed loop drift to lengths no rock has (0.3-0.45 m
+  // seen for a 0.10 m rock). The defaults are the rig's rocks, 0.05-0.22 m
+  // (paper Fig. 8; sim/rock.h kMin/kMaxRockLength_m).
   double min_length_m = 0.05;
   double max_length_m = 0.22;
   // Measurement noise inside each GP training target (dx_rb, dz_rb,
@@ -84,6 +86,10 @@ class GpTransition final : public TransitionModel {
   FilterStatus Propagate(const Eigen::MatrixXd& sigma_points, const Eigen::VectorXd& control,
                          const Eigen::VectorXd& mean_weights, Eigen::MatrixXd& propagated,
                          Eigen::MatrixXd& process_noise) override;
+
+  // Replaces [min_length_m, max_length_m] from the next Propagate. Throws
+  // std::invalid_argument unless 0 < min < max, finite (nothing changes then).
+  void SetLengthRange(double min_length_m, double max_length_m);
 
   // Number of Predict calls made so far (1 per Propagate).
   long predict_calls() const { return predict_calls_; }

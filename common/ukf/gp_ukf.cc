@@ -11,7 +11,6 @@ UkfConfig MakeUkfConfig(const SigmaPointParams& sigma) {
   UkfConfig c;
   c.sigma = sigma;
   c.state_angle_indices = {kThetaR, kThetaB};
-  c.measurement_angle_indices = {kThetaR};
   return c;
 }
 GpTransitionConfig WithTargetNoise(const GpUkfConfig& c) {
@@ -39,14 +38,30 @@ FilterStatus GpUkf::Predict(const Command& u) {
   return filter_.Predict(transition_, u);
 }
 
-GpUkfStepResult GpUkf::Update(const RockMeasurement& z) {
-  GpUkfStepResult result;
-  UpdateInfo info;
-  result.status = filter_.Update(measurement_, z, &info);
-  if (!result.status.ok()) return result;
+void GpUkf::SetLengthRange(double min_length_m, double max_length_m) {
+  transition_.SetLengthRange(min_length_m, max_length_m);  // validates
+  config_.transition.min_length_m = min_length_m;
+  config_.transition.max_length_m = max_length_m;
+  if (filter_.initialized()) ProjectLength();
+}
+
+void GpUkf::ProjectLength() {
   Eigen::VectorXd mean = filter_.mean();
   mean(kLambdaR) = std::clamp(mean(kLambdaR), config_.transition.min_length_m, config_.transition.max_length_m);
   filter_.SetMean(mean);
+}
+
+FilterStatus GpUkf::Update(const MeasurementModel& measurement, const Eigen::VectorXd& z, UpdateInfo* info) {
+  const FilterStatus status = filter_.Update(measurement, z, info);
+  if (status.ok()) ProjectLength();
+  return status;
+}
+
+GpUkfStepResult GpUkf::Update(const RockMeasurement& z) {
+  GpUkfStepResult result;
+  UpdateInfo info;
+  result.status = Update(measurement_, z, &info);
+  if (!result.status.ok()) return result;
   result.updated = true;
   result.innovation = info.innovation;
   result.nis = info.nis;

@@ -19,6 +19,10 @@
 // Angles theta_r and theta_b (state rows 2, 3; measurement row 2) use wrapped
 // residuals and circular means.
 //
+// Other measurements of the same state (the bucket's own angle,
+// BucketAngleMeasurementModel) go through the same filter update,
+// Update(model, z), with the same lambda_r projection afterwards.
+//
 // On a failed step (status !ok, e.g. the model server did not answer) the
 // estimate is unchanged; the caller marks it stale.
 #pragma once
@@ -69,11 +73,23 @@ class GpUkf {
   // lambda_r outside [min_length_m, max_length_m].
   void Initialize(const RockState& mean, const RockCovariance& covariance);
 
+  // Replaces the lambda_r range (GP-input clamp and mean projection; e.g.
+  // the model server swapped to a model trained on other rocks). From the
+  // next Predict on; an initialised mean's lambda_r is projected into it now
+  // (covariance unchanged, as after an update). Throws std::invalid_argument
+  // unless 0 < min_length_m < max_length_m, both finite; nothing changes then.
+  void SetLengthRange(double min_length_m, double max_length_m);
+
   // Predict with u = [phi, dL_b, dtheta_b], then update with z if present.
   GpUkfStepResult Step(const Command& u, const std::optional<RockMeasurement>& z);
   // The two halves, for callers that interleave them differently.
   FilterStatus Predict(const Command& u);
   GpUkfStepResult Update(const RockMeasurement& z);
+  // Update with any measurement model of this state (5 columns), then the
+  // lambda_r projection. Throws as UnscentedKalmanFilter::Update (wrong
+  // size, non-finite z); a numerical failure is the status, the estimate
+  // then unchanged. `info` may be null.
+  FilterStatus Update(const MeasurementModel& measurement, const Eigen::VectorXd& z, UpdateInfo* info = nullptr);
 
   bool initialized() const { return filter_.initialized(); }
   RockState mean() const { return filter_.mean(); }
@@ -83,6 +99,8 @@ class GpUkf {
   const GpUkfConfig& config() const { return config_; }
 
  private:
+  void ProjectLength();  // lambda_r of the mean into [min_length_m, max_length_m]
+
   GpUkfConfig config_;
   GpTransition transition_;
   RockMeasurementModel measurement_;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <vector>
 
 #include "ukf/status.h"
 
@@ -33,6 +34,11 @@ class MeasurementModel {
   virtual void Measure(const Eigen::MatrixXd& sigma_points, Eigen::MatrixXd& measurements) const = 0;
   // R (MeasurementDim() x MeasurementDim(), symmetric PD).
   virtual Eigen::MatrixXd MeasurementNoise() const = 0;
+  // Rows of z that are angles (rad), each in [0, MeasurementDim()): the
+  // filter uses wrapped residuals and circular means for them. A property of
+  // the model, not of the filter, so that one filter takes measurements of
+  // different shapes (the rock pose, the bucket angle). Default: none.
+  virtual std::vector<int> AngleRows() const { return {}; }
 };
 
 }  // namespace rockex::ukf

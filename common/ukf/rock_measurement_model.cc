@@ -1,6 +1,7 @@
-// Linear rock-pose measurement model (eq. 18).
+// The rock-pose (eq. 18) and bucket-angle measurement models.
 #include "ukf/rock_measurement_model.h"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace rockex::ukf {
@@ -10,6 +11,15 @@ RockMeasurementModel::RockMeasurementModel(const Eigen::Vector3d& variances) {
     throw std::invalid_argument("RockMeasurementModel: variances must be finite and > 0");
   }
   noise_ = variances.asDiagonal();
+}
+
+LinearMeasurementModel BucketAngleMeasurementModel(double variance) {
+  if (!(variance > 0.0) || !std::isfinite(variance)) {
+    throw std::invalid_argument("BucketAngleMeasurementModel: variance must be finite and > 0");
+  }
+  Eigen::MatrixXd h = Eigen::MatrixXd::Zero(1, kStateDim);
+  h(0, kThetaB) = 1.0;
+  return LinearMeasurementModel(std::move(h), Eigen::MatrixXd::Constant(1, 1, variance), {0});
 }
 
 void RockMeasurementModel::Measure(const Eigen::MatrixXd& sigma_points, Eigen::MatrixXd& measurements) const {

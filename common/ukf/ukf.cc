@@ -28,9 +28,6 @@ Eigen::MatrixXd Symmetrised(const Eigen::MatrixXd& m) { return 0.5 * (m + m.tran
 UnscentedKalmanFilter::UnscentedKalmanFilter(int state_dim, UkfConfig config)
     : n_(state_dim), config_(std::move(config)), weights_(MakeSigmaWeights(state_dim, config_.sigma)) {
   CheckIndices(config_.state_angle_indices, n_, "state");
-  for (int i : config_.measurement_angle_indices) {
-    if (i < 0) throw std::invalid_argument("UnscentedKalmanFilter: negative measurement angle index");
-  }
 }
 
 void UnscentedKalmanFilter::Initialize(const Eigen::VectorXd& mean, const Eigen::MatrixXd& covariance) {
@@ -95,8 +92,12 @@ FilterStatus UnscentedKalmanFilter::Update(const MeasurementModel& measurement, 
   const int nz = measurement.MeasurementDim();
   if (z.size() != nz) throw std::invalid_argument("UnscentedKalmanFilter::Update: z has the wrong size");
   if (!z.allFinite()) throw std::invalid_argument("UnscentedKalmanFilter::Update: z is not finite");
-  for (int i : config_.measurement_angle_indices) {
-    if (i >= nz) throw std::invalid_argument("UnscentedKalmanFilter::Update: measurement angle index out of range");
+  const std::vector<int> angle_rows = measurement.AngleRows();
+  for (int i : angle_rows) {
+    if (i < 0 || i >= nz) {
+      throw std::invalid_argument("UnscentedKalmanFilter::Update: measurement angle row out of range: " +
+                                  std::to_string(i));
+    }
   }
   FilterStatus st = GenerateSigmaPoints(mean_, covariance_, weights_, sigma_);
   if (!st.ok()) return st;
@@ -109,8 +110,8 @@ FilterStatus UnscentedKalmanFilter::Update(const MeasurementModel& measurement, 
   if (!measured_.allFinite() || !r.allFinite()) {
     return FilterStatus::Fail(FilterError::kNonFinite, "measurement model returned non-finite values");
   }
-  const Eigen::VectorXd z_hat = WeightedMean(measured_, weights_.mean, config_.measurement_angle_indices);
-  const Eigen::MatrixXd dz = Residuals(measured_, z_hat, config_.measurement_angle_indices);
+  const Eigen::VectorXd z_hat = WeightedMean(measured_, weights_.mean, angle_rows);
+  const Eigen::MatrixXd dz = Residuals(measured_, z_hat, angle_rows);
   const Eigen::MatrixXd dx = Residuals(sigma_, mean_, config_.state_angle_indices);
   const Eigen::MatrixXd s = Symmetrised(dz * weights_.covariance.asDiagonal() * dz.transpose() + r);
   const Eigen::MatrixXd pxz = dx * weights_.covariance.asDiagonal() * dz.transpose();
@@ -120,7 +121,7 @@ FilterStatus UnscentedKalmanFilter::Update(const MeasurementModel& measurement, 
                               "innovation covariance is not positive definite");
   }
   Eigen::VectorXd nu = z - z_hat;
-  WrapRows(nu, config_.measurement_angle_indices);
+  WrapRows(nu, angle_rows);
   // K = Pxz S^-1  <=>  K^T = S^-1 Pxz^T (S symmetric).
   const Eigen::MatrixXd gain = s_llt.solve(pxz.transpose()).transpose();
   Eigen::VectorXd mean = mean_ + gain * nu;

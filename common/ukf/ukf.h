@@ -9,8 +9,9 @@
 //           Pxz = sum Wc (chi - x-)(Z - z^)^T,  K = Pxz S^-1,
 //           nu = z - z^,  x+ = x- + K nu,  P+ = P- - K S K^T,
 //           NIS = nu^T S^-1 nu  (chi-square with dim(z) dof when consistent).
-// Rows listed as angles (state or measurement) use wrapped residuals and
-// circular means (see angles.h); their means are kept in (-pi, pi].
+// Rows listed as angles (state rows in UkfConfig, measurement rows by each
+// MeasurementModel::AngleRows) use wrapped residuals and circular means (see
+// angles.h); their means are kept in (-pi, pi].
 // Covariances are symmetrised after every operation. On any failure the
 // filter state is left exactly as before the call (strong guarantee).
 #pragma once
@@ -26,8 +27,7 @@ namespace rockex::ukf {
 
 struct UkfConfig {
   SigmaPointParams sigma;
-  std::vector<int> state_angle_indices;        // rows of x that are angles (rad)
-  std::vector<int> measurement_angle_indices;  // rows of z that are angles (rad)
+  std::vector<int> state_angle_indices;  // rows of x that are angles (rad)
 };
 
 // What one Update computed (for logging, gating and consistency checks).
@@ -52,7 +52,11 @@ class UnscentedKalmanFilter {
   FilterStatus Predict(TransitionModel& transition, const Eigen::VectorXd& control);
 
   // Measurement update with z (size MeasurementDim(); throws
-  // std::invalid_argument on a wrong size or a non-finite z). `info` may be null.
+  // std::invalid_argument on a wrong size, a non-finite z or an angle row
+  // outside [0, MeasurementDim())). `info` may be null. Any model whose
+  // measurement is z = H x + v (e.g. LinearMeasurementModel) gets exactly
+  // the Kalman update, to rounding: its sigma points carry P's first two
+  // moments through H exactly.
   FilterStatus Update(const MeasurementModel& measurement, const Eigen::VectorXd& z,
                       UpdateInfo* info = nullptr);
 

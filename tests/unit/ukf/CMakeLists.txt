@@ -2,3 +2,4 @@ rockex_test(NAME ukf_sigma_points_test SOURCES sigma_points_test.cc DEPS rockex_
 rockex_test(NAME ukf_ukf_test SOURCES ukf_test.cc DEPS rockex_ukf)
 rockex_test(NAME ukf_gp_ukf_test SOURCES gp_ukf_test.cc DEPS rockex_ukf)
 rockex_test(NAME ukf_consistency_test SOURCES consistency_test.cc DEPS rockex_ukf)
+rockex_test(NAME ukf_linear_measurement_model_test SOURCES linear_measurement_model_test.cc DEPS rockex_ukf)

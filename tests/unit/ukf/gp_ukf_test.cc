@@ -361,6 +361,51 @@ TEST(GpUkf, RockAngleInnovationIsWrapped) {
   EXPECT_NEAR(r.innovation(2), 2 * M_PI - 6.26, 1e-9);
 }
 
+// The bucket's angle through the filter's own update (BucketAngleMeasurementModel):
+// the scalar Kalman step on theta_b, lambda_r moved by its cross-covariance and
+// projected into the range afterwards, as after a rock update.
+TEST(GpUkf, BucketAngleUpdateIsTheKalmanStepThenTheLengthProjection) {
+  LinearInLengthPredictor model(0.0, 0.0, 0.0, Eigen::Vector3d(1e-8, 1e-8, 1e-6));
+  GpUkf ukf(model, TestConfig());
+  RockCovariance p = InitialCovariance(0.03);
+  p(kThetaB, kLambdaR) = p(kLambdaR, kThetaB) = 2e-5;  // |corr| = 0.67
+  ukf.Initialize(RockState(0.1, 0.0, 0.0, 0.01, 0.15), p);
+  const LinearMeasurementModel angle = BucketAngleMeasurementModel(1e-6);
+  UpdateInfo info;
+  ASSERT_TRUE(ukf.Update(angle, Eigen::VectorXd::Constant(1, 0.012), &info).ok());
+  const double s = p(kThetaB, kThetaB) + 1e-6;
+  const RockState k = p.col(kThetaB) / s;
+  const RockState expected = RockState(0.1, 0.0, 0.0, 0.01, 0.15) + k * 0.002;
+  EXPECT_LT((ukf.mean() - expected).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT((ukf.covariance() - (p - k * p.row(kThetaB))).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_NEAR(info.innovation(0), 0.002, 1e-12);
+  EXPECT_NEAR(info.nis, 0.002 * 0.002 / s, 1e-9);
+  // An angle that pulls lambda_r above max_length_m: the mean is projected onto it.
+  ASSERT_TRUE(ukf.Update(angle, Eigen::VectorXd::Constant(1, 0.5)).ok());
+  EXPECT_DOUBLE_EQ(ukf.mean()(kLambdaR), ukf.config().transition.max_length_m);
+  EXPECT_THROW(ukf.Update(angle, Eigen::VectorXd::Constant(1, std::nan(""))), std::invalid_argument);
+}
+
+// A new lambda_r range (a hot-swapped model): the mean is projected at once,
+// the GP inputs are clamped to it from the next predict; a bad range changes nothing.
+TEST(GpUkf, SetLengthRangeProjectsTheMeanAndClampsTheInputs) {
+  LinearInLengthPredictor model(0.0, 0.0, 0.0, Eigen::Vector3d(1e-8, 1e-8, 1e-6));
+  GpUkf ukf(model, TestConfig());
+  ukf.Initialize(RockState(0.1, 0.0, 0.0, 0.0, 0.2), InitialCovariance(0.03));
+  const RockCovariance p = ukf.covariance();
+  ukf.SetLengthRange(0.10, 0.18);
+  EXPECT_DOUBLE_EQ(ukf.mean()(kLambdaR), 0.18);
+  EXPECT_EQ(ukf.covariance(), p) << "the projection leaves the covariance";
+  ASSERT_TRUE(ukf.Predict(Command(0.0, 0.01, 0.0)).ok());
+  EXPECT_GE(model.min_input_length, 0.10) << "sigma points spread +-sqrt(5) 0.03 m, clamped";
+  EXPECT_THROW(ukf.SetLengthRange(0.15, 0.15), std::invalid_argument) << "an empty range";
+  EXPECT_THROW(ukf.SetLengthRange(0.2, 0.1), std::invalid_argument);
+  EXPECT_THROW(ukf.SetLengthRange(0.0, 0.1), std::invalid_argument);
+  EXPECT_THROW(ukf.SetLengthRange(0.1, std::nan("")), std::invalid_argument);
+  EXPECT_DOUBLE_EQ(ukf.config().transition.min_length_m, 0.10);
+  EXPECT_DOUBLE_EQ(ukf.config().transition.max_length_m, 0.18);
+}
+
 TEST(GpUkf, BadConfigurationThrows) {
   LinearInLengthPredictor model(0.0, 0.0, 0.0, Eigen::Vector3d(1e-8, 1e-8, 1e-6));
   GpUkfConfig cfg = TestConfig();

@@ -224,13 +224,13 @@ class AngleMeasurement final : public MeasurementModel {
   int MeasurementDim() const override { return 1; }
   void Measure(const MatrixXd& s, MatrixXd& z) const override { z = s.topRows(1); }
   MatrixXd MeasurementNoise() const override { return MatrixXd::Constant(1, 1, 1e-4); }
+  std::vector<int> AngleRows() const override { return {0}; }
 };
 
 // Crossing +pi: the mean wraps to -pi + 0.05 and the variance stays that of the unwrapped linear case.
 TEST(UkfAngles, MeanAndCovarianceAcrossPi) {
   UkfConfig cfg;
   cfg.state_angle_indices = {0};
-  cfg.measurement_angle_indices = {0};
   UnscentedKalmanFilter ukf(2, cfg);
   const double pi = std::numbers::pi;
   ukf.Initialize(Eigen::Vector2d(pi - 0.05, 0.1), Eigen::Vector2d(1e-4, 1e-4).asDiagonal().toDenseMatrix());
@@ -256,6 +256,33 @@ TEST(UkfAngles, MeanAndCovarianceAcrossPi) {
   EXPECT_LT(std::abs(info2.innovation(0)), 0.1);
   EXPECT_GE(ukf.mean()(0), -pi);
   EXPECT_LT(ukf.mean()(0), pi);
+}
+
+// The angle rows are the measurement model's: one filter takes z = [x1, theta]
+// (angle in row 1) and z = theta (angle in row 0), each wrapped across pi.
+class PositionAndAngle final : public MeasurementModel {
+ public:
+  int MeasurementDim() const override { return 2; }
+  void Measure(const MatrixXd& s, MatrixXd& z) const override { z = s.colwise().reverse(); }  // [x1, theta]
+  MatrixXd MeasurementNoise() const override { return Eigen::Vector2d(1e-4, 1e-4).asDiagonal(); }
+  std::vector<int> AngleRows() const override { return {1}; }
+};
+TEST(UkfAngles, AngleRowsBelongToTheMeasurementModel) {
+  UkfConfig cfg;
+  cfg.state_angle_indices = {0};
+  UnscentedKalmanFilter ukf(2, cfg);
+  const double pi = std::numbers::pi;
+  ukf.Initialize(Eigen::Vector2d(pi - 0.01, 0.1), Eigen::Vector2d(1e-4, 1e-4).asDiagonal().toDenseMatrix());
+  PositionAndAngle two;
+  UpdateInfo info;
+  ASSERT_TRUE(ukf.Update(two, Eigen::Vector2d(0.1, -pi + 0.01), &info).ok());
+  EXPECT_NEAR(info.innovation(1), 0.02, 1e-9) << "row 1 of this model is the angle";
+  EXPECT_NEAR(info.innovation(0), 0.0, 1e-12);
+  AngleMeasurement one;
+  const double before = ukf.mean()(0);
+  ASSERT_TRUE(ukf.Update(one, VectorXd::Constant(1, -pi + 0.02), &info).ok());
+  EXPECT_NEAR(info.innovation(0), WrapAngle(-pi + 0.02 - before), 1e-9) << "row 0 of this one";
+  EXPECT_LT(std::abs(info.innovation(0)), 0.05);
 }
 
 TEST(UkfAngles, CircularMeanOfPointsStraddlingPi) {
@@ -338,7 +365,7 @@ TEST(UkfFailures, SingularInnovationIsAStatus) {
 }
 
 TEST(UkfFailures, BadCallerInputThrows) {
-  EXPECT_THROW(UnscentedKalmanFilter(2, UkfConfig{{}, {2}, {}}), std::invalid_argument);
+  EXPECT_THROW(UnscentedKalmanFilter(2, UkfConfig{{}, {2}}), std::invalid_argument);
   UnscentedKalmanFilter ukf(2, {});
   EXPECT_EQ(ukf.Predict(*std::make_unique<RotationTransition>(), VectorXd()).code, FilterError::kNotInitialized);
   EXPECT_THROW(ukf.Initialize(Eigen::Vector3d::Zero(), MatrixXd::Identity(2, 2)), std::invalid_argument);
@@ -349,6 +376,15 @@ TEST(UkfFailures, BadCallerInputThrows) {
   AngleMeasurement h;
   EXPECT_THROW(ukf.Update(h, Eigen::Vector2d::Zero()), std::invalid_argument);
   EXPECT_THROW(ukf.Update(h, VectorXd::Constant(1, std::nan(""))), std::invalid_argument);
+  struct BadAngleRow final : public MeasurementModel {
+    int MeasurementDim() const override { return 1; }
+    void Measure(const MatrixXd& s, MatrixXd& z) const override { z = s.topRows(1); }
+    MatrixXd MeasurementNoise() const override { return MatrixXd::Constant(1, 1, 1e-4); }
+    std::vector<int> AngleRows() const override { return {1}; }
+  } bad_row;
+  const VectorXd mean = ukf.mean();
+  EXPECT_THROW(ukf.Update(bad_row, VectorXd::Zero(1)), std::invalid_argument);
+  EXPECT_EQ(ukf.mean(), mean);
 }
 
 }  // namespace
