@@ -8,6 +8,7 @@
 
 #include "rig/features.h"
 #include "ukf/angles.h"
+#include "ukf/rock_measurement_model.h"
 
 namespace rockex::estimator {
 namespace {
@@ -51,6 +52,7 @@ EstimatorCore::EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig conf
       config_((Validate(config), std::move(config))),
       identity_(std::move(identity)),
       ukf_(predictor_, config_.ukf),
+      bucket_angle_(ukf::BucketAngleMeasurementModel(config_.theta_b_variance)),
       poses_(SecondsToNs(config_.pose_buffer_s)) {}
 
 void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t now_ns) {
@@ -159,18 +161,11 @@ void EstimatorCore::Anchor(const ukf::RockMeasurement& z, double theta_b_rad, do
   ukf_.Initialize(m, p);
 }
 
-void EstimatorCore::ConditionThetaB(double theta_b_rad) {
-  // Linear Kalman update with H = e_3 (theta_b), R = theta_b_variance.
-  ukf::RockState m = ukf_.mean();
-  ukf::RockCovariance p = ukf_.covariance();
-  const double s = p(ukf::kThetaB, ukf::kThetaB) + config_.theta_b_variance;
-  const ukf::RockState k = p.col(ukf::kThetaB) / s;
-  m += k * ukf::WrapAngle(theta_b_rad - m(ukf::kThetaB));
-  p -= k * p.row(ukf::kThetaB);
-  p = 0.5 * (p + p.transpose()).eval();
-  const auto& t = config_.ukf.transition;
-  m(ukf::kLambdaR) = std::clamp(m(ukf::kLambdaR), t.min_length_m, t.max_length_m);
-  if (m.allFinite() && p.allFinite()) ukf_.Initialize(m, p);
+std::string EstimatorCore::ConditionThetaB(double theta_b_rad) {
+  if (!std::isfinite(theta_b_rad)) return "bucket angle not finite: theta_b not conditioned on it";
+  const ukf::FilterStatus st = ukf_.Update(bucket_angle_, Eigen::VectorXd::Constant(1, theta_b_rad));
+  if (!st.ok()) return "bucket angle not fused: " + st.error;
+  return "";
 }
 
 void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
@@ -275,17 +270,18 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
          "prediction failed: " + r.status.error);
     return;
   }
-  ConditionThetaB(end.theta_rad);
+  const std::string angle = ConditionThetaB(end.theta_rad);
+  const std::string angle_note = angle.empty() ? "" : "; " + angle;
   if (!r.status.ok()) {
     Emit(step, EstimateNote::kUpdateFailed, stamp, false, false, no_innovation, 0.0,
-         "update failed (predict only): " + r.status.error);
+         "update failed (predict only): " + r.status.error + angle_note);
     return;
   }
   if (!r.updated) {
-    Emit(step, NoPoseNote(sel), stamp, false, false, no_innovation, 0.0, "predict only: " + sel.reason);
+    Emit(step, NoPoseNote(sel), stamp, false, false, no_innovation, 0.0, "predict only: " + sel.reason + angle_note);
     return;
   }
-  Emit(step, EstimateNote::kUpdated, stamp, true, false, r.innovation, r.nis, "");
+  Emit(step, EstimateNote::kUpdated, stamp, true, false, r.innovation, r.nis, angle);
 }
 
 void EstimatorCore::Emit(const PendingStep& step, EstimateNote note, int64_t stamp_ns, bool updated, bool stale,

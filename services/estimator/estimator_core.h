@@ -19,8 +19,12 @@
 //    unseen command. z = [x_rock - x_bucket, z_rock - z_bucket, theta_rock]
 //    with the bucket pose of the completion state (the same instant). One
 //    GP-UKF Step (predict with u, update with z when there is one); then
-//    theta_b is conditioned on the bucket's own angle (a linear Kalman update
-//    with variance theta_b_variance: "theta_b comes from the bucket").
+//    theta_b is conditioned on the bucket's own angle: the filter's own
+//    update with ukf::BucketAngleMeasurementModel(theta_b_variance), z =
+//    theta_b of the completion state ("theta_b comes from the bucket"; the
+//    Kalman step with H = e_3^T, lambda_r projected as after any update). A
+//    non-finite angle or a failed update leaves the predicted/updated
+//    estimate as it is and says so in the reason.
 //  - No valid pose: predict only (updated = false, covariance grows).
 //  - Predict failed (model server unreachable): the estimate is published
 //    with stale = true and the reason, never as fresh; the position is
@@ -135,7 +139,8 @@ class EstimatorCore {
   void Emit(const PendingStep& step, EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
             const Eigen::Vector3d& innovation, double nis, std::string reason);
   void Anchor(const ukf::RockMeasurement& z, double theta_b_rad, double length_m, double length_variance);
-  void ConditionThetaB(double theta_b_rad);
+  // The bucket-angle update; "" when fused, else why not (for the reason).
+  std::string ConditionThetaB(double theta_b_rad);
   // The newest bucket state stamped at or before t_ns (rig clock).
   std::optional<Pose> PoseAtOrBefore(int64_t t_ns) const;
 
@@ -143,6 +148,7 @@ class EstimatorCore {
   EstimatorConfig config_;
   std::function<ModelIdentity()> identity_;
   ukf::GpUkf ukf_;
+  ukf::LinearMeasurementModel bucket_angle_;
   PoseBuffer poses_;
   std::map<uint64_t, BucketCommandSample> commands_;
   int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)

@@ -248,6 +248,40 @@ TEST_F(EstimatorCoreTest, ThetaBFollowsTheBucketAngle) {
   EXPECT_LT(es[0].covariance(3, 3), 1e-6);
 }
 
+// The bucket's reported angle (0.03) against the commanded rotation (0.04):
+// theta_b is uncorrelated with the rest here (the model ignores it), so the
+// fused angle is the scalar Kalman step with P- = init 1e-6 + process 1e-6
+// and R = theta_b_variance 1e-6: 0.04 + 2/3 (0.03 - 0.04), variance 2/3e-6.
+TEST_F(EstimatorCoreTest, TheBucketAngleIsAKalmanUpdateOfTheFilter) {
+  Initialise();
+  bt_ = -0.01;  // the arm reports a slightly smaller rotation than commanded: ends at 0.03
+  Step(CommandKind::kRelative, 0.0, 0.0, 0.04, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].reason, "");
+  EXPECT_NEAR(es[0].mean(3), 0.04 + 2.0 / 3.0 * (0.03 - 0.04), 1e-12);
+  EXPECT_NEAR(es[0].covariance(3, 3), 2.0e-6 / 3.0, 1e-18);
+  EXPECT_NEAR(es[0].covariance(3, 4), 0.0, 1e-18);
+}
+
+// A bucket state with a non-finite angle (network input): the step's estimate
+// is the GP-UKF's, published, and says the angle was not fused.
+TEST_F(EstimatorCoreTest, ANonFiniteBucketAngleIsNotFusedAndSaysSo) {
+  Initialise();
+  bt_ = std::nan("");
+  const uint64_t k = Step(CommandKind::kRelative, 0.01, 0.0, 0.04, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].command_id, k);
+  EXPECT_TRUE(es[0].updated);
+  EXPECT_FALSE(es[0].stale);
+  EXPECT_NE(es[0].reason.find("bucket angle not finite"), std::string::npos) << es[0].reason;
+  EXPECT_TRUE(es[0].mean.allFinite());
+  EXPECT_NEAR(es[0].mean(3), 0.04, 1e-12) << "the commanded rotation, predicted";
+}
+
 TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
   Initialise();
   Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
