@@ -1,2 +1,1 @@
 rockex_test(NAME optimizer_core_test SOURCES optimizer_core_test.cc DEPS rockex_optimizer_core)
-rockex_test(NAME optimizer_model_domain_test SOURCES model_domain_test.cc DEPS rockex_optimizer_core)

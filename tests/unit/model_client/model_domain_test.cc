@@ -1,14 +1,14 @@
-// The optimizer's model domain from ModelStatus: which statuses carry one
+// Which model's domain applies, from ModelStatus: which statuses carry one
 // (finite, min <= max, not all zeros; min == max allowed), which server's
 // domain applies (the predictor's last, else any ready one), and that a
 // domain is handed out again only when the server or its model changes.
-#include "optimizer/model_domain.h"
+#include "model_client/model_domain.h"
 
 #include <gtest/gtest.h>
 
 #include <limits>
 
-namespace rockex::optimizer {
+namespace rockex::model_client {
 namespace {
 
 ModelStatusSample Status(const std::string& server, const std::string& model, double lo, double hi) {
@@ -75,5 +75,24 @@ TEST(ModelDomain, TheLastServersDomainAppliesAndChangesWithItsModel) {
   EXPECT_FALSE(t.warn_about("c")) << "warned once per server";
 }
 
+// NextStatus hands out the whole status (all eight input ranges, for the
+// estimator's lambda_r and dL_b), under the same rule as Next.
+TEST(ModelDomain, NextStatusIsTheStatusWhoseDomainApplies) {
+  ModelDomainTracker t;
+  EXPECT_FALSE(t.NextStatus(""));
+  EXPECT_TRUE(t.Offer(Status("a", "m1", -0.1, 0.3)));
+  auto s = t.NextStatus("a");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->server_id, "a");
+  EXPECT_DOUBLE_EQ(s->input_max[6], 0.36);
+  EXPECT_FALSE(t.NextStatus("a"));
+  EXPECT_FALSE(t.Next("a")) << "one applied key for both views";
+  EXPECT_TRUE(t.Offer(Status("a", "m2", -0.1, 0.4)));  // hot swap
+  s = t.NextStatus("a");
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->model_id, "m2");
+  EXPECT_DOUBLE_EQ(s->input_max[4], 0.44);
+}
+
 }  // namespace
-}  // namespace rockex::optimizer
+}  // namespace rockex::model_client

@@ -1,9 +1,9 @@
-// The optimizer's model domain from ModelStatus (see model_domain.h).
-#include "optimizer/model_domain.h"
+// Which model's domain applies, from ModelStatus (see model_domain.h).
+#include "model_client/model_domain.h"
 
 #include <cmath>
 
-namespace rockex::optimizer {
+namespace rockex::model_client {
 
 std::optional<control::StateDomain> DomainOf(const ModelStatusSample& s) {
   control::StateDomain d;
@@ -21,20 +21,25 @@ std::optional<control::StateDomain> DomainOf(const ModelStatusSample& s) {
 
 bool ModelDomainTracker::Offer(const ModelStatusSample& s) {
   if (!s.ready) return true;
-  const auto d = DomainOf(s);
-  if (!d) return false;
-  servers_[s.server_id] = {s.model_id, *d};
+  if (!DomainOf(s)) return false;
+  servers_[s.server_id] = s;
   return true;
 }
 
-std::optional<control::StateDomain> ModelDomainTracker::Next(const std::string& last_server) {
+std::optional<ModelStatusSample> ModelDomainTracker::NextStatus(const std::string& last_server) {
   auto it = servers_.find(last_server);
   if (it == servers_.end()) it = servers_.begin();
   if (it == servers_.end()) return std::nullopt;
   const std::string key = it->first + "/" + it->second.model_id;
   if (key == applied_) return std::nullopt;
   applied_ = key;
-  return it->second.domain;
+  return it->second;
 }
 
-}  // namespace rockex::optimizer
+std::optional<control::StateDomain> ModelDomainTracker::Next(const std::string& last_server) {
+  const auto s = NextStatus(last_server);
+  if (!s) return std::nullopt;
+  return DomainOf(*s);
+}
+
+}  // namespace rockex::model_client
