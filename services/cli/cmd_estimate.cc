@@ -35,7 +35,9 @@ std::string CsvQuote(const std::string& s) {
 int RunEstimate(const EstimateArgs& a) {
   const gp::LoadedModel loaded = gp::LoadModelFile(a.model);
   const std::string model_id = "local:" + loaded.file_hash;
-  estimator::EstimatorCore core(*loaded.model, a.config, [&] { return estimator::ModelIdentity{model_id, 0}; });
+  estimator::EstimatorConfig config = a.config;
+  estimator::SetModelFileDomain(config, loaded);  // the model file's domain, narrowed by explicit flags
+  estimator::EstimatorCore core(*loaded.model, config, [&] { return estimator::ModelIdentity{model_id, 0}; });
   std::ofstream f(a.out, std::ios::binary | std::ios::trunc);
   if (!f) throw std::runtime_error("cannot write " + a.out);
   f << "episode,step,command_id,stamp_ns,x_rb,z_rb,theta_r,theta_b,lambda_r,var_x_rb,var_z_rb,var_theta_r,"

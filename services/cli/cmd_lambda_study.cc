@@ -62,7 +62,6 @@ struct StudyOptions {
   uint64_t seed = 6;
   std::vector<std::string> rocks{"train_small", "train_large"};
   std::string soil = "flat";
-  std::string length_range = "config";  // config | model
   std::string noise_mode = "weighted-mean";
   std::string target_noise = "keep";
   bool no_plot = false;
@@ -260,7 +259,6 @@ TunedScale TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor
 }
 
 int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
-  if (o.length_range != "model" && o.length_range != "config") throw CLI::ValidationError("--length-range", "model | config");
   const fs::path out(o.out);
   fs::create_directories(out);
   std::vector<fs::path> rec_dirs;
@@ -283,18 +281,19 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   config.ukf.transition.noise_mode =
       o.noise_mode == "mean-point" ? ukf::ProcessNoiseMode::kAtMeanPoint : ukf::ProcessNoiseMode::kWeightedMean;
   config.ukf.subtract_target_noise = o.target_noise == "subtract";
-  if (o.length_range == "model") {
-    // The GP knows lambda_r only over its training range: outside it the
-    // prediction reverts to the prior mean, which "explains" a still rock.
-    config.ukf.transition.min_length_m = loaded.input_min(ukf::kLambdaR);
-    config.ukf.transition.max_length_m = loaded.input_max(ukf::kLambdaR);
-    config.initial_length_m = std::clamp(config.initial_length_m, config.ukf.transition.min_length_m,
-                                         config.ukf.transition.max_length_m);
-  }
+  // The GP knows lambda_r only over its training range (outside it the
+  // prediction reverts to the prior mean, which "explains" a still rock):
+  // the filter runs on the model file's domain, narrowed by explicit flags.
+  estimator::SetModelFileDomain(config, loaded);
+  std::string domain_error;
+  const auto domain = estimator::Narrowed(*config.model_domain, config.limits, domain_error);
+  if (!domain) throw CLI::ValidationError("--min-length-m/--max-length-m", domain_error);
+  const double prior_m = std::clamp(config.initial_length_m, domain->min_length_m, domain->max_length_m);
   std::printf("lambda-study: model %s (lambda_r trained on [%.3f, %.3f] m), filter range [%.3f, %.3f] m, "
-              "prior %.3f m (sd %.3f m), process noise %s x %.4g, target noise %s\n",
+              "steps up to dL_b %.4f m through the GP, prior %.3f m (sd %.3f m), process noise %s x %.4g, target "
+              "noise %s\n",
               loaded.file_hash.c_str(), loaded.input_min(ukf::kLambdaR), loaded.input_max(ukf::kLambdaR),
-              config.ukf.transition.min_length_m, config.ukf.transition.max_length_m, config.initial_length_m,
+              domain->min_length_m, domain->max_length_m, domain->max_dl_m, prior_m,
               std::sqrt(config.initial_length_variance), o.noise_mode.c_str(), config.ukf.transition.variance_scale,
               o.target_noise.c_str());
 
@@ -360,10 +359,10 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   std::ofstream steps_csv(out / "lambda_steps.csv", std::ios::trunc);
   steps_csv << "rock_id,true_length_m,step,trials,mean_m,sd_m,mean_filter_sd_m\n";
   std::ostringstream json;
-  json << "{\n  \"model\": \"" << loaded.file_hash << "\",\n  \"prior_length_m\": " << Num(config.initial_length_m)
+  json << "{\n  \"model\": \"" << loaded.file_hash << "\",\n  \"prior_length_m\": " << Num(prior_m)
        << ",\n  \"prior_sd_m\": " << Num(std::sqrt(config.initial_length_variance))
-       << ",\n  \"length_range_m\": [" << Num(config.ukf.transition.min_length_m) << ", "
-       << Num(config.ukf.transition.max_length_m) << "],\n  \"process_noise\": \"" << o.noise_mode
+       << ",\n  \"length_range_m\": [" << Num(domain->min_length_m) << ", " << Num(domain->max_length_m)
+       << "],\n  \"max_dl_m\": " << Num(domain->max_dl_m) << ",\n  \"process_noise\": \"" << o.noise_mode
        << "\",\n  \"target_noise\": \"" << o.target_noise << "\",\n  \"process_noise_scale\": "
        << Num(config.ukf.transition.variance_scale) << ",\n  \"process_noise_scale_tuned\": "
        << (o.tune_noise_scale ? "true" : "false") << ",\n  \"rocks\": [";
@@ -468,9 +467,6 @@ const cli::Registrar kLambdaStudy{
           ->check(CLI::ExistingDirectory);
       sub.add_option("--collect-arg", o->collect_args, "extra `rockex collect` flag (repeat)");
       estimator::AddFilterOptions(sub, c);
-      sub.add_option("--length-range", o->length_range,
-                     "config: --min/--max-length-m (the estimator's range); model: the model's training range of lambda_r")
-          ->capture_default_str();
       sub.add_option("--target-noise", o->target_noise,
                      "keep (the estimator default) | subtract (take the GP targets' 2R of mocap noise out of Q)")
           ->check(CLI::IsMember({"subtract", "keep"}))

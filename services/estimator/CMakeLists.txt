@@ -10,7 +10,7 @@ rockex_library(NAME rockex_estimator_dds SOURCES dds_convert.cc
   DEPS rockex_estimator_core rockex_idl CycloneDDS::ddsc)
 
 # The filter's command-line options, shared by the service and the CLI's offline runs.
-rockex_library(NAME rockex_estimator_options SOURCES filter_options.cc DEPS rockex_estimator_core rockex_util)
+rockex_library(NAME rockex_estimator_options SOURCES filter_options.cc DEPS rockex_estimator_core rockex_gp rockex_util)
 
 if(TARGET rockex_recording)
   rockex_library(NAME rockex_estimator_offline SOURCES offline.cc DEPS rockex_estimator_dds rockex_dds rockex_recording)

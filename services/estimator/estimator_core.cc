@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "gp/predictor.h"
 #include "rig/features.h"
 #include "ukf/angles.h"
 #include "ukf/rock_measurement_model.h"
@@ -27,9 +28,8 @@ std::string Fmt(const char* fmt, Args... args) {
 }
 
 void Validate(const EstimatorConfig& c) {
-  const auto& t = c.ukf.transition;
-  if (!(c.initial_length_m >= t.min_length_m && c.initial_length_m <= t.max_length_m)) {
-    throw std::invalid_argument("EstimatorConfig: initial_length_m outside the transition's length range");
+  if (!(c.initial_length_m > 0.0) || !std::isfinite(c.initial_length_m)) {
+    throw std::invalid_argument("EstimatorConfig: initial_length_m must be > 0 and finite");
   }
   if (!(c.initial_length_variance > 0.0) || !std::isfinite(c.initial_length_variance)) {
     throw std::invalid_argument("EstimatorConfig: initial_length_variance must be > 0");
@@ -37,14 +37,57 @@ void Validate(const EstimatorConfig& c) {
   if (!(c.theta_b_variance > 0.0) || !std::isfinite(c.theta_b_variance)) {
     throw std::invalid_argument("EstimatorConfig: theta_b_variance must be > 0");
   }
-  if (!(c.pose_tolerance_s >= 0.0) || !(c.pose_wait_s >= 0.0) || !(c.pose_buffer_s > 0.0) ||
-      !(c.model_max_dl_m > 0.0)) {
-    throw std::invalid_argument("EstimatorConfig: tolerances, waits and model_max_dl_m must be >= 0 (> 0)");
+  if (!(c.pose_tolerance_s >= 0.0) || !(c.pose_wait_s >= 0.0) || !(c.pose_buffer_s > 0.0)) {
+    throw std::invalid_argument("EstimatorConfig: tolerances and waits must be >= 0 (the pose buffer > 0)");
+  }
+  for (const auto& limit : {c.limits.min_length_m, c.limits.max_length_m, c.limits.max_dl_m}) {
+    if (limit && (!(*limit > 0.0) || !std::isfinite(*limit))) {
+      throw std::invalid_argument("EstimatorConfig: a domain limit must be > 0 and finite");
+    }
   }
   if (std::isnan(c.nis_gate)) throw std::invalid_argument("EstimatorConfig: nis_gate is NaN");
 }
 
 }  // namespace
+
+std::optional<ModelDomain> ModelDomainOf(std::span<const double> lo, std::span<const double> hi,
+                                         std::string& error) {
+  if (lo.size() != gp::kInputDim || hi.size() != gp::kInputDim) {
+    error = Fmt("model domain: %zu and %zu input ranges, not %d", lo.size(), hi.size(), gp::kInputDim);
+    return std::nullopt;
+  }
+  const std::size_t l = ukf::kLambdaR, d = ukf::kXiCommandOffset + ukf::kDlB;
+  for (std::size_t i : {l, d}) {
+    if (!std::isfinite(lo[i]) || !std::isfinite(hi[i]) || !(hi[i] >= lo[i])) {
+      error = Fmt("model domain: %s range [%g, %g] is not finite and ordered", i == l ? "lambda_r" : "dL_b", lo[i],
+                  hi[i]);
+      return std::nullopt;
+    }
+  }
+  if (!(lo[l] > 0.0) || !(hi[l] > lo[l])) {
+    error = Fmt("model domain: lambda_r range [%g, %g] m is empty or not > 0 (no rock length to estimate)", lo[l],
+                hi[l]);
+    return std::nullopt;
+  }
+  if (!(hi[d] > 0.0)) {
+    error = Fmt("model domain: largest dL_b %g m is not > 0", hi[d]);
+    return std::nullopt;
+  }
+  return ModelDomain{lo[l], hi[l], hi[d]};
+}
+
+std::optional<ModelDomain> Narrowed(const ModelDomain& model, const DomainLimits& limits, std::string& error) {
+  ModelDomain d = model;
+  if (limits.min_length_m) d.min_length_m = std::max(d.min_length_m, *limits.min_length_m);
+  if (limits.max_length_m) d.max_length_m = std::min(d.max_length_m, *limits.max_length_m);
+  if (limits.max_dl_m) d.max_dl_m = std::min(d.max_dl_m, *limits.max_dl_m);
+  if (!(d.max_length_m > d.min_length_m)) {
+    error = Fmt("the lambda_r limits narrow the model's range [%.4g, %.4g] m to nothing ([%.4g, %.4g] m)",
+                model.min_length_m, model.max_length_m, d.min_length_m, d.max_length_m);
+    return std::nullopt;
+  }
+  return d;
+}
 
 EstimatorCore::EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig config,
                              std::function<ModelIdentity()> identity)
@@ -53,7 +96,22 @@ EstimatorCore::EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig conf
       identity_(std::move(identity)),
       ukf_(predictor_, config_.ukf),
       bucket_angle_(ukf::BucketAngleMeasurementModel(config_.theta_b_variance)),
-      poses_(SecondsToNs(config_.pose_buffer_s)) {}
+      poses_(SecondsToNs(config_.pose_buffer_s)) {
+  std::string error;
+  if (config_.model_domain && !SetModelDomain(*config_.model_domain, error)) {
+    throw std::invalid_argument("EstimatorConfig: " + error);
+  }
+}
+
+bool EstimatorCore::SetModelDomain(const ModelDomain& model, std::string& error) {
+  const std::optional<ModelDomain> d = Narrowed(model, config_.limits, error);
+  if (!d) return false;
+  ukf_.SetLengthRange(d->min_length_m, d->max_length_m);  // projects an initialised mean
+  config_.ukf.transition.min_length_m = d->min_length_m;
+  config_.ukf.transition.max_length_m = d->max_length_m;
+  domain_ = d;
+  return true;
+}
 
 void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t now_ns) {
   commands_[command.command_id] = command;
@@ -179,6 +237,11 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   const Eigen::Vector3d no_innovation = Eigen::Vector3d::Zero();
 
   if (!initialized_) {
+    if (!domain_) {
+      Emit(step, EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0,
+           "not initialised: no model domain yet (ModelStatus)");
+      return;
+    }
     if (!z) {
       Emit(step, EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0,
            "not initialised: " + sel.reason);
@@ -196,7 +259,8 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
                static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episode_begin_ns_ * 1e-9));
       return;
     }
-    Anchor(*z, end.theta_rad, config_.initial_length_m, config_.initial_length_variance);
+    Anchor(*z, end.theta_rad, std::clamp(config_.initial_length_m, domain_->min_length_m, domain_->max_length_m),
+           config_.initial_length_variance);
     initialized_ = true;
     step_ = 0;
     Emit(step, EstimateNote::kInitialised, stamp, true, false, no_innovation, 0.0,
@@ -234,7 +298,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     return;
   }
   const rig::BucketAction a = rig::ToAction(*motion);
-  if (a.dL_b_m > config_.model_max_dl_m) {
+  if (a.dL_b_m > domain_->max_dl_m) {
     if (z) {
       Anchor(*z, end.theta_rad, length_m, length_var);
       Emit(step, EstimateNote::kOutsideDomain, stamp, true, false, no_innovation, 0.0,

@@ -33,14 +33,26 @@
 //  - An update with NIS > nis_gate is undone: re-anchor on the measurement
 //    with lambda_r and its variance from before the step (the estimate
 //    carries the rejected innovation and NIS, reason "innovation gated").
-//  - A step with dL_b > model_max_dl_m (a scripted approach or scoop move,
-//    far outside the training range) does not go through the GP: re-anchor
-//    on the measurement, or without one shift the position as if the rock
-//    stayed (variance grown by (dL_b / 2)^2), updated = false.
+//  - A step with dL_b > the domain's max_dl_m (a scripted approach or scoop
+//    move, far outside the training range) does not go through the GP:
+//    re-anchor on the measurement, or without one shift the position as if
+//    the rock stayed (variance grown by (dL_b / 2)^2), updated = false.
 //  - Not initialised yet: the first step with a measurement initialises
 //    x = [z, theta_b, lambda0] with P = diag(R, theta_b_variance,
-//    lambda0_variance) and publishes step 0; without a measurement a stale
+//    lambda0_variance) and publishes step 0, lambda0 = initial_length_m
+//    clamped into the domain's lambda_r range; without a measurement a stale
 //    "not initialised" estimate is published (so a waiting controller stops).
+//  - SetModelDomain (the model's domain, ModelDomain below): where the GP
+//    was trained, from ModelStatus (the service: the server it predicts
+//    with) or the model file (offline, --local-model; config.model_domain),
+//    narrowed by config.limits (explicit flags narrow, never widen: outside
+//    its training range the GP reverts to its prior, so a wider range would
+//    be a range the model cannot estimate on). Before the first one every
+//    step is a stale "not initialised: no model domain" estimate: no range
+//    is assumed for a model not yet seen. A later one (hot swap, failover to
+//    a server with another model) applies from the next step: the lambda_r
+//    mean is projected into the new range now (covariance kept). One whose
+//    narrowed lambda_r range is empty is refused and the last one kept.
 //  - OnEpisodeEvent BEGIN (a new episode number): back to not initialised,
 //    pose buffer and pending step dropped, step counter 0.
 #pragma once
@@ -50,6 +62,7 @@
 #include <functional>
 #include <map>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -61,9 +74,46 @@
 
 namespace rockex::estimator {
 
+// The model's domain as the filter uses it, from the GP's training ranges.
+struct ModelDomain {
+  double min_length_m = 0.0;  // lambda_r (xi 4): GP-input clamp and mean projection (m), 0 < min < max
+  double max_length_m = 0.0;
+  // The largest step dL_b (xi 6) the GP was trained on (m), > 0; a longer
+  // step bypasses the GP. collect's increments reach hypot(0.02, 0.01) =
+  // 0.022 m commanded, a little more measured (the demo model: 0.0276 m);
+  // the controller's dL_max is 0.02 m, a scripted approach or scoop move
+  // several times that (a 0.04 m move once threw lambda_r from 0.15 to 0.48 m).
+  double max_dl_m = 0.0;
+  bool operator==(const ModelDomain&) const = default;
+};
+
+// The domain of GP input ranges in xi order (ModelStatus input_min/max,
+// gp::LoadedModel input_min/max; 8 each). nullopt with `error` set when they
+// give none the filter can use: a wrong size, a non-finite or inverted
+// range of lambda_r or dL_b, lambda_r not > 0 or its range empty (a model of
+// one rock length cannot estimate one), dL_b's maximum not > 0.
+std::optional<ModelDomain> ModelDomainOf(std::span<const double> input_min, std::span<const double> input_max,
+                                         std::string& error);
+
+// Bounds given explicitly (--min-length-m, --max-length-m, --model-max-dl-m):
+// each narrows the model's domain (max of the minima, min of the maxima).
+struct DomainLimits {
+  std::optional<double> min_length_m, max_length_m, max_dl_m;  // finite, > 0 when given
+};
+
+// `model` narrowed by `limits`; nullopt with `error` when the lambda_r
+// range becomes empty (min >= max).
+std::optional<ModelDomain> Narrowed(const ModelDomain& model, const DomainLimits& limits, std::string& error);
+
 struct EstimatorConfig {
+  // ukf.transition.min/max_length_m are set from the domain (ModelDomain);
+  // the values given here are not used.
   ukf::GpUkfConfig ukf;
-  double initial_length_m = 0.15;          // lambda_r prior mean (m), within the ukf transition's length range
+  // The model's domain when known at construction (offline runs and
+  // --local-model: the model file's); the service's comes by SetModelDomain.
+  std::optional<ModelDomain> model_domain;
+  DomainLimits limits;                     // explicit narrowing of every domain
+  double initial_length_m = 0.15;          // lambda_r prior mean (m), > 0; clamped into the domain's range
   double initial_length_variance = 2.5e-3;  // lambda_r prior variance (m^2), > 0 (paper: a broad prior that converges)
   double theta_b_variance = 1e-6;          // bucket angle measurement variance (rad^2), > 0
   double pose_tolerance_s = rig::kStepPoseToleranceS;  // >= 0; see rig/step_sampler.h
@@ -74,11 +124,6 @@ struct EstimatorConfig {
   // that a process stalls this long: the estimate then says ESTIMATE_NO_POSE.
   double pose_wait_s = 2.0;
   double pose_buffer_s = 5.0;              // rig-clock window of buffered poses, > 0
-  // Steps longer than this bypass the GP, > 0. The model's dL_b domain is
-  // collect's increments, dL_b <= hypot(0.02, 0.01) = 0.022 m (the
-  // controller's dL_max is 0.02 m): a longer step is an extrapolation (a
-  // 0.04 m scripted move once threw lambda_r from 0.15 to 0.48 m in a step).
-  double model_max_dl_m = 0.025;
   // Innovation gate: an update whose NIS exceeds this (chi2(3) 0.9999
   // quantile = 21.11) is a step the model cannot explain; it is not fused,
   // the position is re-anchored on the measurement and lambda_r kept. <= 0
@@ -96,9 +141,16 @@ class EstimatorCore {
  public:
   // Keeps a reference to `predictor`. `identity` names the model behind the
   // last prediction (RemotePredictor's last server); may be empty. Throws
-  // std::invalid_argument on an invalid config.
+  // std::invalid_argument on an invalid config, also a model_domain that
+  // its limits narrow to nothing.
   EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig config,
                 std::function<ModelIdentity()> identity = {});
+
+  // The model's domain (see the protocol above). Returns false with `error`
+  // and changes nothing when config.limits narrow it to an empty range.
+  bool SetModelDomain(const ModelDomain& model, std::string& error);
+  // The domain the filter runs on (narrowed); nullopt before the first.
+  const std::optional<ModelDomain>& domain() const { return domain_; }
 
   // now_ns: the caller's monotonic clock (only bounds the pose wait).
   void OnCommand(const BucketCommandSample& command, int64_t now_ns);
@@ -149,6 +201,7 @@ class EstimatorCore {
   std::function<ModelIdentity()> identity_;
   ukf::GpUkf ukf_;
   ukf::LinearMeasurementModel bucket_angle_;
+  std::optional<ModelDomain> domain_;
   PoseBuffer poses_;
   std::map<uint64_t, BucketCommandSample> commands_;
   int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)

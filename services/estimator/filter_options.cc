@@ -1,4 +1,7 @@
+// The estimator's filter settings as command-line options (filter_options.h).
 #include "estimator/filter_options.h"
+
+#include <stdexcept>
 
 #include "util/cli.h"
 
@@ -9,8 +12,17 @@ void AddFilterOptions(CLI::App& app, EstimatorConfig& c) {
   app.add_option("--initial-length-var", c.initial_length_variance, "lambda_r prior variance (m^2)")
       ->check(util::Positive())
       ->capture_default_str();
-  app.add_option("--min-length-m", c.ukf.transition.min_length_m, "lambda_r range (m)")->capture_default_str();
-  app.add_option("--max-length-m", c.ukf.transition.max_length_m, "lambda_r range (m)")->capture_default_str();
+  // The domain comes from the model (ModelStatus, or the model file
+  // offline); these only narrow it (estimator_core.h, ModelDomain).
+  DomainLimits& l = c.limits;
+  app.add_option_function<double>(
+         "--min-length-m", [&l](double v) { l.min_length_m = v; },
+         "raise the lambda_r range's minimum above the model's (m; default: the model's training range)")
+      ->check(util::Positive());
+  app.add_option_function<double>(
+         "--max-length-m", [&l](double v) { l.max_length_m = v; },
+         "lower the lambda_r range's maximum below the model's (m; default: the model's training range)")
+      ->check(util::Positive());
   Eigen::Vector3d& r = c.ukf.measurement_variance;
   app.add_option_function<double>(
          "--meas-var-xz", [&r](double v) { r(0) = r(1) = v; }, "mocap position variance R (m^2)")
@@ -30,10 +42,20 @@ void AddFilterOptions(CLI::App& app, EstimatorConfig& c) {
   app.add_option("--pose-tolerance-s", c.pose_tolerance_s, "step-end pose within +- this of the step's end (s)")
       ->check(util::NonNegative())
       ->capture_default_str();
-  app.add_option("--model-max-dl-m", c.model_max_dl_m, "steps longer than this bypass the GP (re-anchor)")
-      ->check(util::Positive())
-      ->capture_default_str();
+  app.add_option_function<double>(
+         "--model-max-dl-m", [&l](double v) { l.max_dl_m = v; },
+         "steps longer than this bypass the GP (re-anchor), if below the model's largest trained dL_b (m; default: "
+         "that)")
+      ->check(util::Positive());
   app.add_option("--body-id", c.body_id, "RockPose body id to track (-1: any)")->capture_default_str();
+}
+
+void SetModelFileDomain(EstimatorConfig& config, const gp::LoadedModel& model) {
+  std::string error;
+  config.model_domain = ModelDomainOf({model.input_min.data(), static_cast<std::size_t>(model.input_min.size())},
+                                      {model.input_max.data(), static_cast<std::size_t>(model.input_max.size())},
+                                      error);
+  if (!config.model_domain) throw std::invalid_argument("model " + model.file_hash + ": " + error);
 }
 
 }  // namespace rockex::estimator

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
@@ -18,6 +19,7 @@
 #include "estimator/estimator_core.h"
 #include "estimator/filter_options.h"
 #include "gp/model_file.h"
+#include "model_client/model_status.h"
 #include "model_client/remote_predictor.h"
 #include "util/cli.h"
 #include "util/logging.h"
@@ -38,6 +40,11 @@ struct Options {
 int64_t MonotonicNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
+}
+
+void LogDomain(const estimator::ModelDomain& d, const std::string& source) {
+  spdlog::info("model domain {}: lambda_r [{:.4f}, {:.4f}] m, steps up to dL_b {:.4f} m through the GP", source,
+               d.min_length_m, d.max_length_m, d.max_dl_m);
 }
 
 int Run(const Options& o, const util::CommonOptions& common) {
@@ -66,7 +73,31 @@ int Run(const Options& o, const util::CommonOptions& common) {
     predictor = std::move(rp);
   }
   gp::BatchPredictor& model = local ? static_cast<gp::BatchPredictor&>(*local->model) : *predictor;
-  estimator::EstimatorCore core(model, o.config, identity);
+  estimator::EstimatorConfig config = o.config;
+  if (local) estimator::SetModelFileDomain(config, *local);  // a remote model's comes with its ModelStatus
+  estimator::EstimatorCore core(model, config, identity);
+  if (local) LogDomain(*core.domain(), "local:" + local->file_hash);
+
+  // The domain of the model the predictor uses (the server it asked last),
+  // again whenever that server swaps models or another one answers.
+  std::optional<model_client::ModelStatusFeed> status;
+  if (remote) status.emplace(p);
+  auto follow_domain = [&] {
+    if (!status) return;
+    for (const std::string& id : status->Take()) {
+      spdlog::warn("model server '{}' publishes no training range: the estimator cannot use its domain", id);
+    }
+    const auto s = status->tracker().NextStatus(remote->last_server());
+    if (!s) return;
+    std::string error;
+    const auto d = estimator::ModelDomainOf(s->input_min, s->input_max, error);
+    if (!d || !core.SetModelDomain(*d, error)) {
+      spdlog::error("model domain of {}/{} refused: {}; {}", s->server_id, s->model_id, error,
+                    core.domain() ? "the last one stays" : "no estimate initialises until a usable one comes");
+      return;
+    }
+    LogDomain(*core.domain(), s->server_id + "/" + s->model_id);
+  };
 
   const std::string partition = dds::RigPartition(common.rig);
   dds::Reader<rockex_RockPose> poses(p, partition, dds::profile::Sensor(256));
@@ -81,6 +112,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
   ws.Attach(commands.condition(), 3);
   ws.Attach(episodes.condition(), 4);
   ws.Attach(guard.get(), 5);
+  if (status) ws.Attach(status->condition(), 6);
   spdlog::info("started: model {}, pose tolerance {} s, pose wait {} s, lambda0 {} m (var {} m^2), R ({}, {}, {}), "
                "process-noise scale {}",
                local ? "local" : (o.model_server.empty() ? "any server" : o.model_server),
@@ -96,11 +128,26 @@ int Run(const Options& o, const util::CommonOptions& common) {
   if (!poses.WaitForWriters(1, match_wait)) spdlog::warn("no RockPose writer (mocap_bridge) matched yet");
   if (!buckets.WaitForWriters(1, match_wait)) spdlog::warn("no BucketState writer (arm_driver) matched yet");
   if (!episodes.WaitForWriters(1, match_wait)) spdlog::warn("no EpisodeEvent writer (rig_sim) matched yet");
+  // And once the model's domain is known (bounded): the first episode must
+  // not depend on whether a ModelStatus had arrived yet.
+  if (status) {
+    const auto domain_end = std::chrono::steady_clock::now() + match_wait;
+    while (!core.domain() && !dds::Shutdown::Requested()) {
+      const auto left = domain_end - std::chrono::steady_clock::now();
+      if (left <= std::chrono::nanoseconds::zero()) break;
+      status->WaitForStatus(std::chrono::duration_cast<std::chrono::nanoseconds>(left));
+      follow_domain();
+    }
+    if (!core.domain()) {
+      spdlog::warn("no model domain (ModelStatus) yet: estimates are stale 'not initialised' until one comes");
+    }
+  }
   util::AnnounceReady("estimator");
 
   uint64_t published = 0;
   while (!dds::Shutdown::Requested()) {
     ws.Wait(core.step_pending() ? 5ms : 50ms);
+    follow_domain();
     // Commands before states, so a step's command is known at its completion.
     for (auto& c : commands.TakeValid()) core.OnCommand(estimator::FromDds(*c), MonotonicNs());
     for (auto& e : episodes.TakeValid()) {

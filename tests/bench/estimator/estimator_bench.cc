@@ -78,7 +78,15 @@ void Percentiles(benchmark::State& state, std::vector<double>& us) {
 void BM_EstimatorStep(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const bool remote = state.range(1) != 0;
-  estimator::EstimatorCore core(Model(n, remote), {});
+  estimator::EstimatorConfig config;  // on the synthetic model's training ranges
+  const Eigen::VectorXd lo = ServedModel(n).local->input_min(), hi = ServedModel(n).local->input_max();
+  std::string error;
+  config.model_domain = estimator::ModelDomainOf({lo.data(), 8}, {hi.data(), 8}, error);
+  if (!config.model_domain) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  estimator::EstimatorCore core(Model(n, remote), config);
   using estimator::CommandKind;
   int64_t t = 0;
   uint64_t id = 1;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "unit/estimator/still_rock.h"
@@ -21,7 +22,7 @@ class EstimatorCoreTest : public ::testing::Test {
   EstimatorCoreTest() : core_(model_, Config(), [] { return ModelIdentity{"fake", 7}; }) {}
 
   static EstimatorConfig Config() {
-    EstimatorConfig c;
+    EstimatorConfig c = testing::StillRockConfig();
     c.pose_tolerance_s = 0.005;
     c.pose_wait_s = 0.5;
     return c;
@@ -363,11 +364,138 @@ TEST_F(EstimatorCoreTest, WithoutAnyPoseTheFirstStepIsStaleNotInitialised) {
 TEST(EstimatorConfig, RejectsInvalidValues) {
   StillRock m;
   EstimatorConfig c;
-  c.initial_length_m = 5.0;
+  c.initial_length_m = -0.1;
   EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
   c = EstimatorConfig{};
   c.theta_b_variance = 0.0;
   EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+  c = EstimatorConfig{};
+  c.limits.max_dl_m = std::nan("");
+  EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+  c = testing::StillRockConfig();
+  c.limits.min_length_m = 0.3;  // above the model's 0.22 m: nothing left
+  EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+}
+
+std::array<double, 8> Ranges(double fill, double lambda, double dl) {
+  std::array<double, 8> a;
+  a.fill(fill);
+  a[4] = lambda;
+  a[6] = dl;
+  return a;
+}
+
+// The domain of xi's training ranges is lambda_r's range (xi 4) and dL_b's
+// maximum (xi 6); a range that cannot be a filter's is an error, not a domain.
+TEST(EstimatorModelDomain, FromTheInputRanges) {
+  std::string error;
+  auto d = ModelDomainOf(Ranges(-1.0, 0.10, 0.001), Ranges(1.0, 0.18, 0.0276), error);
+  ASSERT_TRUE(d) << error;
+  EXPECT_EQ(*d, (ModelDomain{0.10, 0.18, 0.0276}));
+  EXPECT_FALSE(ModelDomainOf(Ranges(0.0, 0.0, 0.0), Ranges(0.0, 0.0, 0.0), error)) << "an older server's zeros";
+  EXPECT_NE(error.find("lambda_r range [0, 0]"), std::string::npos) << error;
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.12, 0.0), Ranges(1.0, 0.12, 0.02), error)) << "one rock length";
+  EXPECT_NE(error.find("empty"), std::string::npos) << error;
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.18, 0.0), Ranges(1.0, 0.10, 0.02), error)) << "inverted";
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.10, 0.0), Ranges(1.0, std::nan(""), 0.02), error));
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.10, 0.0), Ranges(1.0, 0.18, -0.01), error)) << "dL_b inverted";
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.10, -0.02), Ranges(1.0, 0.18, 0.0), error)) << "no step";
+  const std::array<double, 5> five{};
+  EXPECT_FALSE(ModelDomainOf(five, Ranges(1.0, 0.18, 0.02), error));
+  // Other inputs are the optimizer's business (model_client::DomainOf).
+  EXPECT_TRUE(ModelDomainOf(Ranges(5.0, 0.10, 0.0), Ranges(-5.0, 0.18, 0.02), error));
+}
+
+// Explicit limits narrow the model's domain and never widen it; narrowed to
+// nothing is an error.
+TEST(EstimatorModelDomain, LimitsNarrowNeverWiden) {
+  const ModelDomain model{0.10, 0.18, 0.0276};
+  std::string error;
+  DomainLimits wide;
+  wide.min_length_m = 0.05, wide.max_length_m = 0.22, wide.max_dl_m = 0.04;
+  EXPECT_EQ(*Narrowed(model, wide, error), model);
+  DomainLimits narrow;
+  narrow.min_length_m = 0.12, narrow.max_dl_m = 0.025;
+  EXPECT_EQ(*Narrowed(model, narrow, error), (ModelDomain{0.12, 0.18, 0.025}));
+  EXPECT_EQ(*Narrowed(model, DomainLimits{}, error), model);
+  DomainLimits disjoint;
+  disjoint.max_length_m = 0.08;
+  EXPECT_FALSE(Narrowed(model, disjoint, error));
+  EXPECT_NE(error.find("to nothing"), std::string::npos) << error;
+}
+
+// Before the model's domain is known no estimate initialises (stale, said
+// why); once it comes the first step initialises, the prior clamped into it.
+TEST(EstimatorModelDomain, NoEstimateBeforeTheDomainThenThePriorClampedIntoIt) {
+  StillRock m;
+  EstimatorConfig c;
+  c.initial_length_m = 0.15;
+  EstimatorCore core(m, c);
+  EXPECT_FALSE(core.domain());
+  BucketStateSample b;
+  b.x_m = 0.3;
+  core.OnBucketState(b, 0);
+  RockPoseSample p;
+  p.x_m = 0.5;
+  p.stamp_ns = 1000 * kMs;
+  BucketCommandSample k;
+  k.command_id = 1;
+  k.kind = CommandKind::kStop;
+  core.OnCommand(k, 0);
+  b.stamp_ns = 1000 * kMs;
+  b.last_completed_command_id = 1;
+  core.OnBucketState(b, 0);
+  core.OnRockPose(p, 0);
+  auto es = core.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_TRUE(es[0].stale);
+  EXPECT_EQ(es[0].note, EstimateNote::kNotInitialised);
+  EXPECT_NE(es[0].reason.find("no model domain"), std::string::npos) << es[0].reason;
+  EXPECT_FALSE(core.initialized());
+
+  std::string error;
+  ASSERT_TRUE(core.SetModelDomain({0.16, 0.20, 0.025}, error)) << error;
+  k.command_id = 2;
+  core.OnCommand(k, 0);
+  b.stamp_ns = p.stamp_ns = 2000 * kMs;
+  b.last_completed_command_id = 2;
+  core.OnBucketState(b, 0);
+  core.OnRockPose(p, 0);
+  es = core.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].stale) << es[0].reason;
+  EXPECT_EQ(es[0].note, EstimateNote::kInitialised);
+  EXPECT_DOUBLE_EQ(es[0].mean(4), 0.16) << "the 0.15 m prior, clamped into the model's range";
+}
+
+// A new domain (hot swap) applies from the next step: lambda_r is projected
+// into the new range at once, the new largest dL_b decides which steps go
+// through the model; one that the limits narrow to nothing is refused and
+// the last one kept.
+TEST_F(EstimatorCoreTest, AHotSwappedDomainAppliesFromTheNextStep) {
+  Initialise();
+  std::string error;
+  ASSERT_TRUE(core_.SetModelDomain({0.05, 0.12, 0.015}, error)) << error;
+  Step(CommandKind::kRelative, 0.01, 0.0, 0.0, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].note, EstimateNote::kUpdated) << es[0].reason;
+  EXPECT_LE(es[0].mean(4), 0.12) << "lambda_r projected into the new range";
+  const int calls = model_.calls;
+  // The rock stays; a 0.02 m step is now longer than the model's steps.
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
+  Pose(3000 * kMs);
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].note, EstimateNote::kOutsideDomain) << es[0].reason;
+  EXPECT_EQ(model_.calls, calls);
+
+  EstimatorConfig c = testing::StillRockConfig();
+  c.limits.max_length_m = 0.1;
+  EstimatorCore limited(model_, c);
+  EXPECT_FALSE(limited.SetModelDomain({0.12, 0.2, 0.02}, error)) << "max 0.1 leaves nothing of [0.12, 0.2]";
+  EXPECT_EQ(*limited.domain(), (ModelDomain{0.05, 0.1, 0.025})) << "the last one stays";
 }
 
 }  // namespace

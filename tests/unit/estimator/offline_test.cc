@@ -70,7 +70,7 @@ TEST(EstimateRecording, ReplaysARecordedEpisode) {
     w.Close();
   }
   testing::StillRock model;
-  EstimatorCore core(model, EstimatorConfig{});
+  EstimatorCore core(model, testing::StillRockConfig());
   std::vector<Estimate> got;
   const OfflineStats stats = EstimateRecording(path, core, [&](const Estimate& e) { got.push_back(e); });
   std::filesystem::remove(path);
@@ -115,7 +115,7 @@ TEST(EstimateRecording, ReportsEpisodesAndSkipsUndecodableSamples) {
     w.Close();
   }
   testing::StillRock model;
-  EstimatorCore core(model, EstimatorConfig{});
+  EstimatorCore core(model, testing::StillRockConfig());
   const OfflineStats stats = EstimateRecording(path, core, {});
   std::filesystem::remove(path);
   EXPECT_EQ(stats.messages, 6u);
@@ -130,7 +130,7 @@ TEST(EstimateRecording, ReportsEpisodesAndSkipsUndecodableSamples) {
 
 TEST(EstimateRecording, MissingFileThrows) {
   testing::StillRock model;
-  EstimatorCore core(model, EstimatorConfig{});
+  EstimatorCore core(model, testing::StillRockConfig());
   EXPECT_ANY_THROW(EstimateRecording("/nonexistent/x.mcap", core, {}));
 }
 

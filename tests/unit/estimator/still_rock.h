@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "estimator/estimator_core.h"
 #include "gp/predictor.h"
 
 namespace rockex::estimator::testing {
@@ -27,5 +28,16 @@ class StillRock final : public gp::BatchPredictor {
   bool fail = false;
   int calls = 0;
 };
+
+// The domain the tests give it (an analytic model has no training range):
+// the rig's rocks, 0.05-0.22 m, and steps up to 0.025 m through the model.
+inline ModelDomain StillRockDomain() { return {0.05, 0.22, 0.025}; }
+
+// A config with that domain.
+inline EstimatorConfig StillRockConfig() {
+  EstimatorConfig c;
+  c.model_domain = StillRockDomain();
+  return c;
+}
 
 }  // namespace rockex::estimator::testing
