@@ -290,7 +290,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   if (!domain) throw CLI::ValidationError("--min-length-m/--max-length-m", domain_error);
   const double prior_m = std::clamp(config.initial_length_m, domain->min_length_m, domain->max_length_m);
   std::printf("lambda-study: model %s (lambda_r trained on [%.3f, %.3f] m), filter range [%.3f, %.3f] m, "
-              "steps up to dL_b %.4f m through the GP, prior %.3f m (sd %.3f m), process noise %s x %.4g, target "
+              "longest trained dL_b %.4f m, prior %.3f m (sd %.3f m), process noise %s x %.4g, target "
               "noise %s\n",
               loaded.file_hash.c_str(), loaded.input_min(ukf::kLambdaR), loaded.input_max(ukf::kLambdaR),
               domain->min_length_m, domain->max_length_m, domain->max_dl_m, prior_m,
@@ -362,7 +362,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   json << "{\n  \"model\": \"" << loaded.file_hash << "\",\n  \"prior_length_m\": " << Num(prior_m)
        << ",\n  \"prior_sd_m\": " << Num(std::sqrt(config.initial_length_variance))
        << ",\n  \"length_range_m\": [" << Num(domain->min_length_m) << ", " << Num(domain->max_length_m)
-       << "],\n  \"max_dl_m\": " << Num(domain->max_dl_m) << ",\n  \"process_noise\": \"" << o.noise_mode
+       << "],\n  \"longest_trained_dl_m\": " << Num(domain->max_dl_m) << ",\n  \"process_noise\": \"" << o.noise_mode
        << "\",\n  \"target_noise\": \"" << o.target_noise << "\",\n  \"process_noise_scale\": "
        << Num(config.ukf.transition.variance_scale) << ",\n  \"process_noise_scale_tuned\": "
        << (o.tune_noise_scale ? "true" : "false") << ",\n  \"rocks\": [";

@@ -37,8 +37,10 @@ void Validate(const EstimatorConfig& c) {
   if (!(c.theta_b_variance > 0.0) || !std::isfinite(c.theta_b_variance)) {
     throw std::invalid_argument("EstimatorConfig: theta_b_variance must be > 0");
   }
-  if (!(c.pose_tolerance_s >= 0.0) || !(c.pose_wait_s >= 0.0) || !(c.pose_buffer_s > 0.0)) {
-    throw std::invalid_argument("EstimatorConfig: tolerances and waits must be >= 0 (the pose buffer > 0)");
+  if (!(c.pose_tolerance_s >= 0.0) || !(c.pose_wait_s >= 0.0) || !(c.pose_buffer_s > 0.0) ||
+      !(c.dl_extrapolation_m >= 0.0) || !std::isfinite(c.dl_extrapolation_m)) {
+    throw std::invalid_argument(
+        "EstimatorConfig: tolerances, waits and dl_extrapolation_m must be finite and >= 0 (the pose buffer > 0)");
   }
   for (const auto& limit : {c.limits.min_length_m, c.limits.max_length_m, c.limits.max_dl_m}) {
     if (limit && (!(*limit > 0.0) || !std::isfinite(*limit))) {
@@ -80,7 +82,6 @@ std::optional<ModelDomain> Narrowed(const ModelDomain& model, const DomainLimits
   ModelDomain d = model;
   if (limits.min_length_m) d.min_length_m = std::max(d.min_length_m, *limits.min_length_m);
   if (limits.max_length_m) d.max_length_m = std::min(d.max_length_m, *limits.max_length_m);
-  if (limits.max_dl_m) d.max_dl_m = std::min(d.max_dl_m, *limits.max_dl_m);
   if (!(d.max_length_m > d.min_length_m)) {
     error = Fmt("the lambda_r limits narrow the model's range [%.4g, %.4g] m to nothing ([%.4g, %.4g] m)",
                 model.min_length_m, model.max_length_m, d.min_length_m, d.max_length_m);
@@ -101,6 +102,12 @@ EstimatorCore::EstimatorCore(gp::BatchPredictor& predictor, EstimatorConfig conf
   if (config_.model_domain && !SetModelDomain(*config_.model_domain, error)) {
     throw std::invalid_argument("EstimatorConfig: " + error);
   }
+}
+
+double EstimatorCore::max_step_through_model_m() const {
+  if (!domain_) return 0.0;
+  const double longest = domain_->max_dl_m + config_.dl_extrapolation_m;
+  return config_.limits.max_dl_m ? std::min(longest, *config_.limits.max_dl_m) : longest;
 }
 
 bool EstimatorCore::SetModelDomain(const ModelDomain& model, std::string& error) {
@@ -298,7 +305,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     return;
   }
   const rig::BucketAction a = rig::ToAction(*motion);
-  if (a.dL_b_m > domain_->max_dl_m) {
+  if (a.dL_b_m > max_step_through_model_m()) {
     if (z) {
       Anchor(*z, end.theta_rad, length_m, length_var);
       Emit(step, EstimateNote::kOutsideDomain, stamp, true, false, no_innovation, 0.0,

@@ -33,8 +33,9 @@
 //  - An update with NIS > nis_gate is undone: re-anchor on the measurement
 //    with lambda_r and its variance from before the step (the estimate
 //    carries the rejected innovation and NIS, reason "innovation gated").
-//  - A step with dL_b > the domain's max_dl_m (a scripted approach or scoop
-//    move, far outside the training range) does not go through the GP:
+//  - A step with dL_b > the domain's max_dl_m + dl_extrapolation_m (capped
+//    by limits.max_dl_m; a scripted approach or scoop move, far outside the
+//    training range) does not go through the GP:
 //    re-anchor on the measurement, or without one shift the position as if
 //    the rock stayed (variance grown by (dL_b / 2)^2), updated = false.
 //  - Not initialised yet: the first step with a measurement initialises
@@ -78,11 +79,11 @@ namespace rockex::estimator {
 struct ModelDomain {
   double min_length_m = 0.0;  // lambda_r (xi 4): GP-input clamp and mean projection (m), 0 < min < max
   double max_length_m = 0.0;
-  // The largest step dL_b (xi 6) the GP was trained on (m), > 0; a longer
-  // step bypasses the GP. collect's increments reach hypot(0.02, 0.01) =
-  // 0.022 m commanded, a little more measured (the demo model: 0.0276 m);
-  // the controller's dL_max is 0.02 m, a scripted approach or scoop move
-  // several times that (a 0.04 m move once threw lambda_r from 0.15 to 0.48 m).
+  // The longest step dL_b (xi 6) the GP was trained on (m), > 0. collect's
+  // increments reach hypot(0.02, 0.01) = 0.022 m commanded, a little more
+  // measured (the demo model: 0.0276 m); the controller's dL_max is 0.02 m,
+  // a scripted approach or scoop move several times that (a 0.04 m move
+  // once threw lambda_r from 0.15 to 0.48 m).
   double max_dl_m = 0.0;
   bool operator==(const ModelDomain&) const = default;
 };
@@ -96,13 +97,14 @@ std::optional<ModelDomain> ModelDomainOf(std::span<const double> input_min, std:
                                          std::string& error);
 
 // Bounds given explicitly (--min-length-m, --max-length-m, --model-max-dl-m):
-// each narrows the model's domain (max of the minima, min of the maxima).
+// each narrows what the model allows, never widens it.
 struct DomainLimits {
-  std::optional<double> min_length_m, max_length_m, max_dl_m;  // finite, > 0 when given
+  std::optional<double> min_length_m, max_length_m;  // lambda_r: max of the minima, min of the maxima
+  std::optional<double> max_dl_m;  // caps the longest step through the GP (max_dl_m + dl_extrapolation_m)
 };
 
-// `model` narrowed by `limits`; nullopt with `error` when the lambda_r
-// range becomes empty (min >= max).
+// `model`'s lambda_r range narrowed by `limits`; nullopt with `error` when it
+// becomes empty (min >= max).
 std::optional<ModelDomain> Narrowed(const ModelDomain& model, const DomainLimits& limits, std::string& error);
 
 struct EstimatorConfig {
@@ -124,6 +126,13 @@ struct EstimatorConfig {
   // that a process stalls this long: the estimate then says ESTIMATE_NO_POSE.
   double pose_wait_s = 2.0;
   double pose_buffer_s = 5.0;              // rig-clock window of buffered poses, > 0
+  // Steps up to the model's longest trained dL_b plus this go through the
+  // GP (m, >= 0 and finite). The trained longest is a sample maximum: a
+  // model trained on steps up to 0.02 m has its longest just under it, the
+  // controller's dL_max is 0.02 m exactly, and a GP's dL_b length scales (2-3
+  // cm in our models) make 5 mm past the last sample a mild extrapolation,
+  // while the scripted moves the bypass is for are several centimetres.
+  double dl_extrapolation_m = 0.005;
   // Innovation gate: an update whose NIS exceeds this (chi2(3) 0.9999
   // quantile = 21.11) is a step the model cannot explain; it is not fused,
   // the position is re-anchored on the measurement and lambda_r kept. <= 0
@@ -151,6 +160,8 @@ class EstimatorCore {
   bool SetModelDomain(const ModelDomain& model, std::string& error);
   // The domain the filter runs on (narrowed); nullopt before the first.
   const std::optional<ModelDomain>& domain() const { return domain_; }
+  // Steps longer than this bypass the GP (m); 0 before the first domain.
+  double max_step_through_model_m() const;
 
   // now_ns: the caller's monotonic clock (only bounds the pose wait).
   void OnCommand(const BucketCommandSample& command, int64_t now_ns);

@@ -44,9 +44,13 @@ void AddFilterOptions(CLI::App& app, EstimatorConfig& c) {
       ->capture_default_str();
   app.add_option_function<double>(
          "--model-max-dl-m", [&l](double v) { l.max_dl_m = v; },
-         "steps longer than this bypass the GP (re-anchor), if below the model's largest trained dL_b (m; default: "
-         "that)")
+         "steps longer than this bypass the GP (re-anchor), if shorter than the default: the model's longest "
+         "trained dL_b + --dl-extrapolation-m (m)")
       ->check(util::Positive());
+  app.add_option("--dl-extrapolation-m", c.dl_extrapolation_m,
+                 "steps up to the model's longest trained dL_b plus this go through the GP (m)")
+      ->check(util::NonNegative())
+      ->capture_default_str();
   app.add_option("--body-id", c.body_id, "RockPose body id to track (-1: any)")->capture_default_str();
 }
 

@@ -13,7 +13,8 @@ namespace rockex::estimator {
 
 // Adds --initial-length-m, --initial-length-var, --min-length-m,
 // --max-length-m, --meas-var-xz, --meas-var-theta, --process-noise-scale,
-// --theta-b-var, --pose-tolerance-s, --model-max-dl-m and --body-id,
+// --theta-b-var, --pose-tolerance-s, --model-max-dl-m,
+// --dl-extrapolation-m and --body-id,
 // writing into `config` (which must outlive parsing; its values are the
 // defaults shown). --min-length-m, --max-length-m and --model-max-dl-m set
 // config.limits: given, each narrows the model's domain; not given, the

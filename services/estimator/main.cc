@@ -42,9 +42,11 @@ int64_t MonotonicNs() {
       .count();
 }
 
-void LogDomain(const estimator::ModelDomain& d, const std::string& source) {
-  spdlog::info("model domain {}: lambda_r [{:.4f}, {:.4f}] m, steps up to dL_b {:.4f} m through the GP", source,
-               d.min_length_m, d.max_length_m, d.max_dl_m);
+void LogDomain(const estimator::EstimatorCore& core, const std::string& source) {
+  spdlog::info("model domain {}: lambda_r [{:.4f}, {:.4f}] m, longest trained step {:.4f} m (steps up to {:.4f} m "
+               "through the GP)",
+               source, core.domain()->min_length_m, core.domain()->max_length_m, core.domain()->max_dl_m,
+               core.max_step_through_model_m());
 }
 
 int Run(const Options& o, const util::CommonOptions& common) {
@@ -76,7 +78,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
   estimator::EstimatorConfig config = o.config;
   if (local) estimator::SetModelFileDomain(config, *local);  // a remote model's comes with its ModelStatus
   estimator::EstimatorCore core(model, config, identity);
-  if (local) LogDomain(*core.domain(), "local:" + local->file_hash);
+  if (local) LogDomain(core, "local:" + local->file_hash);
 
   // The domain of the model the predictor uses (the server it asked last),
   // again whenever that server swaps models or another one answers.
@@ -96,7 +98,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
                     core.domain() ? "the last one stays" : "no estimate initialises until a usable one comes");
       return;
     }
-    LogDomain(*core.domain(), s->server_id + "/" + s->model_id);
+    LogDomain(core, s->server_id + "/" + s->model_id);
   };
 
   const std::string partition = dds::RigPartition(common.rig);

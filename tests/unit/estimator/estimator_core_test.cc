@@ -407,21 +407,32 @@ TEST(EstimatorModelDomain, FromTheInputRanges) {
 }
 
 // Explicit limits narrow the model's domain and never widen it; narrowed to
-// nothing is an error.
+// nothing is an error. The longest step through the GP is the longest
+// trained one + 5 mm, capped (never raised) by --model-max-dl-m.
 TEST(EstimatorModelDomain, LimitsNarrowNeverWiden) {
   const ModelDomain model{0.10, 0.18, 0.0276};
   std::string error;
   DomainLimits wide;
-  wide.min_length_m = 0.05, wide.max_length_m = 0.22, wide.max_dl_m = 0.04;
+  wide.min_length_m = 0.05, wide.max_length_m = 0.22;
   EXPECT_EQ(*Narrowed(model, wide, error), model);
   DomainLimits narrow;
-  narrow.min_length_m = 0.12, narrow.max_dl_m = 0.025;
-  EXPECT_EQ(*Narrowed(model, narrow, error), (ModelDomain{0.12, 0.18, 0.025}));
+  narrow.min_length_m = 0.12;
+  EXPECT_EQ(*Narrowed(model, narrow, error), (ModelDomain{0.12, 0.18, 0.0276}));
   EXPECT_EQ(*Narrowed(model, DomainLimits{}, error), model);
   DomainLimits disjoint;
   disjoint.max_length_m = 0.08;
   EXPECT_FALSE(Narrowed(model, disjoint, error));
   EXPECT_NE(error.find("to nothing"), std::string::npos) << error;
+
+  StillRock m;
+  EstimatorConfig c;
+  c.model_domain = model;
+  EXPECT_NEAR(EstimatorCore(m, c).max_step_through_model_m(), 0.0326, 1e-15);
+  c.limits.max_dl_m = 0.025;
+  EXPECT_NEAR(EstimatorCore(m, c).max_step_through_model_m(), 0.025, 1e-15);
+  c.limits.max_dl_m = 0.05;
+  EXPECT_NEAR(EstimatorCore(m, c).max_step_through_model_m(), 0.0326, 1e-15) << "a cap, not a raise";
+  EXPECT_EQ(EstimatorCore(m, EstimatorConfig{}).max_step_through_model_m(), 0.0) << "no domain yet";
 }
 
 // Before the model's domain is known no estimate initialises (stale, said
@@ -475,7 +486,7 @@ TEST(EstimatorModelDomain, NoEstimateBeforeTheDomainThenThePriorClampedIntoIt) {
 TEST_F(EstimatorCoreTest, AHotSwappedDomainAppliesFromTheNextStep) {
   Initialise();
   std::string error;
-  ASSERT_TRUE(core_.SetModelDomain({0.05, 0.12, 0.015}, error)) << error;
+  ASSERT_TRUE(core_.SetModelDomain({0.05, 0.12, 0.01}, error)) << error;  // steps up to 0.015 m through the model
   Step(CommandKind::kRelative, 0.01, 0.0, 0.0, 2000 * kMs);
   Pose(2000 * kMs);
   auto es = core_.TakeEstimates();
@@ -495,7 +506,7 @@ TEST_F(EstimatorCoreTest, AHotSwappedDomainAppliesFromTheNextStep) {
   c.limits.max_length_m = 0.1;
   EstimatorCore limited(model_, c);
   EXPECT_FALSE(limited.SetModelDomain({0.12, 0.2, 0.02}, error)) << "max 0.1 leaves nothing of [0.12, 0.2]";
-  EXPECT_EQ(*limited.domain(), (ModelDomain{0.05, 0.1, 0.025})) << "the last one stays";
+  EXPECT_EQ(*limited.domain(), (ModelDomain{0.05, 0.1, 0.02})) << "the last one stays";
 }
 
 }  // namespace

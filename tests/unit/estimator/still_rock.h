@@ -30,8 +30,9 @@ class StillRock final : public gp::BatchPredictor {
 };
 
 // The domain the tests give it (an analytic model has no training range):
-// the rig's rocks, 0.05-0.22 m, and steps up to 0.025 m through the model.
-inline ModelDomain StillRockDomain() { return {0.05, 0.22, 0.025}; }
+// the rig's rocks, 0.05-0.22 m, and collect's 0.02 m steps (so steps up to
+// 0.025 m go through the model, with the default 5 mm extrapolation).
+inline ModelDomain StillRockDomain() { return {0.05, 0.22, 0.02}; }
 
 // A config with that domain.
 inline EstimatorConfig StillRockConfig() {
