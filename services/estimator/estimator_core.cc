@@ -121,6 +121,10 @@ bool EstimatorCore::SetModelDomain(const ModelDomain& model, std::string& error)
 }
 
 void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t now_ns) {
+  if (!std::isfinite(command.dx_m) || !std::isfinite(command.dz_m) || !std::isfinite(command.dtheta_rad)) {
+    ++rejected_samples_;
+    return;
+  }
   commands_[command.command_id] = command;
   while (commands_.size() > 64) commands_.erase(commands_.begin());
   if (pending_ && !pending_->command && pending_->command_id == command.command_id) {
@@ -137,6 +141,10 @@ std::optional<EstimatorCore::Pose> EstimatorCore::PoseAtOrBefore(int64_t t_ns) c
 }
 
 void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns) {
+  if (!std::isfinite(state.x_m) || !std::isfinite(state.z_m) || !std::isfinite(state.theta_rad)) {
+    ++rejected_samples_;
+    return;
+  }
   states_.push_back(state);
   while (states_.size() > kStateHistory) states_.pop_front();
   if (!seen_bucket_) {
@@ -167,6 +175,10 @@ void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns
 
 void EstimatorCore::OnRockPose(const RockPoseSample& pose, int64_t now_ns) {
   if (config_.body_id >= 0 && pose.body_id != config_.body_id) return;
+  if (!std::isfinite(pose.x_m) || !std::isfinite(pose.z_m) || !std::isfinite(pose.theta_rad)) {
+    ++rejected_samples_;
+    return;
+  }
   poses_.Add(pose);
   TryResolve(now_ns, false);
 }

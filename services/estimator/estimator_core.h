@@ -54,6 +54,10 @@
 //    a server with another model) applies from the next step: the lambda_r
 //    mean is projected into the new range now (covariance kept). One whose
 //    narrowed lambda_r range is empty is refused and the last one kept.
+//  - A command, bucket state or rock pose with a non-finite number (network
+//    input) is ignored and counted (rejected_samples()): a step's command is
+//    then unseen, its completion comes with the next bucket state (they
+//    repeat), a frame is one of many.
 //  - OnEpisodeEvent BEGIN (a new episode number): back to not initialised,
 //    pose buffer and pending step dropped, step counter 0.
 #pragma once
@@ -177,6 +181,8 @@ class EstimatorCore {
   std::vector<Estimate> TakeEstimates();
 
   bool initialized() const { return initialized_; }
+  // Commands, bucket states and rock poses ignored for a non-finite number.
+  uint64_t rejected_samples() const { return rejected_samples_; }
   bool step_pending() const { return pending_.has_value(); }
   uint64_t step() const { return step_; }
   uint32_t episode() const { return episode_; }
@@ -225,6 +231,7 @@ class EstimatorCore {
   bool have_episode_ = false;
   uint32_t episode_ = 0;
   uint64_t step_ = 0;
+  uint64_t rejected_samples_ = 0;
   std::vector<Estimate> out_;
 };
 

@@ -147,6 +147,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
   util::AnnounceReady("estimator");
 
   uint64_t published = 0;
+  uint64_t rejected = 0;
   while (!dds::Shutdown::Requested()) {
     ws.Wait(core.step_pending() ? 5ms : 50ms);
     follow_domain();
@@ -163,6 +164,11 @@ int Run(const Options& o, const util::CommonOptions& common) {
     for (auto& r : poses.TakeValid(256)) core.OnRockPose(estimator::FromDds(*r), MonotonicNs());
     for (auto& b : buckets.TakeValid()) core.OnBucketState(estimator::FromDds(*b), MonotonicNs());
     core.Poll(MonotonicNs());
+    if (core.rejected_samples() != rejected) {
+      spdlog::warn("{} rig sample(s) with a non-finite number ignored ({} so far)", core.rejected_samples() - rejected,
+                   core.rejected_samples());
+      rejected = core.rejected_samples();
+    }
     for (const estimator::Estimate& e : core.TakeEstimates()) {
       dds::Owned<rockex_RockEstimate> m;
       estimator::ToDds(e, *m);

@@ -266,21 +266,43 @@ TEST_F(EstimatorCoreTest, TheBucketAngleIsAKalmanUpdateOfTheFilter) {
   EXPECT_NEAR(es[0].covariance(3, 4), 0.0, 1e-18);
 }
 
-// A bucket state with a non-finite angle (network input): the step's estimate
-// is the GP-UKF's, published, and says the angle was not fused.
-TEST_F(EstimatorCoreTest, ANonFiniteBucketAngleIsNotFusedAndSaysSo) {
+// Non-finite numbers from the network are ignored and counted, nothing
+// crashes: a completion state with a NaN angle resolves nothing, the next
+// state (with the same completion) resolves the step and its angle is fused;
+// a NaN frame is skipped; a NaN command is unseen (u from the bucket motion).
+TEST_F(EstimatorCoreTest, NonFiniteNetworkInputIsIgnoredAndCounted) {
   Initialise();
-  bt_ = std::nan("");
-  const uint64_t k = Step(CommandKind::kRelative, 0.01, 0.0, 0.04, 2000 * kMs);
+  const double nan = std::nan("");
+  const BucketCommandSample k = Command(CommandKind::kRelative, 0.01, 0.0, 0.04);
+  core_.OnCommand(k, now_);
+  bx_ += 0.01;
+  bt_ = nan;
+  core_.OnBucketState(Bucket(2000 * kMs, k.command_id), now_);
   Pose(2000 * kMs);
+  EXPECT_TRUE(core_.TakeEstimates().empty()) << "the NaN state ended no step";
+  bt_ = 0.03;  // the arm reports a little less rotation than commanded
+  core_.OnBucketState(Bucket(2000 * kMs, k.command_id), now_);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
-  EXPECT_EQ(es[0].command_id, k);
-  EXPECT_TRUE(es[0].updated);
-  EXPECT_FALSE(es[0].stale);
-  EXPECT_NE(es[0].reason.find("bucket angle not finite"), std::string::npos) << es[0].reason;
+  EXPECT_EQ(es[0].command_id, k.command_id);
+  EXPECT_EQ(es[0].note, EstimateNote::kUpdated) << es[0].reason;
+  EXPECT_NEAR(es[0].mean(3), 0.04 + 2.0 / 3.0 * (0.03 - 0.04), 1e-12) << "fused with the finite angle";
+  EXPECT_EQ(core_.rejected_samples(), 1u);
+
+  rx_ = nan;
+  Pose(2500 * kMs);
+  rx_ = 0.5;
+  BucketCommandSample bad = Command(CommandKind::kRelative, nan, 0.0, 0.0);
+  core_.OnCommand(bad, now_);
+  bx_ += 0.01;
+  core_.OnBucketState(Bucket(3000 * kMs, bad.command_id), now_);
+  Pose(3000 * kMs);
+  core_.Flush();
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].command_seen);
   EXPECT_TRUE(es[0].mean.allFinite());
-  EXPECT_NEAR(es[0].mean(3), 0.04, 1e-12) << "the commanded rotation, predicted";
+  EXPECT_EQ(core_.rejected_samples(), 3u);
 }
 
 TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
