@@ -122,8 +122,8 @@ TEST(LambdaStudySystem, SmallStudyWritesSaneStatisticsAndAPlot) {
     EXPECT_TRUE(std::isfinite(mean) && std::isfinite(sd) && std::isfinite(fsd)) << r.at("step");
     EXPECT_GE(sd, 0.0);
     EXPECT_GT(fsd, 0.0);
-    EXPECT_GE(mean, 0.05 - 1e-9);  // kept to the estimator's length range (the rig's rocks)
-    EXPECT_LE(mean, 0.22 + 1e-9);
+    EXPECT_GE(mean, 0.10 - 1e-9);  // kept to the model's training range of lambda_r (its two rocks)
+    EXPECT_LE(mean, 0.18 + 1e-9);
     EXPECT_EQ(r.at("trials"), "2");
     if (r.at("step") == "0") {
       EXPECT_NEAR(mean, 0.15, 1e-9);  // the configured prior
