@@ -4,7 +4,7 @@
 // last (of any ready server before the first call), and changes when that
 // server swaps models. One definition for the optimizer (the state domain
 // it clamps its queries to, control::StateDomain) and the estimator (the
-// lambda_r range and largest dL_b of its GP-UKF, from the status's input
+// lambda_r range and longest trained dL_b of its GP-UKF, from the status's input
 // ranges: estimator::ModelDomainOf).
 #pragma once
 
