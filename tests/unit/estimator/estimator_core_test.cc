@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "unit/estimator/still_rock.h"
@@ -21,7 +22,7 @@ class EstimatorCoreTest : public ::testing::Test {
   EstimatorCoreTest() : core_(model_, Config(), [] { return ModelIdentity{"fake", 7}; }) {}
 
   static EstimatorConfig Config() {
-    EstimatorConfig c;
+    EstimatorConfig c = testing::StillRockConfig();
     c.pose_tolerance_s = 0.005;
     c.pose_wait_s = 0.5;
     return c;
@@ -248,6 +249,62 @@ TEST_F(EstimatorCoreTest, ThetaBFollowsTheBucketAngle) {
   EXPECT_LT(es[0].covariance(3, 3), 1e-6);
 }
 
+// The bucket's reported angle (0.03) against the commanded rotation (0.04):
+// theta_b is uncorrelated with the rest here (the model ignores it), so the
+// fused angle is the scalar Kalman step with P- = init 1e-6 + process 1e-6
+// and R = theta_b_variance 1e-6: 0.04 + 2/3 (0.03 - 0.04), variance 2/3e-6.
+TEST_F(EstimatorCoreTest, TheBucketAngleIsAKalmanUpdateOfTheFilter) {
+  Initialise();
+  bt_ = -0.01;  // the arm reports a slightly smaller rotation than commanded: ends at 0.03
+  Step(CommandKind::kRelative, 0.0, 0.0, 0.04, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].reason, "");
+  EXPECT_NEAR(es[0].mean(3), 0.04 + 2.0 / 3.0 * (0.03 - 0.04), 1e-12);
+  EXPECT_NEAR(es[0].covariance(3, 3), 2.0e-6 / 3.0, 1e-18);
+  EXPECT_NEAR(es[0].covariance(3, 4), 0.0, 1e-18);
+}
+
+// Non-finite numbers from the network are ignored and counted, nothing
+// crashes: a completion state with a NaN angle resolves nothing, the next
+// state (with the same completion) resolves the step and its angle is fused;
+// a NaN frame is skipped; a NaN command is unseen (u from the bucket motion).
+TEST_F(EstimatorCoreTest, NonFiniteNetworkInputIsIgnoredAndCounted) {
+  Initialise();
+  const double nan = std::nan("");
+  const BucketCommandSample k = Command(CommandKind::kRelative, 0.01, 0.0, 0.04);
+  core_.OnCommand(k, now_);
+  bx_ += 0.01;
+  bt_ = nan;
+  core_.OnBucketState(Bucket(2000 * kMs, k.command_id), now_);
+  Pose(2000 * kMs);
+  EXPECT_TRUE(core_.TakeEstimates().empty()) << "the NaN state ended no step";
+  bt_ = 0.03;  // the arm reports a little less rotation than commanded
+  core_.OnBucketState(Bucket(2000 * kMs, k.command_id), now_);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].command_id, k.command_id);
+  EXPECT_EQ(es[0].note, EstimateNote::kUpdated) << es[0].reason;
+  EXPECT_NEAR(es[0].mean(3), 0.04 + 2.0 / 3.0 * (0.03 - 0.04), 1e-12) << "fused with the finite angle";
+  EXPECT_EQ(core_.rejected_samples(), 1u);
+
+  rx_ = nan;
+  Pose(2500 * kMs);
+  rx_ = 0.5;
+  BucketCommandSample bad = Command(CommandKind::kRelative, nan, 0.0, 0.0);
+  core_.OnCommand(bad, now_);
+  bx_ += 0.01;
+  core_.OnBucketState(Bucket(3000 * kMs, bad.command_id), now_);
+  Pose(3000 * kMs);
+  core_.Flush();
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].command_seen);
+  EXPECT_TRUE(es[0].mean.allFinite());
+  EXPECT_EQ(core_.rejected_samples(), 3u);
+}
+
 TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
   Initialise();
   Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
@@ -329,11 +386,149 @@ TEST_F(EstimatorCoreTest, WithoutAnyPoseTheFirstStepIsStaleNotInitialised) {
 TEST(EstimatorConfig, RejectsInvalidValues) {
   StillRock m;
   EstimatorConfig c;
-  c.initial_length_m = 5.0;
+  c.initial_length_m = -0.1;
   EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
   c = EstimatorConfig{};
   c.theta_b_variance = 0.0;
   EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+  c = EstimatorConfig{};
+  c.limits.max_dl_m = std::nan("");
+  EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+  c = testing::StillRockConfig();
+  c.limits.min_length_m = 0.3;  // above the model's 0.22 m: nothing left
+  EXPECT_THROW(EstimatorCore(m, c), std::invalid_argument);
+}
+
+std::array<double, 8> Ranges(double fill, double lambda, double dl) {
+  std::array<double, 8> a;
+  a.fill(fill);
+  a[4] = lambda;
+  a[6] = dl;
+  return a;
+}
+
+// The domain of xi's training ranges is lambda_r's range (xi 4) and dL_b's
+// maximum (xi 6); a range that cannot be a filter's is an error, not a domain.
+TEST(EstimatorModelDomain, FromTheInputRanges) {
+  std::string error;
+  auto d = ModelDomainOf(Ranges(-1.0, 0.10, 0.001), Ranges(1.0, 0.18, 0.0276), error);
+  ASSERT_TRUE(d) << error;
+  EXPECT_EQ(*d, (ModelDomain{0.10, 0.18, 0.0276}));
+  EXPECT_FALSE(ModelDomainOf(Ranges(0.0, 0.0, 0.0), Ranges(0.0, 0.0, 0.0), error)) << "an older server's zeros";
+  EXPECT_NE(error.find("lambda_r range [0, 0]"), std::string::npos) << error;
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.12, 0.0), Ranges(1.0, 0.12, 0.02), error)) << "one rock length";
+  EXPECT_NE(error.find("empty"), std::string::npos) << error;
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.18, 0.0), Ranges(1.0, 0.10, 0.02), error)) << "inverted";
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.10, 0.0), Ranges(1.0, std::nan(""), 0.02), error));
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.10, 0.0), Ranges(1.0, 0.18, -0.01), error)) << "dL_b inverted";
+  EXPECT_FALSE(ModelDomainOf(Ranges(-1.0, 0.10, -0.02), Ranges(1.0, 0.18, 0.0), error)) << "no step";
+  const std::array<double, 5> five{};
+  EXPECT_FALSE(ModelDomainOf(five, Ranges(1.0, 0.18, 0.02), error));
+  // Other inputs are the optimizer's business (model_client::DomainOf).
+  EXPECT_TRUE(ModelDomainOf(Ranges(5.0, 0.10, 0.0), Ranges(-5.0, 0.18, 0.02), error));
+}
+
+// Explicit limits narrow the model's domain and never widen it; narrowed to
+// nothing is an error. The longest step through the GP is the longest
+// trained one + 5 mm, capped (never raised) by --model-max-dl-m.
+TEST(EstimatorModelDomain, LimitsNarrowNeverWiden) {
+  const ModelDomain model{0.10, 0.18, 0.0276};
+  std::string error;
+  DomainLimits wide;
+  wide.min_length_m = 0.05, wide.max_length_m = 0.22;
+  EXPECT_EQ(*Narrowed(model, wide, error), model);
+  DomainLimits narrow;
+  narrow.min_length_m = 0.12;
+  EXPECT_EQ(*Narrowed(model, narrow, error), (ModelDomain{0.12, 0.18, 0.0276}));
+  EXPECT_EQ(*Narrowed(model, DomainLimits{}, error), model);
+  DomainLimits disjoint;
+  disjoint.max_length_m = 0.08;
+  EXPECT_FALSE(Narrowed(model, disjoint, error));
+  EXPECT_NE(error.find("to nothing"), std::string::npos) << error;
+
+  StillRock m;
+  EstimatorConfig c;
+  c.model_domain = model;
+  EXPECT_NEAR(EstimatorCore(m, c).max_step_through_model_m(), 0.0326, 1e-15);
+  c.limits.max_dl_m = 0.025;
+  EXPECT_NEAR(EstimatorCore(m, c).max_step_through_model_m(), 0.025, 1e-15);
+  c.limits.max_dl_m = 0.05;
+  EXPECT_NEAR(EstimatorCore(m, c).max_step_through_model_m(), 0.0326, 1e-15) << "a cap, not a raise";
+  EXPECT_EQ(EstimatorCore(m, EstimatorConfig{}).max_step_through_model_m(), 0.0) << "no domain yet";
+}
+
+// Before the model's domain is known no estimate initialises (stale, said
+// why); once it comes the first step initialises, the prior clamped into it.
+TEST(EstimatorModelDomain, NoEstimateBeforeTheDomainThenThePriorClampedIntoIt) {
+  StillRock m;
+  EstimatorConfig c;
+  c.initial_length_m = 0.15;
+  EstimatorCore core(m, c);
+  EXPECT_FALSE(core.domain());
+  BucketStateSample b;
+  b.x_m = 0.3;
+  core.OnBucketState(b, 0);
+  RockPoseSample p;
+  p.x_m = 0.5;
+  p.stamp_ns = 1000 * kMs;
+  BucketCommandSample k;
+  k.command_id = 1;
+  k.kind = CommandKind::kStop;
+  core.OnCommand(k, 0);
+  b.stamp_ns = 1000 * kMs;
+  b.last_completed_command_id = 1;
+  core.OnBucketState(b, 0);
+  core.OnRockPose(p, 0);
+  auto es = core.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_TRUE(es[0].stale);
+  EXPECT_EQ(es[0].note, EstimateNote::kNotInitialised);
+  EXPECT_NE(es[0].reason.find("no model domain"), std::string::npos) << es[0].reason;
+  EXPECT_FALSE(core.initialized());
+
+  std::string error;
+  ASSERT_TRUE(core.SetModelDomain({0.16, 0.20, 0.025}, error)) << error;
+  k.command_id = 2;
+  core.OnCommand(k, 0);
+  b.stamp_ns = p.stamp_ns = 2000 * kMs;
+  b.last_completed_command_id = 2;
+  core.OnBucketState(b, 0);
+  core.OnRockPose(p, 0);
+  es = core.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_FALSE(es[0].stale) << es[0].reason;
+  EXPECT_EQ(es[0].note, EstimateNote::kInitialised);
+  EXPECT_DOUBLE_EQ(es[0].mean(4), 0.16) << "the 0.15 m prior, clamped into the model's range";
+}
+
+// A new domain (hot swap) applies from the next step: lambda_r is projected
+// into the new range at once, the new largest dL_b decides which steps go
+// through the model; one that the limits narrow to nothing is refused and
+// the last one kept.
+TEST_F(EstimatorCoreTest, AHotSwappedDomainAppliesFromTheNextStep) {
+  Initialise();
+  std::string error;
+  ASSERT_TRUE(core_.SetModelDomain({0.05, 0.12, 0.01}, error)) << error;  // steps up to 0.015 m through the model
+  Step(CommandKind::kRelative, 0.01, 0.0, 0.0, 2000 * kMs);
+  Pose(2000 * kMs);
+  auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].note, EstimateNote::kUpdated) << es[0].reason;
+  EXPECT_LE(es[0].mean(4), 0.12) << "lambda_r projected into the new range";
+  const int calls = model_.calls;
+  // The rock stays; a 0.02 m step is now longer than the model's steps.
+  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
+  Pose(3000 * kMs);
+  es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].note, EstimateNote::kOutsideDomain) << es[0].reason;
+  EXPECT_EQ(model_.calls, calls);
+
+  EstimatorConfig c = testing::StillRockConfig();
+  c.limits.max_length_m = 0.1;
+  EstimatorCore limited(model_, c);
+  EXPECT_FALSE(limited.SetModelDomain({0.12, 0.2, 0.02}, error)) << "max 0.1 leaves nothing of [0.12, 0.2]";
+  EXPECT_EQ(*limited.domain(), (ModelDomain{0.05, 0.1, 0.02})) << "the last one stays";
 }
 
 }  // namespace
