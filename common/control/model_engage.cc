@@ -10,7 +10,7 @@
 namespace rockex::control {
 
 ModelEngagePolicy::ModelEngagePolicy(CaptureOptimizer& optimizer, ModelEngageConfig config)
-    : optimizer_(optimizer), config_(config) {
+    : config_(config), planner_(optimizer, config.lookahead) {
   if (!(config_.capture_radius_m > 0.0) || !(config_.lost_radius_m > config_.capture_radius_m) ||
       !(config_.step_duration_s > 0.0)) {
     throw std::invalid_argument("ModelEngagePolicy: need 0 < capture_radius < lost_radius and duration > 0");
@@ -20,7 +20,7 @@ ModelEngagePolicy::ModelEngagePolicy(CaptureOptimizer& optimizer, ModelEngageCon
 EngageOutcome ModelEngagePolicy::Step(const ControllerInputs& in, int) {
   EngageOutcome out;
   const double r_r = std::hypot(in.estimate(ukf::kXrb), in.estimate(ukf::kZrb));
-  char buf[96];
+  char buf[128];
   if (r_r < config_.capture_radius_m) {
     // The scoop is scripted and blind: it starts only on a measured rock,
     // not on one the filter coasts through lost tracking with.
@@ -40,7 +40,8 @@ EngageOutcome ModelEngagePolicy::Step(const ControllerInputs& in, int) {
     out.reason = buf;
     return out;
   }
-  OptimizeResult opt = optimizer_.Optimize(in.estimate);
+  LookaheadResult plan = planner_.Plan(in.estimate);
+  OptimizeResult& opt = plan.step;
   if (!opt.ok) {
     out.kind = EngageOutcome::Kind::kStop;
     out.reason = "optimizer: " + opt.error;
@@ -50,7 +51,14 @@ EngageOutcome ModelEngagePolicy::Step(const ControllerInputs& in, int) {
   const rig::BucketMotion m = rig::ToMotion({opt.u(ukf::kPhi), opt.u(ukf::kDlB), opt.u(ukf::kDthetaB)});
   out.kind = EngageOutcome::Kind::kMove;
   out.move = {MoveKind::kRelative, m.dx_b_m, m.dz_b_m, m.dtheta_b_rad, config_.step_duration_s};
-  std::snprintf(buf, sizeof buf, "engage: argmin J = %.3g m^2", opt.cost);
+  if (config_.lookahead.horizon == 1) {
+    std::snprintf(buf, sizeof buf, "engage: argmin J = %.3g m^2", opt.cost);
+  } else {
+    // Which of the first moves won, its H-step cost against u*'s, and J.
+    std::snprintf(buf, sizeof buf, "engage: look-ahead H %d chose %d of %d, V %.3g m^2 (u* %.3g), J %.3g m^2",
+                  config_.lookahead.horizon, plan.chosen, plan.first_moves, plan.horizon_cost,
+                  plan.one_step_horizon_cost, opt.cost);
+  }
   out.reason = buf;
   out.optimization = std::move(opt);
   return out;

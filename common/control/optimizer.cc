@@ -7,6 +7,7 @@
 #include <limits>
 #include <nlopt.hpp>
 #include <stdexcept>
+#include <tuple>
 #include <vector>
 
 #include "rig/features.h"
@@ -96,6 +97,19 @@ CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfi
   }
 }
 
+std::pair<double, double> DthetaRange(const CommandBounds& bounds, const StateDomain& domain, double theta_b_rad) {
+  const double lo = domain.min(ukf::kThetaB) - theta_b_rad, hi = domain.max(ukf::kThetaB) - theta_b_rad;
+  // [dtheta_min, dtheta_max] intersected with [lo, hi]; when they do not
+  // meet, the bound of [dtheta_min, dtheta_max] nearest to the range.
+  double lower = std::min(std::max(bounds.dtheta_min_rad, lo), bounds.dtheta_max_rad);
+  double upper = std::max(std::min(bounds.dtheta_max_rad, hi), bounds.dtheta_min_rad);
+  if (lower > upper) {
+    if (hi < bounds.dtheta_min_rad) lower = upper = bounds.dtheta_min_rad;
+    else lower = upper = bounds.dtheta_max_rad;
+  }
+  return {lower, upper};
+}
+
 void CaptureOptimizer::set_domain(const StateDomain& domain) {
   if (domain.min.hasNaN() || domain.max.hasNaN() || (domain.max - domain.min).minCoeff() < 0.0) {
     throw std::invalid_argument("CaptureOptimizer: invalid state domain (NaN or min > max)");
@@ -103,7 +117,7 @@ void CaptureOptimizer::set_domain(const StateDomain& domain) {
   config_.domain = domain;
 }
 
-OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
+OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat, OptimizeAlternatives* alternatives) {
   if (!x_hat.allFinite()) throw std::invalid_argument("CaptureOptimizer::Optimize: non-finite estimate");
   OptimizeResult result;
   const double x_rb = x_hat(ukf::kXrb), z_rb = x_hat(ukf::kZrb);
@@ -111,18 +125,7 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
   // narrowed so theta_b stays (or moves back) inside it.
   const RockState x_query = x_hat.cwiseMax(config_.domain.min).cwiseMin(config_.domain.max);
   Eigen::Vector3d lower = lower_, upper = upper_;
-  {
-    const double theta_b = x_hat(ukf::kThetaB);
-    const double lo = config_.domain.min(ukf::kThetaB) - theta_b, hi = config_.domain.max(ukf::kThetaB) - theta_b;
-    // [lower, upper] intersected with [lo, hi]; when they do not meet, the
-    // bound of [lower, upper] nearest to the range.
-    lower(2) = std::min(std::max(lower_(2), lo), upper_(2));
-    upper(2) = std::max(std::min(upper_(2), hi), lower_(2));
-    if (lower(2) > upper(2)) {
-      if (hi < lower_(2)) lower(2) = upper(2) = lower_(2);
-      else lower(2) = upper(2) = upper_(2);
-    }
-  }
+  std::tie(lower(2), upper(2)) = DthetaRange(config_.bounds, config_.domain, x_hat(ukf::kThetaB));
   const Eigen::Vector3d span = (upper - lower).cwiseMax(1e-12);
   const Eigen::Vector3d full_span = (upper_ - lower_).cwiseMax(1e-12);
 
@@ -289,6 +292,16 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat) {
       }
       if (s.radius < config_.min_trust_radius) s.active = false;
     }
+  }
+
+  if (alternatives != nullptr) {
+    auto scored = [](const Point& p) { return ScoredCommand{p.u, p.cost, p.mean, p.variance}; };
+    alternatives->screened.clear();
+    for (int idx : order) alternatives->screened.push_back(scored(evaluated[idx]));
+    alternatives->local_minima.clear();
+    for (const Start& s : starts) alternatives->local_minima.push_back(scored(s.at));
+    std::stable_sort(alternatives->local_minima.begin(), alternatives->local_minima.end(),
+                     [](const ScoredCommand& a, const ScoredCommand& b) { return a.cost < b.cost; });
   }
 
   result.ok = true;

@@ -33,6 +33,8 @@
 #include <limits>
 #include <numbers>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "control/cost.h"
 #include "gp/predictor.h"
@@ -82,6 +84,29 @@ struct OptimizerConfig {
   double min_trust_radius = 1e-6;      // a start stops below this
 };
 
+// The dtheta_b range of a step from a bucket at theta_b (see StateDomain):
+// [bounds.dtheta_min, bounds.dtheta_max] intersected with the rotations that
+// keep theta_b + dtheta_b inside [domain.min(3), domain.max(3)]; when the two
+// do not meet, the bound nearest to the domain (both ends equal). Returns
+// {lower, upper} (rad), lower <= upper.
+std::pair<double, double> DthetaRange(const CommandBounds& bounds, const StateDomain& domain, double theta_b_rad);
+
+// One evaluated command: u = [phi (rad), dL_b (m), dtheta_b (rad)], its J (m^2)
+// and the model's prediction [dx_rb, dz_rb, dtheta_r] at it.
+struct ScoredCommand {
+  Command u = Command::Zero();
+  double cost = 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d variance = Eigen::Vector3d::Zero();
+};
+
+// What an Optimize evaluated besides its answer, for a caller that searches
+// further (lookahead.h); each list sorted by cost, ascending.
+struct OptimizeAlternatives {
+  std::vector<ScoredCommand> local_minima;  // each refinement start's final point (one per basin)
+  std::vector<ScoredCommand> screened;      // every candidate of step 1
+};
+
 struct OptimizeResult {
   bool ok = false;
   std::string error;          // when !ok: the predictor's reason
@@ -103,7 +128,9 @@ class CaptureOptimizer {
   // Throws std::invalid_argument on a non-finite x_hat. A failed Predict is
   // returned as ok = false with the reason (no command). See StateDomain for
   // how x_hat outside the model's domain is handled.
-  OptimizeResult Optimize(const RockState& x_hat);
+  // With `alternatives` non-null it is filled too; the result is the same
+  // either way.
+  OptimizeResult Optimize(const RockState& x_hat, OptimizeAlternatives* alternatives = nullptr);
 
   // Candidate commands of step 1 (candidate_count x 3, one u per row).
   const Eigen::MatrixXd& candidates() const { return candidates_; }
@@ -112,6 +139,8 @@ class CaptureOptimizer {
   // Throws std::invalid_argument on NaN or min > max.
   void set_domain(const StateDomain& domain);
   long total_predict_calls() const { return total_predict_calls_; }
+  // The model every Optimize asks (for a caller that must ask the same one).
+  gp::BatchPredictor& predictor() const { return predictor_; }
 
  private:
   gp::BatchPredictor& predictor_;

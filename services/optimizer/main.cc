@@ -152,9 +152,9 @@ int Run(Options& o, const util::CommonOptions& common) {
   ws.Attach(buckets.condition(), 2);
   ws.Attach(episodes.condition(), 3);
   ws.Attach(guard.get(), 4);
-  spdlog::info("started: controller {}, r_S {} m, dL_max {} m, dtheta [{}, {}] rad, max steps {}, {}", o.controller,
-               o.engage.capture_radius_m, o.optimizer.bounds.dl_max_m, o.optimizer.bounds.dtheta_min_rad,
-               o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps,
+  spdlog::info("started: controller {}, r_S {} m, dL_max {} m, dtheta [{}, {}] rad, max steps {}, horizon {}, {}",
+               o.controller, o.engage.capture_radius_m, o.optimizer.bounds.dl_max_m, o.optimizer.bounds.dtheta_min_rad,
+               o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps, o.engage.lookahead.horizon,
                o.start ? "starting episode " + std::to_string(o.episode) : std::string("waiting for EpisodeEvent BEGIN"));
 
   // Ready once the rig's streams and the model are there (bounded; what is
@@ -260,6 +260,19 @@ int main(int argc, char** argv) {
   app.add_option("--phi-max", b.phi_max_rad, "direction of motion upper bound (rad)")->capture_default_str();
   app.add_option("--dtheta-min", b.dtheta_min_rad, "dtheta_b lower bound per step (rad)")->capture_default_str();
   app.add_option("--dtheta-max", b.dtheta_max_rad, "dtheta_b upper bound per step (rad)")->capture_default_str();
+  auto& la = o.engage.lookahead;
+  app.add_option("--horizon", la.horizon,
+                 "ENGAGE look-ahead steps H: the first move of the H-step sequence of least expected summed "
+                 "rock-to-bucket distance (1: the paper's one-step argmin J)")
+      ->check(CLI::Range(1, 10))
+      ->capture_default_str();
+  app.add_option("--lookahead-first-moves", la.first_moves, "H > 1: first moves compared (K)")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  app.add_option("--lookahead-directions", la.continuation_directions,
+                 "H > 1: directions at dL_max among each later step's continuations")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
   app.add_option("--step-duration-s", o.engage.step_duration_s, "duration of one ENGAGE step (s)")->capture_default_str();
   app.add_option("--approach-offset-x", o.stages.approach.offset_x_m, "approach target x_rb (m)")->capture_default_str();
   app.add_option("--approach-offset-z", o.stages.approach.offset_z_m, "approach target z_rb (m)")->capture_default_str();

@@ -3,3 +3,5 @@ rockex_test(NAME control_optimizer_test SOURCES optimizer_test.cc DEPS rockex_co
 rockex_test(NAME control_optimal_map_test SOURCES optimal_map_test.cc DEPS rockex_control)
 rockex_test(NAME control_stage_machine_test SOURCES stage_machine_test.cc DEPS rockex_control)
 rockex_test(NAME control_scripted_baseline_test SOURCES scripted_baseline_test.cc DEPS rockex_control)
+rockex_test(NAME control_gp_rollout_test SOURCES gp_rollout_test.cc DEPS rockex_control rockex_gp)
+rockex_test(NAME control_lookahead_test SOURCES lookahead_test.cc DEPS rockex_control rockex_gp)
