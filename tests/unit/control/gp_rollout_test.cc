@@ -140,9 +140,11 @@ TEST(GpRollout, ABatchIsOnePredictAndEqualsThePairsAlone) {
   for (std::size_t i = 0; i < beliefs.size(); ++i) {
     std::vector<BeliefStep> one;
     ASSERT_TRUE(single.Step({beliefs[i]}, {moves[i]}, StateDomain{}, one).ok);
-    EXPECT_NEAR(one[0].expected_distance_sq, all[i].expected_distance_sq, 1e-15) << i;
+    // Equal up to rounding: the GP's arithmetic differs with the batch's size.
+    const double scale = all[i].next.covariance.cwiseAbs().maxCoeff();
+    EXPECT_NEAR(one[0].expected_distance_sq, all[i].expected_distance_sq, 1e-12 * all[i].expected_distance_sq) << i;
     EXPECT_LT((one[0].next.mean - all[i].next.mean).cwiseAbs().maxCoeff(), 1e-15) << i;
-    EXPECT_LT((one[0].next.covariance - all[i].next.covariance).cwiseAbs().maxCoeff(), 1e-18) << i;
+    EXPECT_LT((one[0].next.covariance - all[i].next.covariance).cwiseAbs().maxCoeff(), 1e-12 * scale) << i;
   }
 }
 

@@ -217,7 +217,9 @@ TEST(LookaheadPlanner, ContinuationsAreInsideTheBounds) {
   b.mean << 0.1, 0.0, 0.0, 0.28, 0.15;  // 0.02 rad of rotation left
   const std::vector<Command> c = planner.Continuations(b, Command(0.4, 0.013, 0.05));
   ASSERT_EQ(c.size(), 8u);
-  EXPECT_EQ(c[0], Command(0.4, 0.013, 0.02));
+  EXPECT_EQ(c[0](ukf::kPhi), 0.4);
+  EXPECT_EQ(c[0](ukf::kDlB), 0.013);
+  EXPECT_NEAR(c[0](ukf::kDthetaB), 0.02, 1e-15) << "the previous 0.05 cut to what is left";
   for (const Command& u : c) {
     EXPECT_GE(u(ukf::kPhi), -std::numbers::pi / 2);
     EXPECT_LE(u(ukf::kPhi), std::numbers::pi / 2);
