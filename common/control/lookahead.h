@@ -21,12 +21,11 @@
 //      only if it is predicted to leave the rock at least
 //      first_move_separation_m from where every move already taken leaves
 //      it (E[x_rb, z_rb] after the step). Moves that lead to the same place
-//      would be continued alike, so they are not compared twice (a
-//      separation in the command box let variants differing only in
-//      dtheta_b fill the list); what is left are good one-step moves that
-//      go to different places, where one that is worse now may be better
-//      two steps on. Their beliefs after step 1 come from the predictions
-//      step 1 already made: no model call.
+//      would be continued alike (a distance between commands would let
+//      variants that differ only in dtheta_b fill the list); what is left
+//      are good one-step moves to different places, where one that is
+//      worse now may be better two steps on. Their beliefs after step 1
+//      come from the predictions step 1 already made: no model call.
 //   3. Each later step k = 2..H: every sequence is continued by the same C
 //      moves: its own previous move again, `continuation_directions`
 //      directions at dL_max spread over [phi_min, phi_max] (as the
@@ -38,7 +37,7 @@
 //      continuation of least expected distance at step k (the one-step
 //      controller in expectation, run from the sequence's belief: a rollout
 //      of the base policy), adds that to its V, and moves on. The tree is
-//      not branched further: K C rows per step instead of K C^(H-1).
+//      not branched further: K C pairs at every step, not K C^(k-1) at step k.
 //   4. The first move of the sequence of least V; a tie goes to the lower
 //      index, so to u* (the one-step answer).
 // Predict calls per Plan <= max_predict_calls + (H - 1) (5 + H - 1 with the

@@ -266,12 +266,14 @@ int main(int argc, char** argv) {
                  "rock-to-bucket distance (1: the paper's one-step argmin J)")
       ->check(CLI::Range(1, 10))
       ->capture_default_str();
+  // Up to 16 x 18 x 7 = 2016 rows per look-ahead request, within a model
+  // server's default --max-batch (4096).
   app.add_option("--lookahead-first-moves", la.first_moves, "H > 1: first moves compared (K)")
-      ->check(CLI::Range(1, 64))
+      ->check(CLI::Range(1, 16))
       ->capture_default_str();
   app.add_option("--lookahead-directions", la.continuation_directions,
                  "H > 1: directions at dL_max among each later step's continuations")
-      ->check(CLI::Range(1, 64))
+      ->check(CLI::Range(1, 16))
       ->capture_default_str();
   app.add_option("--step-duration-s", o.engage.step_duration_s, "duration of one ENGAGE step (s)")->capture_default_str();
   app.add_option("--approach-offset-x", o.stages.approach.offset_x_m, "approach target x_rb (m)")->capture_default_str();
