@@ -20,9 +20,16 @@ constexpr int64_t kS = 1'000'000'000;
 
 class OptimizerCoreTest : public ::testing::Test {
  protected:
-  OptimizerCoreTest()
+  // horizon: the ENGAGE look-ahead H (control/lookahead.h); 1 is the paper's argmin J.
+  explicit OptimizerCoreTest(int horizon = 1)
       : optimizer_(model_, {}),
-        core_(control::MakeModelController(optimizer_, control::StageMachineConfig{}), OptimizerCoreConfig{}) {}
+        core_(control::MakeModelController(optimizer_, control::StageMachineConfig{}, Engage(horizon)),
+              OptimizerCoreConfig{}) {}
+  static control::ModelEngageConfig Engage(int horizon) {
+    control::ModelEngageConfig e;
+    e.lookahead.horizon = horizon;
+    return e;
+  }
 
   estimator::BucketStateSample Bucket(uint64_t completed) const {
     estimator::BucketStateSample b;
@@ -124,6 +131,44 @@ TEST_F(OptimizerCoreTest, RunsAnEpisodeToDoneWithOneCommandInFlightAndOrderedRep
     }
   }
   // Captured 2 cm from the rock (r_S = 3 cm) at x_b = 0.48, then the first scoop move pushes 2 cm on.
+  EXPECT_NEAR(bx_, 0.50, 1e-3);
+}
+
+class OptimizerCoreLookaheadTest : public OptimizerCoreTest {
+ protected:
+  OptimizerCoreLookaheadTest() : OptimizerCoreTest(2) {}
+};
+
+// --horizon 2 changes only ENGAGE: the still rock is pushed straight at as
+// with H = 1 (the look-ahead keeps u*), each decision says what the
+// look-ahead chose, and its round trips include the look-ahead's one.
+TEST_F(OptimizerCoreLookaheadTest, LooksAheadInEngageOnlyAndSaysSo) {
+  estimator::BucketCommandSample in_flight = Start();
+  std::vector<ControllerReport> reports = core_.TakeReports();
+  for (int i = 0; i < 40 && core_.active(); ++i) {
+    Execute(in_flight);
+    core_.OnEstimate(TrueEstimate(in_flight.command_id), now_);
+    auto cs = core_.TakeCommands();
+    for (auto& r : core_.TakeReports()) reports.push_back(r);
+    if (cs.empty()) break;
+    in_flight = cs[0];
+  }
+  EXPECT_EQ(reports.back().stage, Stage::kDone);
+  int engage = 0;
+  for (const auto& r : reports) {
+    const bool looked = r.reason.find("look-ahead H 2 chose 0 of") != std::string::npos;
+    if (r.stage != Stage::kEngage || r.command_id == 0 || r.dl_m == 0.0) {
+      EXPECT_FALSE(looked) << r.reason;
+      continue;
+    }
+    ++engage;
+    EXPECT_TRUE(looked) << r.reason;
+    EXPECT_NEAR(r.dl_m, 0.02, 1e-4);
+    EXPECT_NEAR(r.phi_rad, 0.0, 1e-2);
+    EXPECT_GE(r.round_trips, 2u);
+    EXPECT_LE(r.round_trips, 6u);
+  }
+  EXPECT_EQ(engage, 3);
   EXPECT_NEAR(bx_, 0.50, 1e-3);
 }
 
