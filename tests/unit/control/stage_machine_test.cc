@@ -253,7 +253,7 @@ TEST(StageMachineConfigTest, InvalidConfigThrows) {
   cfg = {};
   cfg.approach.tolerance_m = 0.0;
   EXPECT_THROW(MakeModelController(opt, cfg), std::invalid_argument);
-  EXPECT_THROW(MakeModelController(opt, {}, ModelEngageConfig{0.5, 0.3, 1.0}), std::invalid_argument);
+  EXPECT_THROW(MakeModelController(opt, {}, ModelEngageConfig{0.5, 0.3, 1.0, {}}), std::invalid_argument);
   EXPECT_THROW(StageMachine({}, nullptr), std::invalid_argument);
   EXPECT_STREQ(ToString(Stage::kEngage), "ENGAGE");
 }
