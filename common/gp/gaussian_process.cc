@@ -76,14 +76,8 @@ void GaussianProcess::PredictWithTrsm(const Eigen::MatrixXd& us, const Eigen::Ma
   out.variance_gradient = -2.0 * WeightedKernelGradient(us, weighted_beta);
 }
 
-// -(1/l_d) sum_j w_jq (u*_qd - u_jd) for weights w (N x n): the input
-// gradient of sum_j c_j k(x*_q, x_j) when w_jq = c_j k(x*_q, x_j). n x D.
 Eigen::MatrixXd GaussianProcess::WeightedKernelGradient(const Eigen::MatrixXd& us, const Eigen::MatrixXd& w) const {
-  const Eigen::VectorXd a = w.colwise().sum().transpose();  // n
-  const Eigen::MatrixXd b = u_ * w;                         // D x n
-  return -(((us.array().rowwise() * a.transpose().array()) - b.array()).colwise() * inv_len_.array())
-              .matrix()
-              .transpose();
+  return WeightedKernelInputGradient(u_, inv_len_, us, w);
 }
 
 void GaussianProcess::Calibrate(const Eigen::MatrixXd& us, bool want_gradient, GpPrediction& out) const {

@@ -62,6 +62,15 @@ Eigen::MatrixXd ScaledKernelMatrix(const Eigen::MatrixXd& u, const Eigen::Vector
   return k;
 }
 
+Eigen::MatrixXd WeightedKernelInputGradient(const Eigen::MatrixXd& centres, const Eigen::VectorXd& inv_length_scales,
+                                            const Eigen::MatrixXd& queries, const Eigen::MatrixXd& w) {
+  const Eigen::VectorXd a = w.colwise().sum().transpose();  // n
+  const Eigen::MatrixXd b = centres * w;                    // D x n
+  return -(((queries.array().rowwise() * a.transpose().array()) - b.array()).colwise() * inv_length_scales.array())
+              .matrix()
+              .transpose();
+}
+
 Eigen::MatrixXd KernelMatrix(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const GpHyperparameters& h) {
   const Eigen::MatrixXd ua = ScaledColumns(a, h.length_scales);
   const Eigen::MatrixXd ub = ScaledColumns(b, h.length_scales);

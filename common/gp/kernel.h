@@ -47,4 +47,13 @@ Eigen::MatrixXd ScaledKernelMatrix(const Eigen::MatrixXd& u, const Eigen::Vector
 void ScaledKernelMatrixInto(const Eigen::MatrixXd& u, const Eigen::VectorXd& u_sq_norms, const Eigen::MatrixXd& v,
                             const Eigen::VectorXd& v_sq_norms, double signal_variance, Eigen::Ref<Eigen::MatrixXd> out);
 
+// The input gradient of sum_j c_j k(x*_q, x_j) over the kernel's centres
+// x_j, given the weights w_jq = c_j k(x*_q, x_j) (N x n):
+//   d/d xi*_qd = -(1/l_d) sum_j w_jq (u*_qd - u_jd),
+// with u = centres (D x N) and u* = queries (D x n) in scaled coordinates
+// (ScaledColumns) and inv_length_scales = 1 / l (D). n x D. The exact and
+// the sparse GP's mean and variance gradients are this with different c.
+Eigen::MatrixXd WeightedKernelInputGradient(const Eigen::MatrixXd& centres, const Eigen::VectorXd& inv_length_scales,
+                                            const Eigen::MatrixXd& queries, const Eigen::MatrixXd& w);
+
 }  // namespace rockex::gp

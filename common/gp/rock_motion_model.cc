@@ -5,13 +5,49 @@
 
 namespace rockex::gp {
 
+const char* ModelKindName(ModelKind kind) {
+  return kind == ModelKind::kExact ? "exact" : "sparse_variational";
+}
+
+void RockMotionModel::CheckShapes(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs) {
+  if (inputs.cols() != kInputDim || outputs.cols() != kOutputDim || inputs.rows() != outputs.rows() ||
+      inputs.rows() == 0) {
+    throw std::invalid_argument("RockMotionModel: need N x 8 inputs and N x 3 outputs with N >= 1, got " +
+                                std::to_string(inputs.rows()) + " x " + std::to_string(inputs.cols()) + " and " +
+                                std::to_string(outputs.rows()) + " x " + std::to_string(outputs.cols()));
+  }
+}
+
+std::unique_ptr<RockMotionModel> RockMotionModel::CreateSparse(const Eigen::MatrixXd& inputs,
+                                                               const Eigen::MatrixXd& outputs,
+                                                               const OutputHyperparameters& hyperparameters,
+                                                               const OutputInducingInputs& inducing,
+                                                               std::string* error) {
+  CheckShapes(inputs, outputs);
+  std::unique_ptr<RockMotionModel> model(new RockMotionModel());
+  model->kind_ = ModelKind::kSparseVariational;
+  model->inputs_ = inputs;
+  model->outputs_ = outputs;
+  for (int j = 0; j < kOutputDim; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    if (inducing[k].cols() != kInputDim) {
+      throw std::invalid_argument("RockMotionModel: inducing inputs of output " + std::string(kOutputNames[k]) +
+                                  " must be M x 8");
+    }
+    std::string why;
+    model->sparse_[k] = SparseGaussianProcess::Create(inputs, outputs.col(j), inducing[k], hyperparameters[k], &why);
+    if (!model->sparse_[k]) {
+      if (error != nullptr) *error = "output " + std::string(kOutputNames[k]) + ": " + why;
+      return nullptr;
+    }
+  }
+  return model;
+}
+
 std::unique_ptr<RockMotionModel> RockMotionModel::Create(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                                          const OutputHyperparameters& hyperparameters,
                                                          std::string* error) {
-  if (inputs.cols() != kInputDim || outputs.cols() != kOutputDim || inputs.rows() != outputs.rows() ||
-      inputs.rows() == 0) {
-    throw std::invalid_argument("RockMotionModel: need N x 8 inputs and N x 3 outputs with N >= 1");
-  }
+  CheckShapes(inputs, outputs);
   std::unique_ptr<RockMotionModel> model(new RockMotionModel());
   model->inputs_ = inputs;
   model->outputs_ = outputs;
@@ -50,7 +86,11 @@ PredictStatus RockMotionModel::PredictBatch(const Eigen::MatrixXd& inputs, bool 
   }
   GpPrediction p;
   for (int j = 0; j < kOutputDim; ++j) {
-    gps_[static_cast<std::size_t>(j)]->Predict(inputs, want_gradient, p);
+    if (kind_ == ModelKind::kExact) {
+      gps_[static_cast<std::size_t>(j)]->Predict(inputs, want_gradient, p);
+    } else {
+      sparse_[static_cast<std::size_t>(j)]->Predict(inputs, want_gradient, p);
+    }
     out.mean.col(j) = p.mean;
     out.variance.col(j) = p.variance;
     if (want_gradient) {
@@ -61,14 +101,55 @@ PredictStatus RockMotionModel::PredictBatch(const Eigen::MatrixXd& inputs, bool 
   return {};
 }
 
-const GpHyperparameters& RockMotionModel::hyperparameters(int output) const { return output_gp(output).hyperparameters(); }
+namespace {
+std::size_t OutputIndex(int output) {
+  if (output < 0 || output >= kOutputDim) throw std::out_of_range("RockMotionModel: output index out of range");
+  return static_cast<std::size_t>(output);
+}
+}  // namespace
+
+const GpHyperparameters& RockMotionModel::hyperparameters(int output) const {
+  const std::size_t k = OutputIndex(output);
+  return kind_ == ModelKind::kExact ? gps_[k]->hyperparameters() : sparse_[k]->hyperparameters();
+}
+
+double RockMotionModel::jitter(int output) const {
+  const std::size_t k = OutputIndex(output);
+  return kind_ == ModelKind::kExact ? gps_[k]->jitter() : sparse_[k]->jitter();
+}
 
 const GaussianProcess& RockMotionModel::output_gp(int output) const {
-  if (output < 0 || output >= kOutputDim) throw std::out_of_range("RockMotionModel: output index out of range");
-  return *gps_[static_cast<std::size_t>(output)];
+  const std::size_t k = OutputIndex(output);
+  if (kind_ != ModelKind::kExact) throw std::logic_error("RockMotionModel: a sparse model has no exact GP");
+  return *gps_[k];
+}
+
+const SparseGaussianProcess& RockMotionModel::sparse_output_gp(int output) const {
+  const std::size_t k = OutputIndex(output);
+  if (kind_ != ModelKind::kSparseVariational) throw std::logic_error("RockMotionModel: an exact model has no sparse GP");
+  return *sparse_[k];
+}
+
+void RockMotionModel::AddRows(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs) {
+  if (kind_ != ModelKind::kSparseVariational) {
+    throw std::logic_error("RockMotionModel::AddRows: an exact model is refitted, not updated");
+  }
+  if (inputs.cols() != kInputDim || outputs.cols() != kOutputDim || inputs.rows() != outputs.rows()) {
+    throw std::invalid_argument("RockMotionModel::AddRows: need K x 8 inputs and K x 3 outputs");
+  }
+  if (!inputs.allFinite() || !outputs.allFinite()) {
+    throw std::invalid_argument("RockMotionModel::AddRows: rows have non-finite values");
+  }
+  for (int j = 0; j < kOutputDim; ++j) sparse_[static_cast<std::size_t>(j)]->AddRows(inputs, outputs.col(j));
+  const Eigen::Index n = inputs_.rows();
+  inputs_.conservativeResize(n + inputs.rows(), Eigen::NoChange);
+  outputs_.conservativeResize(n + inputs.rows(), Eigen::NoChange);
+  inputs_.bottomRows(inputs.rows()) = inputs;
+  outputs_.bottomRows(inputs.rows()) = outputs;
 }
 
 std::array<VarianceCalibrationFit, kOutputDim> RockMotionModel::CalibrateVariances() {
+  if (kind_ != ModelKind::kExact) throw std::logic_error("RockMotionModel: variance calibration is for exact models");
   std::array<VarianceCalibrationFit, kOutputDim> fits;
   for (int j = 0; j < kOutputDim; ++j) {
     auto& gp = *gps_[static_cast<std::size_t>(j)];
@@ -79,7 +160,8 @@ std::array<VarianceCalibrationFit, kOutputDim> RockMotionModel::CalibrateVarianc
 }
 
 void RockMotionModel::SetVarianceCalibration(int output, VarianceCalibration calibration) {
-  if (output < 0 || output >= kOutputDim) throw std::out_of_range("RockMotionModel: output index out of range");
+  OutputIndex(output);
+  if (kind_ != ModelKind::kExact) throw std::logic_error("RockMotionModel: variance calibration is for exact models");
   gps_[static_cast<std::size_t>(output)]->SetVarianceCalibration(std::move(calibration));
 }
 
@@ -105,6 +187,35 @@ RockMotionFitResult FitRockMotionModel(const Eigen::MatrixXd& inputs, const Eige
     hyperparameters[static_cast<std::size_t>(j)] = r.hyperparameters;
   }
   result.model = RockMotionModel::Create(inputs, outputs, hyperparameters, &result.error);
+  result.ok = result.model != nullptr;
+  return result;
+}
+
+SparseRockMotionFitResult FitSparseRockMotionModel(
+    const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs, const SparseFitOptions& options,
+    const std::function<void(int output, const FitProgress&)>& output_progress) {
+  if (inputs.cols() != kInputDim || outputs.cols() != kOutputDim || inputs.rows() != outputs.rows()) {
+    throw std::invalid_argument("FitSparseRockMotionModel: need N x 8 inputs and N x 3 outputs");
+  }
+  SparseRockMotionFitResult result;
+  OutputHyperparameters hyperparameters;
+  OutputInducingInputs inducing;
+  for (int j = 0; j < kOutputDim; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    SparseFitOptions o = options;
+    o.fit.seed = options.fit.seed + static_cast<std::uint64_t>(j);
+    FitProgressFn progress;
+    if (output_progress) progress = [&output_progress, j](const FitProgress& p) { output_progress(j, p); };
+    auto& r = result.outputs[k];
+    r = FitSparseGaussianProcess(inputs, outputs.col(j), o, progress);
+    if (!r.ok) {
+      result.error = "output " + std::string(kOutputNames[k]) + ": " + r.error;
+      return result;
+    }
+    hyperparameters[k] = r.hyperparameters;
+    inducing[k] = r.inducing_inputs;
+  }
+  result.model = RockMotionModel::CreateSparse(inputs, outputs, hyperparameters, inducing, &result.error);
   result.ok = result.model != nullptr;
   return result;
 }

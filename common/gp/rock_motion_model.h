@@ -1,6 +1,8 @@
 // The rock-motion model: three independent GPs (paper eq. 8-13), one per
 // output y = [dx_rb, dz_rb, dtheta_r], over xi (8 inputs), behind the
-// BatchPredictor interface.
+// BatchPredictor interface. A model is of one kind for all outputs: exact
+// GPs (gaussian_process.h) or sparse variational ones
+// (sparse_gaussian_process.h); its users see no difference.
 #pragma once
 
 #include <Eigen/Core>
@@ -11,11 +13,21 @@
 #include "gp/gaussian_process.h"
 #include "gp/kernel.h"
 #include "gp/predictor.h"
+#include "gp/sparse_gaussian_process.h"
+#include "gp/sparse_training.h"
 #include "gp/training.h"
 
 namespace rockex::gp {
 
 using OutputHyperparameters = std::array<GpHyperparameters, kOutputDim>;
+using OutputInducingInputs = std::array<Eigen::MatrixXd, kOutputDim>;  // M_j x 8 each, raw units
+
+enum class ModelKind {
+  kExact,              // N x N factorisation, eq. 8-9 as written
+  kSparseVariational,  // M inducing inputs per output, the collapsed bound (Titsias 2009)
+};
+// "exact" | "sparse_variational": the name in tool output.
+const char* ModelKindName(ModelKind kind);
 
 class RockMotionModel final : public BatchPredictor {
  public:
@@ -25,6 +37,11 @@ class RockMotionModel final : public BatchPredictor {
   // `*error` set when a covariance cannot be factorised (cholesky.h).
   static std::unique_ptr<RockMotionModel> Create(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                                  const OutputHyperparameters& hyperparameters, std::string* error);
+  // The sparse kind: output j summarised by inducing[j] (M_j x 8, M_j >= 1;
+  // M_j > N is allowed but pointless). Throws and fails as Create.
+  static std::unique_ptr<RockMotionModel> CreateSparse(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
+                                                       const OutputHyperparameters& hyperparameters,
+                                                       const OutputInducingInputs& inducing, std::string* error);
 
   // BatchPredictor: mean and predictive variance (n x 3) for the n x 8
   // `inputs`; with want_gradient also n x 24 input gradients. Bad input
@@ -36,23 +53,40 @@ class RockMotionModel final : public BatchPredictor {
   const Eigen::MatrixXd& training_inputs() const { return inputs_; }    // N x 8
   const Eigen::MatrixXd& training_outputs() const { return outputs_; }  // N x 3
   Eigen::Index training_size() const { return inputs_.rows(); }
-  const GpHyperparameters& hyperparameters(int output) const;  // output in [0, 3); throws std::out_of_range
-  const GaussianProcess& output_gp(int output) const;           // likewise
-  // Fits and installs every output's variance calibration
+  ModelKind kind() const { return kind_; }
+  // Every accessor taking `output` throws std::out_of_range unless it is in
+  // [0, 3); those of one kind throw std::logic_error on a model of the other.
+  const GpHyperparameters& hyperparameters(int output) const;
+  double jitter(int output) const;                                // diagonal jitter of K_y (exact) or Kuu (sparse)
+  const GaussianProcess& output_gp(int output) const;             // exact only
+  const SparseGaussianProcess& sparse_output_gp(int output) const;  // sparse only: Z, bound, ...
+  // Sparse only: absorbs K more rows (inputs K x 8, outputs K x 3, finite)
+  // with the hyperparameters and inducing inputs unchanged, O(K M^2) per
+  // output (SparseGaussianProcess::AddRows), and appends them to the
+  // training record (a copy of the N + K rows, no arithmetic). Throws
+  // std::invalid_argument on bad rows (the model is then unchanged).
+  // Not thread-safe with Predict.
+  void AddRows(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs);
+  // Exact only: fits and installs every output's variance calibration
   // (gaussian_process.h: VarianceCalibration). Not thread-safe with Predict.
   std::array<VarianceCalibrationFit, kOutputDim> CalibrateVariances();
-  // Installs (or, with empty scores, removes) one output's calibration;
-  // throws as GaussianProcess::SetVarianceCalibration or std::out_of_range.
+  // Exact only: installs (or, with empty scores, removes) one output's
+  // calibration; throws as GaussianProcess::SetVarianceCalibration.
   void SetVarianceCalibration(int output, VarianceCalibration calibration);
-  bool variance_calibrated() const { return gps_[0]->variance_calibration().enabled(); }
+  bool variance_calibrated() const {
+    return kind_ == ModelKind::kExact && gps_[0]->variance_calibration().enabled();
+  }
   Eigen::VectorXd input_min() const { return inputs_.colwise().minCoeff().transpose(); }  // 8, training range
   Eigen::VectorXd input_max() const { return inputs_.colwise().maxCoeff().transpose(); }
 
  private:
   RockMotionModel() = default;
+  static void CheckShapes(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs);
+  ModelKind kind_ = ModelKind::kExact;
   Eigen::MatrixXd inputs_;
   Eigen::MatrixXd outputs_;
-  std::array<std::optional<GaussianProcess>, kOutputDim> gps_;
+  std::array<std::optional<GaussianProcess>, kOutputDim> gps_;           // exact kind
+  std::array<std::optional<SparseGaussianProcess>, kOutputDim> sparse_;  // sparse kind
 };
 
 struct RockMotionFitResult {
@@ -68,5 +102,19 @@ struct RockMotionFitResult {
 RockMotionFitResult FitRockMotionModel(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                        const FitOptions& options,
                                        const std::function<void(int output, const FitProgress&)>& output_progress = {});
+
+struct SparseRockMotionFitResult {
+  bool ok = false;
+  std::string error;
+  std::array<SparseGpFitResult, kOutputDim> outputs;  // per output: hyperparameters, Z, bound, ...
+  std::unique_ptr<RockMotionModel> model;             // the sparse kind, when ok
+};
+
+// Fits three sparse GPs independently (sparse_training.h), seeds
+// options.fit.seed + j, and conditions the model. Throws as
+// FitSparseGaussianProcess.
+SparseRockMotionFitResult FitSparseRockMotionModel(
+    const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs, const SparseFitOptions& options,
+    const std::function<void(int output, const FitProgress&)>& output_progress = {});
 
 }  // namespace rockex::gp
