@@ -50,6 +50,15 @@ std::string SerializeModel(const RockMotionModel& model, const ModelProvenance& 
     out->set_prior_mean(h.prior_mean);
     out->set_nll(provenance.nll[static_cast<std::size_t>(j)]);
     for (Eigen::Index i = 0; i < n; ++i) out->add_training_outputs(model.training_outputs()(i, j));
+    if (model.kind() == ModelKind::kSparseVariational) {
+      const Eigen::MatrixXd& z = model.sparse_output_gp(j).inducing_inputs();
+      out->set_inducing_size(static_cast<std::uint32_t>(z.rows()));
+      out->mutable_inducing_inputs()->Reserve(static_cast<int>(z.size()));
+      for (Eigen::Index i = 0; i < z.rows(); ++i) {
+        for (int d = 0; d < kInputDim; ++d) out->add_inducing_inputs(z(i, d));
+      }
+      continue;
+    }
     const VarianceCalibration& cal = model.output_gp(j).variance_calibration();
     if (cal.enabled()) {
       for (Eigen::Index i = 0; i < n; ++i) out->add_calibration_scores(cal.scores[i]);
@@ -68,10 +77,12 @@ std::string SerializeModel(const RockMotionModel& model, const ModelProvenance& 
   body.set_created_unix_s(provenance.created_unix_s);
   body.set_tool_version(provenance.tool_version);
   body.set_kernel(kKernelName);
+  const bool sparse = model.kind() == ModelKind::kSparseVariational;
+  if (sparse) body.set_kind(rockex::model::MODEL_KIND_SPARSE_VARIATIONAL);
 
   rockex::model::ModelFile file;
   file.set_magic(kMagic);
-  file.set_format_version(kModelFormatVersion);
+  file.set_format_version(sparse ? kSparseModelFormatVersion : kModelFormatVersion);
   std::string body_bytes;
   if (!body.SerializeToString(&body_bytes)) throw ModelFileError("cannot serialise the model");
   file.set_body_fnv1a64(Fnv1a64(body_bytes));
@@ -105,13 +116,18 @@ LoadedModel ParseModel(std::string_view bytes) {
   Require(file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())),
           "model file is not a rockex model (protobuf parse failed: truncated or corrupt)");
   Require(file.magic() == kMagic, "model file is not a rockex model (bad magic)");
-  Require(file.format_version() == kModelFormatVersion,
+  Require(file.format_version() == kModelFormatVersion || file.format_version() == kSparseModelFormatVersion,
           "model file format version " + std::to_string(file.format_version()) + " is not supported (expected " +
-              std::to_string(kModelFormatVersion) + ")");
+              std::to_string(kModelFormatVersion) + " or " + std::to_string(kSparseModelFormatVersion) + ")");
   Require(Fnv1a64(file.body()) == file.body_fnv1a64(), "model file is corrupt (checksum mismatch)");
   rockex::model::ModelBody body;
   Require(body.ParseFromString(file.body()), "model file is corrupt (body does not parse)");
 
+  Require(body.kind() == rockex::model::MODEL_KIND_EXACT || body.kind() == rockex::model::MODEL_KIND_SPARSE_VARIATIONAL,
+          "model file kind " + std::to_string(static_cast<int>(body.kind())) + " is not supported");
+  const bool sparse = body.kind() == rockex::model::MODEL_KIND_SPARSE_VARIATIONAL;
+  Require(!sparse || file.format_version() >= kSparseModelFormatVersion,
+          "model file of format version 1 says it holds a sparse model (format 1 is exact only)");
   Require(body.kernel() == kKernelName,
           "model file kernel " + util::QuotePrefix(body.kernel()) + " is not supported");
   Require(body.input_dim() == kInputDim, "model file has input_dim " + std::to_string(body.input_dim()) + ", expected 8");
@@ -160,8 +176,30 @@ LoadedModel ParseModel(std::string_view bytes) {
     loaded.input_min[d] = r.min();
     loaded.input_max[d] = r.max();
   }
+  OutputInducingInputs inducing;
+  for (int j = 0; j < kOutputDim && sparse; ++j) {
+    const auto& o = body.outputs(j);
+    const std::string name(kOutputNames[static_cast<std::size_t>(j)]);
+    const auto m = static_cast<Eigen::Index>(o.inducing_size());
+    Require(m >= 1, "model file output " + name + " is sparse but has no inducing inputs");
+    Require(o.inducing_inputs_size() == m * kInputDim,
+            "model file output " + name + " inducing inputs have the wrong size");
+    Require(AllFinite(o.inducing_inputs()), "model file output " + name + " inducing inputs are not finite");
+    Require(o.calibration_scores_size() == 0, "model file output " + name + ": a sparse model has no variance calibration");
+    Eigen::MatrixXd& z = inducing[static_cast<std::size_t>(j)];
+    z.resize(m, kInputDim);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      for (int d = 0; d < kInputDim; ++d) z(i, d) = o.inducing_inputs(static_cast<int>(i * kInputDim + d));
+    }
+  }
+  for (int j = 0; j < kOutputDim && !sparse; ++j) {
+    Require(body.outputs(j).inducing_size() == 0 && body.outputs(j).inducing_inputs_size() == 0,
+            "model file output " + std::string(kOutputNames[static_cast<std::size_t>(j)]) +
+                " is exact but has inducing inputs");
+  }
   std::string error;
-  loaded.model = RockMotionModel::Create(x, y, hyp, &error);
+  loaded.model = sparse ? RockMotionModel::CreateSparse(x, y, hyp, inducing, &error)
+                        : RockMotionModel::Create(x, y, hyp, &error);
   Require(loaded.model != nullptr, "model file covariance does not factorise: " + error);
   int calibrated = 0;
   for (int j = 0; j < kOutputDim; ++j) {

@@ -16,7 +16,10 @@
 
 namespace rockex::gp {
 
+// Format 1 holds an exact model; format 2 either kind (idl/model_file.proto).
+// Exact models are written as 1, sparse ones as 2; both are read.
 inline constexpr std::uint32_t kModelFormatVersion = 1;
+inline constexpr std::uint32_t kSparseModelFormatVersion = 2;
 
 // Any reason a model file cannot be written or used: unreadable, truncated,
 // corrupt (checksum), wrong magic or version, inconsistent sizes, non-finite
@@ -30,11 +33,13 @@ struct ModelProvenance {
   std::string dataset_hash;                   // e.g. rig::Dataset::content_hash
   std::int64_t created_unix_s = 0;
   std::string tool_version;
-  std::array<double, kOutputDim> nll{};       // NLL per output at the fit (nats)
+  // Per output, the fit's objective at its optimum (nats): the NLL for an
+  // exact model, -F (the negative collapsed bound) for a sparse one.
+  std::array<double, kOutputDim> nll{};
 };
 
 struct LoadedModel {
-  std::unique_ptr<RockMotionModel> model;     // never null
+  std::unique_ptr<RockMotionModel> model;     // never null; model->kind() says which kind
   ModelProvenance provenance;
   Eigen::VectorXd input_min, input_max;       // 8 each, training range
   std::uint32_t format_version = 0;

@@ -1,13 +1,18 @@
-// Model file: round trip gives identical predictions; truncated, corrupt,
-// wrong-version and missing files are ModelFileError, never a crash.
+// Model file: round trip gives identical predictions, for both kinds; a
+// format 1 file written before the sparse kind loads as exact and saves
+// back byte for byte; truncated, corrupt, wrong-version, inconsistent and
+// missing files are ModelFileError, never a crash.
 #include "gp/model_file.h"
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "gp/fnv1a.h"
+#include "gp/inducing_inputs.h"
 #include "model_file.pb.h"
 #include "unit/gp/synthetic_data.h"
 
@@ -26,6 +31,19 @@ std::unique_ptr<RockMotionModel> MakeModel() {
   }
   std::string error;
   return RockMotionModel::Create(data.inputs, data.outputs, hs, &error);
+}
+
+std::unique_ptr<RockMotionModel> MakeSparseModel() {
+  const auto data = testing::MakeSyntheticData(50);
+  const std::unique_ptr<RockMotionModel> exact = MakeModel();
+  OutputHyperparameters hs;
+  OutputInducingInputs z;
+  for (int j = 0; j < 3; ++j) {
+    hs[j] = exact->hyperparameters(j);
+    z[j] = ChooseInducingInputs(data.inputs, 6 + j, 3);
+  }
+  std::string error;
+  return RockMotionModel::CreateSparse(data.inputs, data.outputs, hs, z, &error);
 }
 
 ModelProvenance Provenance() {
@@ -93,6 +111,73 @@ TEST(ModelFileTest, RoundTripGivesIdenticalPredictions) {
   }
 }
 
+TEST(ModelFileTest, SparseRoundTripGivesIdenticalPredictions) {
+  const auto model = MakeSparseModel();
+  ASSERT_TRUE(model);
+  const LoadedModel loaded = ParseModel(SerializeModel(*model, Provenance()));
+  EXPECT_EQ(loaded.format_version, kSparseModelFormatVersion);
+  ASSERT_EQ(loaded.model->kind(), ModelKind::kSparseVariational);
+  EXPECT_EQ(loaded.model->training_size(), 50);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(loaded.model->sparse_output_gp(j).inducing_inputs(), model->sparse_output_gp(j).inducing_inputs());
+    EXPECT_EQ(loaded.model->sparse_output_gp(j).bound(), model->sparse_output_gp(j).bound());
+  }
+  const auto query = testing::MakeSyntheticData(9, 42);
+  BatchPrediction a, b;
+  ASSERT_TRUE(model->Predict(query.inputs, true, a).ok);
+  ASSERT_TRUE(loaded.model->Predict(query.inputs, true, b).ok);
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.variance, b.variance);
+  EXPECT_EQ(a.mean_gradient, b.mean_gradient);
+  EXPECT_EQ(a.variance_gradient, b.variance_gradient);
+}
+
+// tests/unit/gp/data/demo_format1.pb: models/demo.pb as main wrote it
+// before the sparse kind existed (format 1, no kind field).
+TEST(ModelFileTest, AFormatOneFileLoadsAsExactAndSavesBackByteForByte) {
+  const char* source = std::getenv("ROCKEX_SOURCE");
+  ASSERT_NE(source, nullptr) << "ROCKEX_SOURCE is set by ctest";
+  const std::string path = std::string(source) + "/tests/unit/gp/data/demo_format1.pb";
+  const LoadedModel loaded = LoadModelFile(path);
+  EXPECT_EQ(loaded.format_version, 1u);
+  EXPECT_EQ(loaded.model->kind(), ModelKind::kExact);
+  EXPECT_GT(loaded.model->training_size(), 0);
+  std::ifstream f(path, std::ios::binary);
+  std::ostringstream original;
+  original << f.rdbuf();
+  EXPECT_EQ(SerializeModel(*loaded.model, loaded.provenance), original.str());
+}
+
+TEST(ModelFileTest, InconsistentSparseBodyIsAnError) {
+  const Sealed sealed(SerializeModel(*MakeSparseModel(), Provenance()));
+  const rockex::model::ModelBody& body = sealed.body;
+  auto reseal = [&](const rockex::model::ModelBody& b) { return sealed.Reseal(b); };
+  rockex::model::ModelBody b = body;
+  b.mutable_outputs(1)->set_inducing_size(8);
+  ExpectError(reseal(b), "inducing inputs have the wrong size");
+  b = body;
+  b.mutable_outputs(0)->set_inducing_inputs(5, std::nan(""));
+  ExpectError(reseal(b), "inducing inputs are not finite");
+  b = body;
+  b.mutable_outputs(2)->set_inducing_size(0);
+  b.mutable_outputs(2)->clear_inducing_inputs();
+  ExpectError(reseal(b), "no inducing inputs");
+  b = body;
+  b.mutable_outputs(2)->add_calibration_scores(1.0);
+  ExpectError(reseal(b), "no variance calibration");
+  b = body;
+  b.set_kind(static_cast<rockex::model::ModelKind>(7));
+  ExpectError(reseal(b), "kind 7 is not supported");
+  b = body;
+  b.set_kind(rockex::model::MODEL_KIND_EXACT);
+  ExpectError(reseal(b), "is exact but has inducing inputs");
+  // A format 1 envelope around a sparse body: older writers never made one.
+  rockex::model::ModelFile f;
+  ASSERT_TRUE(f.ParseFromString(reseal(body)));
+  f.set_format_version(1);
+  ExpectError(f.SerializeAsString(), "format 1 is exact only");
+}
+
 TEST(ModelFileTest, TruncatedFileIsAnError) {
   const std::string bytes = SerializeModel(*MakeModel(), Provenance());
   for (std::size_t len : {std::size_t{0}, std::size_t{1}, std::size_t{10}, bytes.size() / 2, bytes.size() - 1}) {
@@ -116,8 +201,10 @@ TEST(ModelFileTest, FlippedBytesAreAnError) {
 TEST(ModelFileTest, WrongVersionAndMagicAreErrors) {
   rockex::model::ModelFile file;
   ASSERT_TRUE(file.ParseFromString(SerializeModel(*MakeModel(), Provenance())));
-  file.set_format_version(kModelFormatVersion + 1);
-  ExpectError(file.SerializeAsString(), "format version 2 is not supported");
+  file.set_format_version(kSparseModelFormatVersion + 1);
+  ExpectError(file.SerializeAsString(), "format version 3 is not supported");
+  file.set_format_version(0);
+  ExpectError(file.SerializeAsString(), "format version 0 is not supported");
   file.set_format_version(kModelFormatVersion);
   file.set_magic("something else");
   ExpectError(file.SerializeAsString(), "bad magic");

@@ -1,5 +1,8 @@
 // Batched prediction (eq. 8-9): equals a dense-inverse computation, input
-// gradients equal finite differences, bad input is a status.
+// gradients equal finite differences, bad input is a status. The sparse
+// kind behind the same interface: each output is its sparse GP, rows
+// added to the model equal a model created on all rows, and what is
+// only for the other kind throws.
 #include "gp/rock_motion_model.h"
 
 #include <gtest/gtest.h>
@@ -7,6 +10,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "gp/inducing_inputs.h"
 #include "unit/gp/synthetic_data.h"
 
 namespace rockex::gp {
@@ -123,6 +127,77 @@ TEST(RockMotionModelTest, CreateRejectsWrongShapes) {
   OutputHyperparameters bad = Hyps();
   bad[1].noise_variance = 0.0;
   EXPECT_THROW(RockMotionModel::Create(Eigen::MatrixXd::Zero(5, 8), Eigen::MatrixXd::Zero(5, 3), bad, &error),
+               std::invalid_argument);
+}
+
+OutputInducingInputs Inducing(const Eigen::MatrixXd& x) {
+  return {ChooseInducingInputs(x, 20, 1), ChooseInducingInputs(x, 25, 2), ChooseInducingInputs(x, 30, 3)};
+}
+
+TEST(RockMotionModelTest, SparseKindPredictsEachOutputWithItsSparseGp) {
+  Fixture f;
+  std::string error;
+  const auto model = RockMotionModel::CreateSparse(f.train.inputs, f.train.outputs, Hyps(), Inducing(f.train.inputs), &error);
+  ASSERT_TRUE(model) << error;
+  EXPECT_EQ(model->kind(), ModelKind::kSparseVariational);
+  EXPECT_STREQ(ModelKindName(model->kind()), "sparse_variational");
+  EXPECT_EQ(model->training_size(), 80);
+  BatchPrediction p;
+  ASSERT_TRUE(model->Predict(f.query.inputs, true, p).ok);
+  ASSERT_EQ(p.mean_gradient.cols(), 24);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_EQ(model->sparse_output_gp(j).inducing_size(), 20 + 5 * j);
+    GpPrediction g;
+    model->sparse_output_gp(j).Predict(f.query.inputs, true, g);
+    EXPECT_EQ(p.mean.col(j), g.mean);
+    EXPECT_EQ(p.variance.col(j), g.variance);
+    EXPECT_EQ(p.variance_gradient.middleCols(8 * j, 8), g.variance_gradient);
+  }
+  Eigen::MatrixXd x = f.query.inputs;
+  x(0, 0) = std::nan("");
+  EXPECT_FALSE(model->Predict(x, false, p).ok);
+}
+
+TEST(RockMotionModelTest, RowsAddedToASparseModelEqualOneCreatedOnAllRows) {
+  Fixture f;
+  std::string error;
+  const OutputInducingInputs z = Inducing(f.train.inputs);
+  const auto all = RockMotionModel::CreateSparse(f.train.inputs, f.train.outputs, Hyps(), z, &error);
+  auto grown = RockMotionModel::CreateSparse(f.train.inputs.topRows(50), f.train.outputs.topRows(50), Hyps(), z, &error);
+  ASSERT_TRUE(all && grown) << error;
+  grown->AddRows(f.train.inputs.bottomRows(30), f.train.outputs.bottomRows(30));
+  EXPECT_EQ(grown->training_size(), 80);
+  EXPECT_EQ(grown->training_inputs(), f.train.inputs);
+  EXPECT_EQ(grown->training_outputs(), f.train.outputs);
+  BatchPrediction a, b;
+  ASSERT_TRUE(all->Predict(f.query.inputs, false, a).ok);
+  ASSERT_TRUE(grown->Predict(f.query.inputs, false, b).ok);
+  for (int j = 0; j < 3; ++j) {
+    EXPECT_LT((a.mean.col(j) - b.mean.col(j)).cwiseAbs().maxCoeff(), 1e-9 * std::sqrt(Hyps()[j].signal_variance));
+    EXPECT_LT(((a.variance.col(j) - b.variance.col(j)).array() / a.variance.col(j).array()).abs().maxCoeff(), 1e-9);
+  }
+  EXPECT_THROW(grown->AddRows(f.train.inputs.topRows(2), f.train.outputs.topRows(3)), std::invalid_argument);
+  Eigen::MatrixXd bad = f.train.outputs.topRows(2);
+  bad(1, 1) = std::nan("");
+  EXPECT_THROW(grown->AddRows(f.train.inputs.topRows(2), bad), std::invalid_argument);
+  EXPECT_EQ(grown->training_size(), 80);
+}
+
+TEST(RockMotionModelTest, WhatIsForOneKindThrowsOnTheOther) {
+  Fixture f;
+  std::string error;
+  const auto sparse = RockMotionModel::CreateSparse(f.train.inputs, f.train.outputs, Hyps(), Inducing(f.train.inputs), &error);
+  ASSERT_TRUE(sparse);
+  EXPECT_THROW(sparse->output_gp(0), std::logic_error);
+  EXPECT_THROW(sparse->CalibrateVariances(), std::logic_error);
+  EXPECT_FALSE(sparse->variance_calibrated());
+  EXPECT_THROW(f.model->sparse_output_gp(1), std::logic_error);
+  EXPECT_THROW(f.model->AddRows(f.train.inputs.topRows(1), f.train.outputs.topRows(1)), std::logic_error);
+  EXPECT_THROW(sparse->hyperparameters(3), std::out_of_range);
+  EXPECT_GT(sparse->jitter(0), 0.0);  // Kuu's jitter is always there
+  OutputInducingInputs narrow = Inducing(f.train.inputs);
+  narrow[2] = narrow[2].leftCols(7);
+  EXPECT_THROW(RockMotionModel::CreateSparse(f.train.inputs, f.train.outputs, Hyps(), narrow, &error),
                std::invalid_argument);
 }
 
