@@ -1,7 +1,8 @@
 // rockex-cli-requires: rockex_gp rockex_rig rockex_proto
 // `rockex eval`: the paper's model evaluation (section VI.A): NMSE (eq. 23)
 // and NLPD (eq. 24) per output against training-set size over random
-// train/test splits (Fig. 5), and true vs mean rock length (Table I).
+// train/test splits (Fig. 5), and true vs mean rock length (Table I). With
+// --sparse, sparse models on the same splits beside the exact one.
 #include <algorithm>
 #include <array>
 #include <chrono>
@@ -35,6 +36,8 @@ struct EvalArgs {
   int restarts = 1;
   int max_evaluations = 200;
   int table_size = 0;
+  bool by_episode = false;  // test rows are whole episodes (at least test_size rows), not random rows
+  std::vector<int> sparse;  // M of the sparse models compared with the exact one on each split
 };
 
 // Running mean and standard deviation.
@@ -52,14 +55,12 @@ struct Metrics {
   std::array<Stat, kOutputDim> nmse, nlpd;
 };
 
-// Fits on (xtr, ytr) and scores on (xte, yte); adds one value per output.
-void Score(const Eigen::MatrixXd& xtr, const Eigen::MatrixXd& ytr, const Eigen::MatrixXd& xte,
-           const Eigen::MatrixXd& yte, const rockex::gp::FitOptions& options, Metrics& m) {
+// Scores a fitted model on (xte, yte); adds one value per output.
+void ScoreModel(const rockex::gp::RockMotionModel& model, const Eigen::MatrixXd& ytr, const Eigen::MatrixXd& xte,
+                const Eigen::MatrixXd& yte, Metrics& m) {
   using namespace rockex::gp;
-  const RockMotionFitResult fit = FitRockMotionModel(xtr, ytr, options);
-  if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
   BatchPrediction p;
-  const PredictStatus s = fit.model->PredictBatch(xte, false, p);
+  const PredictStatus s = model.PredictBatch(xte, false, p);
   if (!s.ok) throw std::runtime_error("prediction failed: " + s.error);
   for (int j = 0; j < kOutputDim; ++j) {
     m.nmse[static_cast<std::size_t>(j)].values.push_back(
@@ -67,6 +68,25 @@ void Score(const Eigen::MatrixXd& xtr, const Eigen::MatrixXd& ytr, const Eigen::
     m.nlpd[static_cast<std::size_t>(j)].values.push_back(
         NegativeLogPredictiveDensity(yte.col(j), p.mean.col(j), p.variance.col(j)));
   }
+}
+
+// Fits on (xtr, ytr) and scores on (xte, yte); adds one value per output.
+void Score(const Eigen::MatrixXd& xtr, const Eigen::MatrixXd& ytr, const Eigen::MatrixXd& xte,
+           const Eigen::MatrixXd& yte, const rockex::gp::FitOptions& options, Metrics& m) {
+  const rockex::gp::RockMotionFitResult fit = rockex::gp::FitRockMotionModel(xtr, ytr, options);
+  if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
+  ScoreModel(*fit.model, ytr, xte, yte, m);
+}
+
+// The same with a sparse model of M inducing inputs per output.
+void ScoreSparse(const Eigen::MatrixXd& xtr, const Eigen::MatrixXd& ytr, const Eigen::MatrixXd& xte,
+                 const Eigen::MatrixXd& yte, const rockex::gp::FitOptions& options, int m_inducing, Metrics& m) {
+  rockex::gp::SparseFitOptions o;
+  o.fit = options;
+  o.inducing_size = std::min<Eigen::Index>(m_inducing, xtr.rows());
+  const rockex::gp::SparseRockMotionFitResult fit = rockex::gp::FitSparseRockMotionModel(xtr, ytr, o);
+  if (!fit.ok) throw std::runtime_error("sparse training failed: " + fit.error);
+  ScoreModel(*fit.model, ytr, xte, yte, m);
 }
 
 void DrawPlots(const fs::path& out) { rockex::cli::RunPlotScript("eval", "eval_plots.py", {out.string()}); }
@@ -88,6 +108,9 @@ int RunEval(EvalArgs a) {
                 << "\n";
     }
   }
+  if (a.by_episode && !data.has_episodes()) {
+    throw std::runtime_error("--by-episode needs a dataset with episode,rock_id columns");
+  }
   if (sizes.empty()) throw std::runtime_error("no training size fits the dataset (" + std::to_string(n) + " rows)");
   const int table_size = a.table_size > 0 ? a.table_size : sizes.back();
   if (table_size + a.test_size > n) {
@@ -103,6 +126,8 @@ int RunEval(EvalArgs a) {
   fs::create_directories(a.out);
 
   std::vector<Metrics> curve(sizes.size());
+  // sparse_curve[k][i]: size k, M = a.sparse[i], on the same splits as curve[k].
+  std::vector<std::vector<Metrics>> sparse_curve(sizes.size(), std::vector<Metrics>(a.sparse.size()));
   Metrics mean_length;  // at table_size, lambda_r replaced by its training mean
   Metrics true_length;
   std::mt19937_64 rng(a.seed);
@@ -113,12 +138,44 @@ int RunEval(EvalArgs a) {
     for (int r = 0; r < a.repeats; ++r) {
       std::iota(idx.begin(), idx.end(), 0);
       std::shuffle(idx.begin(), idx.end(), rng);
-      const std::vector<Eigen::Index> test(idx.begin(), idx.begin() + a.test_size);
-      const std::vector<Eigen::Index> train(idx.begin() + a.test_size, idx.begin() + a.test_size + s);
+      std::size_t test_rows = static_cast<std::size_t>(a.test_size);
+      if (a.by_episode) {
+        // Episodes in a random order; test rows are the first episodes' rows up to at least test_size.
+        std::vector<std::int64_t> episodes(data.episode);
+        std::sort(episodes.begin(), episodes.end());
+        episodes.erase(std::unique(episodes.begin(), episodes.end()), episodes.end());
+        std::shuffle(episodes.begin(), episodes.end(), rng);
+        std::vector<char> in_test(static_cast<std::size_t>(n), 0);
+        test_rows = 0;
+        for (std::size_t e = 0; e < episodes.size() && test_rows < static_cast<std::size_t>(a.test_size); ++e) {
+          for (Eigen::Index i = 0; i < n; ++i) {
+            if (data.episode[static_cast<std::size_t>(i)] == episodes[e]) {
+              in_test[static_cast<std::size_t>(i)] = 1;
+              ++test_rows;
+            }
+          }
+        }
+        std::stable_partition(idx.begin(), idx.end(), [&](Eigen::Index i) { return in_test[static_cast<std::size_t>(i)] != 0; });
+        if (test_rows + static_cast<std::size_t>(s) > static_cast<std::size_t>(n)) {
+          throw std::runtime_error("eval: an episode split left " + std::to_string(n - static_cast<Eigen::Index>(test_rows)) +
+                                   " training rows, fewer than the training size " + std::to_string(s));
+        }
+      }
+      const auto test_end = idx.begin() + static_cast<std::ptrdiff_t>(test_rows);
+      const std::vector<Eigen::Index> test(idx.begin(), test_end);
+      const std::vector<Eigen::Index> train(test_end, test_end + s);
       Eigen::MatrixXd xtr = data.inputs(train, Eigen::all), ytr = data.outputs(train, Eigen::all);
       Eigen::MatrixXd xte = data.inputs(test, Eigen::all), yte = data.outputs(test, Eigen::all);
       options.seed = a.seed + static_cast<std::uint64_t>(1000 * k + static_cast<std::size_t>(r));
       Score(xtr, ytr, xte, yte, options, curve[k]);
+      for (std::size_t i = 0; i < a.sparse.size(); ++i) {
+        ScoreSparse(xtr, ytr, xte, yte, options, a.sparse[i], sparse_curve[k][i]);
+        std::fprintf(stderr, "eval: size %d repeat %d/%d sparse M=%d: NMSE %.3g %.3g %.3g  NLPD %.3g %.3g %.3g\n", s,
+                     r + 1, a.repeats, a.sparse[i], sparse_curve[k][i].nmse[0].values.back(),
+                     sparse_curve[k][i].nmse[1].values.back(), sparse_curve[k][i].nmse[2].values.back(),
+                     sparse_curve[k][i].nlpd[0].values.back(), sparse_curve[k][i].nlpd[1].values.back(),
+                     sparse_curve[k][i].nlpd[2].values.back());
+      }
       if (s == table_size) {
         for (int j = 0; j < kOutputDim; ++j) {
           true_length.nmse[static_cast<std::size_t>(j)].values.push_back(curve[k].nmse[static_cast<std::size_t>(j)].values.back());
@@ -153,6 +210,39 @@ int RunEval(EvalArgs a) {
       }
     }
     if (!f) throw std::runtime_error("cannot write " + a.out + "/learning_curve.csv");
+  }
+  if (!a.sparse.empty()) {
+    // Paired over the splits: NLPD difference (sparse - exact, nats per point) and NMSE ratio (sparse / exact).
+    std::ofstream f(a.out + "/sparse_vs_exact.csv");
+    f << "train_size,output,inducing_size,nmse_exact,nmse_sparse,nmse_ratio_mean,nlpd_exact,nlpd_sparse,"
+         "nlpd_diff_mean,nlpd_diff_std,repeats,test_size\n";
+    std::printf("sparse vs exact, same splits (%d repeats, %d test points): NMSE ratio sparse/exact, NLPD sparse - exact\n"
+                "%6s %6s %-8s %10s %10s %10s %10s\n",
+                a.repeats, a.test_size, "N", "M", "output", "NMSE exact", "NMSE ratio", "NLPD exact", "NLPD diff");
+    for (std::size_t k = 0; k < sizes.size(); ++k) {
+      for (std::size_t i = 0; i < a.sparse.size(); ++i) {
+        for (int j = 0; j < kOutputDim; ++j) {
+          const auto jj = static_cast<std::size_t>(j);
+          const Metrics& e = curve[k];
+          const Metrics& sp = sparse_curve[k][i];
+          Stat ratio, diff;
+          for (std::size_t r = 0; r < e.nmse[jj].values.size(); ++r) {
+            ratio.values.push_back(sp.nmse[jj].values[r] / e.nmse[jj].values[r]);
+            diff.values.push_back(sp.nlpd[jj].values[r] - e.nlpd[jj].values[r]);
+          }
+          char line[320];
+          std::snprintf(line, sizeof line, "%d,%s,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%d,%d\n", sizes[k],
+                        std::string(gp::kOutputNames[jj]).c_str(), a.sparse[i], e.nmse[jj].mean(), sp.nmse[jj].mean(),
+                        ratio.mean(), e.nlpd[jj].mean(), sp.nlpd[jj].mean(), diff.mean(), diff.std_dev(), a.repeats,
+                        a.test_size);
+          f << line;
+          std::printf("%6d %6d %-8s %10.4g %10.4g %10.4g %+10.4g\n", sizes[k], a.sparse[i],
+                      std::string(gp::kOutputNames[jj]).c_str(), e.nmse[jj].mean(), ratio.mean(), e.nlpd[jj].mean(),
+                      diff.mean());
+        }
+      }
+    }
+    if (!f) throw std::runtime_error("cannot write " + a.out + "/sparse_vs_exact.csv");
   }
   {
     std::ofstream f(a.out + "/rock_length_effect.csv");
@@ -202,6 +292,13 @@ const rockex::cli::Registrar kEval{
       sub.add_option("--max-evaluations", args->max_evaluations, "NLL evaluations per restart")
           ->check(CLI::Range(1, 100000))
           ->capture_default_str();
+      sub.add_flag("--by-episode", args->by_episode,
+                   "test on whole episodes (at least --test-size rows), train on rows of the other episodes");
+      sub.add_option("--sparse", args->sparse,
+                     "also fit sparse models with these M (comma separated; capped at the training size) on the same "
+                     "splits and write sparse_vs_exact.csv")
+          ->delimiter(',')
+          ->check(CLI::Range(1, 100000));
       sub.add_option("--table-size", args->table_size, "training size for the rock-length table (default: the largest)")
           ->check(CLI::Range(0, 1000000));
       return [args] { return RunEval(*args); };

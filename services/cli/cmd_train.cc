@@ -1,7 +1,8 @@
 // rockex-cli-requires: rockex_gp rockex_rig rockex_proto
-// `rockex train`: fit the three-output GP rock-motion model to a dataset CSV
-// and write the model file.
+// `rockex train`: fit the three-output GP rock-motion model (exact, or
+// sparse with --sparse) to a dataset CSV and write the model file.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -13,6 +14,7 @@
 #include "gp/model_file.h"
 #include "gp/rock_motion_model.h"
 #include "rig/dataset.h"
+#include "util/cli.h"
 
 namespace {
 
@@ -24,6 +26,7 @@ struct TrainArgs {
   int max_points = 0;
   int max_evaluations = 200;
   bool calibrate_variance = false;
+  long sparse = -1;  // -1: exact; 0: sparse with M = gp::DefaultInducingSize(N); M > 0: sparse with M
 };
 
 int RunTrain(const TrainArgs& a) {
@@ -48,12 +51,15 @@ int RunTrain(const TrainArgs& a) {
   options.seed = a.seed;
   options.max_evaluations = a.max_evaluations;
   auto t0 = std::chrono::steady_clock::now();
-  auto progress = [&t0](int output, const gp::FitProgress& p) {
+  const bool sparse = a.sparse >= 0;
+  const char* objective_name = sparse ? "-bound" : "NLL";  // what the fit minimises
+  auto progress = [&t0, objective_name](int output, const gp::FitProgress& p) {
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     char line[256];
     if (p.ok) {
-      std::snprintf(line, sizeof line, "train: %-8s restart %d/%d: NLL %.6g (best %.6g), %d evaluations, %.1f s",
+      std::snprintf(line, sizeof line, "train: %-8s restart %d/%d: %s %.6g (best %.6g), %d evaluations, %.1f s",
                     std::string(gp::kOutputNames[static_cast<std::size_t>(output)]).c_str(), p.restart + 1, p.restarts,
+                    objective_name,
                     p.nll, p.best_nll, p.evaluations, s);
     } else {
       std::snprintf(line, sizeof line, "train: %-8s restart %d/%d: failed (covariance not factorisable), %.1f s",
@@ -62,11 +68,32 @@ int RunTrain(const TrainArgs& a) {
     }
     std::cerr << line << "\n";
   };
-  const gp::RockMotionFitResult fit = gp::FitRockMotionModel(x, y, options, progress);
-  if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
+  if (sparse && a.calibrate_variance) throw std::runtime_error("--calibrate-variance is for exact models, not --sparse");
+  std::unique_ptr<gp::RockMotionModel> model;
+  std::array<double, gp::kOutputDim> objective{};  // NLL (exact) or -F (sparse) per output
+  if (sparse) {
+    gp::SparseFitOptions sparse_options;
+    sparse_options.fit = options;
+    sparse_options.inducing_size = a.sparse > 0 ? a.sparse : gp::DefaultInducingSize(x.rows());
+    if (sparse_options.inducing_size > x.rows()) {
+      throw std::runtime_error("--sparse " + std::to_string(sparse_options.inducing_size) + " is more inducing inputs than the " +
+                               std::to_string(x.rows()) + " training rows");
+    }
+    std::cerr << "train: sparse variational GP, M = " << sparse_options.inducing_size << " inducing inputs per output"
+              << (a.sparse == 0 ? " (chosen from N)" : "") << "\n";
+    gp::SparseRockMotionFitResult fit = gp::FitSparseRockMotionModel(x, y, sparse_options, progress);
+    if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
+    model = std::move(fit.model);
+    for (int j = 0; j < gp::kOutputDim; ++j) objective[static_cast<std::size_t>(j)] = -fit.outputs[static_cast<std::size_t>(j)].bound;
+  } else {
+    gp::RockMotionFitResult fit = gp::FitRockMotionModel(x, y, options, progress);
+    if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
+    model = std::move(fit.model);
+    for (int j = 0; j < gp::kOutputDim; ++j) objective[static_cast<std::size_t>(j)] = fit.outputs[static_cast<std::size_t>(j)].nll;
+  }
   if (a.calibrate_variance) {
     std::cerr << "train: fitting the local variance calibration (leave-one-out residuals)\n";
-    const auto fits = fit.model->CalibrateVariances();
+    const auto fits = model->CalibrateVariances();
     for (int j = 0; j < gp::kOutputDim; ++j) {
       const auto& f = fits[static_cast<std::size_t>(j)];
       const Eigen::VectorXd& z2 = f.calibration.scores;
@@ -83,17 +110,22 @@ int RunTrain(const TrainArgs& a) {
   provenance.dataset_hash = data.content_hash;
   provenance.created_unix_s = static_cast<std::int64_t>(std::time(nullptr));
   provenance.tool_version = ROCKEX_VERSION;
-  for (int j = 0; j < gp::kOutputDim; ++j) provenance.nll[static_cast<std::size_t>(j)] = fit.outputs[static_cast<std::size_t>(j)].nll;
-  gp::SaveModelFile(a.out, *fit.model, provenance);
+  provenance.nll = objective;
+  gp::SaveModelFile(a.out, *model, provenance);
 
   std::printf("trained on %lld points in %.1f s; model written to %s\n", static_cast<long long>(x.rows()), seconds,
               a.out.c_str());
   for (int j = 0; j < gp::kOutputDim; ++j) {
-    const auto& r = fit.outputs[static_cast<std::size_t>(j)];
-    const auto& h = r.hyperparameters;
-    std::printf("%-8s NLL %.6g  signal_variance %.6g  noise_variance %.6g  prior_mean %.6g\n",
-                std::string(gp::kOutputNames[static_cast<std::size_t>(j)]).c_str(), r.nll, h.signal_variance,
-                h.noise_variance, h.prior_mean);
+    const auto& h = model->hyperparameters(j);
+    const std::string name(gp::kOutputNames[static_cast<std::size_t>(j)]);
+    if (sparse) {
+      std::printf("%-8s M %lld  bound %.6g  signal_variance %.6g  noise_variance %.6g  prior_mean %.6g\n", name.c_str(),
+                  static_cast<long long>(model->sparse_output_gp(j).inducing_size()),
+                  -objective[static_cast<std::size_t>(j)], h.signal_variance, h.noise_variance, h.prior_mean);
+    } else {
+      std::printf("%-8s NLL %.6g  signal_variance %.6g  noise_variance %.6g  prior_mean %.6g\n", name.c_str(),
+                  objective[static_cast<std::size_t>(j)], h.signal_variance, h.noise_variance, h.prior_mean);
+    }
     std::printf("         length scales:");
     for (int d = 0; d < gp::kInputDim; ++d) {
       std::printf(" %s=%.4g", std::string(gp::kInputNames[static_cast<std::size_t>(d)]).c_str(), h.length_scales[d]);
@@ -119,7 +151,13 @@ const rockex::cli::Registrar kTrain{
       sub.add_flag("--calibrate-variance", args->calibrate_variance,
                    "scale the predictive variance by the local mean of the squared standardised leave-one-out "
                    "residuals (a heteroscedastic correction; the mean is unchanged)");
-      sub.add_option("--max-evaluations", args->max_evaluations, "NLL evaluations per restart")
+      sub.add_option("--sparse", args->sparse,
+                     "fit a sparse variational GP with M inducing inputs per output (Titsias' collapsed bound); "
+                     "--sparse alone or --sparse 0: M from N (N/8 within [64, 256])")
+          ->expected(0, 1)
+          ->default_str("0")
+          ->check(rockex::util::NonNegative());
+      sub.add_option("--max-evaluations", args->max_evaluations, "objective evaluations per restart")
           ->check(CLI::Range(1, 100000))
           ->capture_default_str();
       return [args] { return RunTrain(*args); };
