@@ -182,6 +182,9 @@ LoadedModel ParseModel(std::string_view bytes) {
     const std::string name(kOutputNames[static_cast<std::size_t>(j)]);
     const auto m = static_cast<Eigen::Index>(o.inducing_size());
     Require(m >= 1, "model file output " + name + " is sparse but has no inducing inputs");
+    // Also bounds Kuu (M^2 doubles) by what an exact model of the same rows would need.
+    Require(m <= n, "model file output " + name + " has " + std::to_string(m) + " inducing inputs, more than its " +
+                        std::to_string(n) + " training rows");
     Require(o.inducing_inputs_size() == m * kInputDim,
             "model file output " + name + " inducing inputs have the wrong size");
     Require(AllFinite(o.inducing_inputs()), "model file output " + name + " inducing inputs are not finite");

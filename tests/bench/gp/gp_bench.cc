@@ -1,7 +1,10 @@
 // GP benchmarks: NLL+gradient evaluation (reused workspace, one-shot, value
 // only) and training time per output vs N,
 // batched prediction (mean + variance, 3 outputs) vs batch size, with the
-// point-by-point prediction as the in-run baseline.
+// point-by-point prediction as the in-run baseline; the sparse GP (issue 19)
+// beside the exact one in the same run: bound+gradient vs NLL+gradient per
+// evaluation, training one output, prediction of 11 points (3 outputs) and
+// adding rows vs a refit.
 //   gp_bench [benchmark flags]
 //   gp_bench --write_data=DIR   writes the synthetic datasets (synthetic_<N>.csv,
 //                               query_11.csv) for sklearn_baseline.py and exits
@@ -13,7 +16,10 @@
 #include <memory>
 #include <string>
 
+#include "gp/collapsed_bound.h"
+#include "gp/inducing_inputs.h"
 #include "gp/marginal_likelihood.h"
+#include "gp/sparse_training.h"
 #include "gp/rock_motion_model.h"
 #include "gp/training.h"
 #include "rig/dataset.h"
@@ -190,6 +196,131 @@ void BM_PredictBatchWithGradient(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_PredictBatchWithGradient)->Arg(1000)->Unit(benchmark::kMicrosecond);
+
+// --- sparse (issue 19); each has its exact counterpart above ---
+
+// k-means++ inducing inputs of Data(n) (fixed seed), in raw units.
+const Eigen::MatrixXd& Inducing(int n, int m) {
+  static std::map<std::pair<int, int>, Eigen::MatrixXd> cache;
+  auto it = cache.find({n, m});
+  if (it == cache.end()) it = cache.emplace(std::make_pair(n, m), ChooseInducingInputs(Data(n).inputs, m, 3)).first;
+  return it->second;
+}
+
+const RockMotionModel& SparseModel(int n, int m) {
+  static std::map<std::pair<int, int>, std::unique_ptr<RockMotionModel>> cache;
+  auto it = cache.find({n, m});
+  if (it == cache.end()) {
+    std::string error;
+    const Eigen::MatrixXd& z = Inducing(n, m);
+    it = cache.emplace(std::make_pair(n, m), RockMotionModel::CreateSparse(Data(n).inputs, Data(n).outputs,
+                                                                           TypicalHyperparameters(), {z, z, z}, &error))
+             .first;
+  }
+  return *it->second;
+}
+
+// Baseline: BM_NllWithGradient at the same N.
+void BM_SparseBoundWithGradient(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int m = static_cast<int>(state.range(1));
+  const auto& d = Data(n);
+  const Eigen::VectorXd y = d.outputs.col(0);
+  CollapsedBoundEvaluator evaluator(d.inputs, y);
+  for (auto _ : state) {
+    BoundResult r = evaluator.Evaluate(TypicalHyperparameters()[0], Inducing(n, m), true);
+    benchmark::DoNotOptimize(r.inducing_gradient.data());
+  }
+}
+BENCHMARK(BM_SparseBoundWithGradient)
+    ->ArgsProduct({{1000, 2000}, {128, 256}})
+    ->Args({20000, 256})
+    ->Unit(benchmark::kMillisecond);
+
+// Baseline: BM_TrainOneOutput (same output, start and evaluation budget).
+void BM_SparseTrainOneOutput(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const auto& d = Data(n);
+  const Eigen::VectorXd y = d.outputs.col(0);
+  SparseFitOptions o;
+  o.fit.restarts = 1;
+  o.fit.max_evaluations = 100;
+  o.inducing_size = state.range(1);
+  SparseGpFitResult r;
+  for (auto _ : state) {
+    r = FitSparseGaussianProcess(d.inputs, y, o);
+  }
+  state.counters["neg_bound"] = -r.bound;
+  state.counters["neg_bound_per_point"] = -r.bound / n;
+  state.counters["evaluations"] = r.evaluations;
+}
+BENCHMARK(BM_SparseTrainOneOutput)
+    ->ArgsProduct({{1000, 2000}, {128, 256}})
+    ->Iterations(1)
+    ->Unit(benchmark::kMillisecond);
+
+// Baseline: BM_PredictBatch/N/11 (exact, mean + variance, 3 outputs).
+void BM_SparsePredictBatch(benchmark::State& state) {
+  const RockMotionModel& model = SparseModel(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const Eigen::MatrixXd& q = Queries(11).inputs;
+  BatchPrediction p;
+  for (auto _ : state) {
+    const PredictStatus s = model.PredictBatch(q, false, p);
+    benchmark::DoNotOptimize(p.variance.data());
+    if (!s.ok) state.SkipWithError(s.error.c_str());
+  }
+  state.SetItemsProcessed(state.iterations() * 11);
+}
+BENCHMARK(BM_SparsePredictBatch)->ArgsProduct({{1000, 2000}, {128, 256}})->Unit(benchmark::kMicrosecond);
+
+// Baseline: BM_PredictBatchWithGradient/1000.
+void BM_SparsePredictBatchWithGradient(benchmark::State& state) {
+  const RockMotionModel& model = SparseModel(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
+  const Eigen::MatrixXd& q = Queries(11).inputs;
+  BatchPrediction p;
+  for (auto _ : state) {
+    model.PredictBatch(q, true, p);
+    benchmark::DoNotOptimize(p.variance_gradient.data());
+  }
+}
+BENCHMARK(BM_SparsePredictBatchWithGradient)->Args({1000, 256})->Unit(benchmark::kMicrosecond);
+
+// K rows added to a sparse model of N rows (one output), against its
+// baseline BM_SparseRefit: conditioning on all N + K rows from scratch.
+void BM_SparseAddRows(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int m = static_cast<int>(state.range(1));
+  const int k = static_cast<int>(state.range(2));
+  const auto& d = Data(n + k);
+  std::string error;
+  const auto base = SparseGaussianProcess::Create(d.inputs.topRows(n), d.outputs.col(0).head(n), Inducing(n, m),
+                                                  TypicalHyperparameters()[0], &error);
+  const Eigen::MatrixXd rows = d.inputs.bottomRows(k);
+  const Eigen::VectorXd y = d.outputs.col(0).tail(k);
+  for (auto _ : state) {
+    state.PauseTiming();
+    SparseGaussianProcess gp = *base;
+    state.ResumeTiming();
+    gp.AddRows(rows, y);
+    benchmark::DoNotOptimize(&gp);
+  }
+}
+BENCHMARK(BM_SparseAddRows)->Args({1000, 256, 1})->Args({1000, 256, 10})->Args({20000, 256, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+void BM_SparseRefit(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  const int m = static_cast<int>(state.range(1));
+  const int k = static_cast<int>(state.range(2));
+  const auto& d = Data(n + k);
+  const Eigen::VectorXd y = d.outputs.col(0);
+  for (auto _ : state) {
+    std::string error;
+    auto gp = SparseGaussianProcess::Create(d.inputs, y, Inducing(n, m), TypicalHyperparameters()[0], &error);
+    benchmark::DoNotOptimize(&gp);
+  }
+}
+BENCHMARK(BM_SparseRefit)->Args({1000, 256, 1})->Args({20000, 256, 1})->Unit(benchmark::kMicrosecond);
 
 int WriteData(const std::string& dir) {
   for (int n : {250, 500, 1000, 2000, 5000}) {

@@ -1,7 +1,8 @@
 // The model server in its own process: 3 concurrent client processes get
 // exactly what offline `rockex predict` computes; malformed requests get an
 // error reply and the server keeps serving; a hot swap (rpc and SIGHUP)
-// changes the model without a failed request.
+// changes the model without a failed request, also between an exact and a
+// sparse model (issue 19).
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -32,6 +33,8 @@ class ModelServerTest : public ::testing::Test {
     Train(dir_ / "d2.csv", dir_ / "m2.pb");
     Run({"train", "--data", (dir_ / "d1.csv").string(), "--out", (dir_ / "m1c.pb").string(), "--restarts", "1",
          "--calibrate-variance"});
+    Run({"train", "--data", (dir_ / "d1.csv").string(), "--out", (dir_ / "m1s.pb").string(), "--restarts", "1",
+         "--sparse", "32"});
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
 
@@ -138,6 +141,46 @@ TEST_F(ModelServerTest, ACalibratedModelIsServedExactlyAsOffline) {
   EXPECT_EQ(j["mean"].get<std::vector<double>>(), mean);
   EXPECT_EQ(j["variance"].get<std::vector<double>>(), var);
   EXPECT_EQ(client.Wait(10s), 0);
+}
+
+TEST_F(ModelServerTest, ASparseModelIsServedExactlyAsOffline) {
+  const auto [mean, var] = Offline(dir_ / "m1s.pb");
+  const auto [exact_mean, exact_var] = Offline(dir_ / "m1.pb");
+  EXPECT_NE(mean, exact_mean);  // really another model
+  auto server = Server(dir_ / "m1s.pb", "ms-sparse");
+  Process client(Peer({"predict", "--input", (dir_ / "x.csv").string(), "--repeat", "5"}));
+  auto line = client.ReadLine(60s);
+  ASSERT_TRUE(line.has_value());
+  auto j = json::parse(*line);
+  ASSERT_TRUE(j["ok"].get<bool>()) << *line;
+  EXPECT_TRUE(j["identical"].get<bool>());
+  EXPECT_EQ(j["mean"].get<std::vector<double>>(), mean);
+  EXPECT_EQ(j["variance"].get<std::vector<double>>(), var);
+  EXPECT_EQ(client.Wait(10s), 0);
+}
+
+// Exact -> sparse -> exact under load: no request fails, and afterwards the
+// server answers with the exact model's prediction.
+TEST_F(ModelServerTest, HotSwapBetweenExactAndSparseLosesNoRequest) {
+  const auto exact = Offline(dir_ / "m1.pb");
+  auto server = Server(dir_ / "m1.pb", "ms-kinds");
+  Process hammer(Peer({"hammer", "--input", (dir_ / "x.csv").string(), "--seconds", "5"}));
+  ASSERT_TRUE(hammer.WaitFor("hammering", 30s));
+  for (const char* model : {"m1s.pb", "m1.pb"}) {
+    std::this_thread::sleep_for(500ms);
+    Process reload(Peer({"reload", "--path", (dir_ / model).string()}));
+    auto line = reload.ReadLine(30s);
+    ASSERT_TRUE(line.has_value());
+    EXPECT_EQ(json::parse(*line)["status"], 0) << model << ": " << *line;
+  }
+  auto line = hammer.ReadLine(60s);
+  ASSERT_TRUE(line.has_value());
+  auto j = json::parse(*line);
+  EXPECT_EQ(j["failed"], 0) << *line;
+  EXPECT_EQ(j["versions"].get<std::vector<int>>(), (std::vector<int>{1, 2, 3})) << *line;
+  Process client(Peer({"predict", "--input", (dir_ / "x.csv").string()}));
+  auto p = json::parse(client.ReadLine(60s).value_or("{}"));
+  EXPECT_EQ(p["mean"].get<std::vector<double>>(), exact.first);
 }
 
 TEST_F(ModelServerTest, MalformedRequestsGetReasonsAndServerKeepsServing) {

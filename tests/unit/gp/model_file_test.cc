@@ -163,6 +163,10 @@ TEST(ModelFileTest, InconsistentSparseBodyIsAnError) {
   b.mutable_outputs(2)->clear_inducing_inputs();
   ExpectError(reseal(b), "no inducing inputs");
   b = body;
+  b.mutable_outputs(1)->set_inducing_size(51);
+  for (int k = 0; k < (51 - 7) * 8; ++k) b.mutable_outputs(1)->add_inducing_inputs(0.01 * k);
+  ExpectError(reseal(b), "51 inducing inputs, more than its 50 training rows");
+  b = body;
   b.mutable_outputs(2)->add_calibration_scores(1.0);
   ExpectError(reseal(b), "no variance calibration");
   b = body;
