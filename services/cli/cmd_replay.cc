@@ -70,12 +70,23 @@ int RunReplay(const ReplayOptions& o, const util::CommonOptions& common) {
       return util::kUsageError;
     }
   }
-  // Give readers a moment to match so the first samples are not lost.
+  // Give readers a moment to match so the first samples are not lost: every
+  // reader, not only the first (a recorder and an estimator both read
+  // RockPose; the writer that stopped waiting at the estimator's match lost
+  // the recorder the first samples). Each writer waits for a match, then
+  // until its matched count has not changed for 0.5 s (discovery settled),
+  // all within --wait-readers-s.
   const auto match_deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_readers_s);
   for (auto& [id, w] : writers) {
+    uint32_t count = 0;
+    auto changed = std::chrono::steady_clock::now();
     while (std::chrono::steady_clock::now() < match_deadline) {
       dds_publication_matched_status_t st{};
-      if (dds_get_publication_matched_status(w->get(), &st) == DDS_RETCODE_OK && st.current_count > 0) break;
+      if (dds_get_publication_matched_status(w->get(), &st) == DDS_RETCODE_OK && st.current_count != count) {
+        count = st.current_count;
+        changed = std::chrono::steady_clock::now();
+      }
+      if (count > 0 && std::chrono::steady_clock::now() - changed >= std::chrono::milliseconds(500)) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   }

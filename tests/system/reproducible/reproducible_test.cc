@@ -101,8 +101,8 @@ class Reproducible : public ::testing::Test {
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
-  static void TearDownTestSuite() {
-    if (!::testing::Test::HasFailure()) fs::remove_all(dir_);
+  static void TearDownTestSuite() {  // kept when a test failed, to look at
+    if (::testing::UnitTest::GetInstance()->failed_test_count() == 0) fs::remove_all(dir_);
   }
   std::vector<std::string> Rockex(std::vector<std::string> args, const std::string& rig) const {
     std::vector<std::string> argv = {test::BinPath("rockex"), "--domain", std::to_string(test::TestDomain()),
@@ -183,9 +183,10 @@ TEST_F(Reproducible, C_CampaignsUnderLoadGiveTheSameTrialsAndTrajectories) {
       CpuLoad load;
       Campaign(b, controller, 2);
     }
-    const auto ta = CsvWithout(dir_ / a / "trials.csv", {"wall_s"});
+    // Each run is its own rig (its name in the rig column).
+    const auto ta = CsvWithout(dir_ / a / "trials.csv", {"wall_s", "rig"});
     ASSERT_EQ(ta.size(), 3u) << "header and 2 trials";
-    EXPECT_EQ(ta, CsvWithout(dir_ / b / "trials.csv", {"wall_s"})) << controller;
+    EXPECT_EQ(ta, CsvWithout(dir_ / b / "trials.csv", {"wall_s", "rig"})) << controller;
     const std::string ja = ReadFile(dir_ / a / "trajectories.csv");
     EXPECT_GT(std::count(ja.begin(), ja.end(), '\n'), 20) << controller;
     EXPECT_EQ(ja, ReadFile(dir_ / b / "trajectories.csv")) << controller;
