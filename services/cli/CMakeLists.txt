@@ -32,6 +32,6 @@ set(_engine)
 if(TARGET rockex_dds AND TARGET rockex_campaign)
   list(APPEND _engine campaign_runner.cc)  # the campaign engine of `campaign`, `reproduce` and `learn`
 endif()
-rockex_executable(NAME rockex SOURCES main.cc rig_stack.cc plot_script.cc ${_engine} ${_cmds} DEPS ${_libs})
+rockex_executable(NAME rockex SOURCES main.cc rig_stack.cc plot_script.cc run_self.cc ${_engine} ${_cmds} DEPS ${_libs})
 target_compile_definitions(rockex PRIVATE ROCKEX_VERSION="${PROJECT_VERSION}")
 target_include_directories(rockex PRIVATE ${CMAKE_SOURCE_DIR}/services)

@@ -25,10 +25,10 @@
 #include "cli/campaign_runner.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
+#include "cli/run_self.h"
 #include "dds/waitset.h"
 #include "gp/model_file.h"
 #include "rig/dataset.h"
-#include "util/process.h"
 
 namespace {
 using namespace rockex;
@@ -50,19 +50,6 @@ struct LearnOptions {
   cli::CampaignConfig run;
 };
 
-// Runs `rockex ARGS...` (this binary) to its end, its stdout shown indented; its exit code.
-int RunRockex(const std::vector<std::string>& args, const fs::path& stderr_path) {
-  std::vector<std::string> argv{fs::canonical("/proc/self/exe").string()};
-  argv.insert(argv.end(), args.begin(), args.end());
-  util::Process p(argv, {}, stderr_path.string());
-  while (auto line = p.ReadLine(24h)) {
-    std::printf("  %s\n", line->c_str());
-    std::fflush(stdout);
-  }
-  const auto rc = p.Wait(60s);
-  return rc ? *rc : -1;
-}
-
 std::set<fs::path> McapFiles(const std::vector<fs::path>& dirs) {
   std::set<fs::path> out;
   for (const auto& d : dirs) {
@@ -77,6 +64,7 @@ std::set<fs::path> McapFiles(const std::vector<fs::path>& dirs) {
 // `base` followed by `more`, more's episodes renumbered after base's (a
 // round's learning episodes are numbered 1.. again).
 rig::Dataset Concatenate(const rig::Dataset& base, const rig::Dataset& more) {
+  if (more.size() == 0) return base;  // (an empty file has no episode columns: keep base's)
   rig::Dataset d;
   d.inputs.resize(base.size() + more.size(), 8);
   d.outputs.resize(base.size() + more.size(), 3);
@@ -176,7 +164,7 @@ int RunLearn(LearnOptions o, const util::CommonOptions& common) {
       }
     }
     std::printf("== round %d/%d: the ENGAGE steps of %d recording files\n", r, o.rounds, files);
-    if (files == 0 || RunRockex(args, rdir / "dataset.log") != 0) {
+    if (files == 0 || cli::RunSelf(args, nullptr, "  ", rdir / "dataset.log") != 0) {
       std::fprintf(stderr, "rockex learn: error: no dataset from round %d's recordings (see %s)\n", r,
                    (rdir / "dataset.log").c_str());
       return 1;
@@ -195,9 +183,9 @@ int RunLearn(LearnOptions o, const util::CommonOptions& common) {
     std::printf("== round %d/%d: training on %ld rows (%ld new ENGAGE rows)\n", r, o.rounds,
                 static_cast<long>(data.size()), added_last);
     std::fflush(stdout);
-    if (RunRockex({"train", "--data", (rdir / "dataset.csv").string(), "--out", next, "--restarts",
+    if (cli::RunSelf({"train", "--data", (rdir / "dataset.csv").string(), "--out", next, "--restarts",
                    std::to_string(o.train_restarts)},
-                  rdir / "train.log") != 0) {
+                  nullptr, "  ", rdir / "train.log") != 0) {
       std::fprintf(stderr, "rockex learn: error: training failed (see %s)\n", (rdir / "train.log").c_str());
       return 1;
     }

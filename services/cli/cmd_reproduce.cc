@@ -19,8 +19,8 @@
 #include "campaign/table.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
+#include "cli/run_self.h"
 #include "gp/model_file.h"
-#include "util/process.h"
 
 namespace {
 using namespace rockex;
@@ -69,26 +69,6 @@ struct ReproduceOptions {
   bool small_pit = false;
   std::vector<std::string> campaign_args;
 };
-
-// Runs `rockex ARGS...` (this binary), showing its stdout lines with a
-// prefix; its exit code.
-int RunRockex(const std::vector<std::string>& args, const util::CommonOptions& common, const std::string& prefix,
-              const fs::path& stderr_path) {
-  std::vector<std::string> argv{fs::canonical("/proc/self/exe").string(), "--domain", std::to_string(common.domain),
-                                "--rig", common.rig, "--log-level", common.log_level};
-  if (!common.dds_config.empty()) {
-    argv.push_back("--dds-config");
-    argv.push_back(common.dds_config);
-  }
-  argv.insert(argv.end(), args.begin(), args.end());
-  util::Process p(argv, {}, stderr_path.string());
-  while (auto line = p.ReadLine(24h)) {
-    std::printf("%s%s\n", prefix.c_str(), line->c_str());
-    std::fflush(stdout);
-  }
-  const auto rc = p.Wait(60s);
-  return rc ? *rc : -1;
-}
 
 std::string ReadFile(const fs::path& p) {
   std::ifstream f(p, std::ios::binary);
@@ -170,19 +150,19 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
                                        "--out", (data / "recordings").string(), "--seed", std::to_string(o.collect_seed),
                                        "--spawn-rig", "--sim-arg=--cache-dir=" + cache.string()};
       if (o.small_pit) collect.push_back("--sim-small");
-      if (RunRockex(collect, common, "  ", out / "logs" / "collect.log") != 0) {
+      if (cli::RunSelf(collect, &common, "  ", out / "logs" / "collect.log") != 0) {
         std::fprintf(stderr, "rockex reproduce: error: collection failed (see %s)\n", (out / "logs").c_str());
         return 1;
       }
       banner("extracting the dataset");
-      if (RunRockex({"dataset", "--in", (data / "recordings").string(), "--out", dataset.string()}, common, "  ",
-                    out / "logs" / "dataset.log") != 0) {
+      if (cli::RunSelf({"dataset", "--in", (data / "recordings").string(), "--out", dataset.string()}, &common,
+                       "  ", out / "logs" / "dataset.log") != 0) {
         std::fprintf(stderr, "rockex reproduce: error: dataset extraction failed\n");
         return 1;
       }
       banner("training the GP");
-      if (RunRockex({"train", "--data", dataset.string(), "--out", model, "--restarts", std::to_string(o.train_restarts)},
-                    common, "  ", out / "logs" / "train.log") != 0) {
+      if (cli::RunSelf({"train", "--data", dataset.string(), "--out", model, "--restarts", std::to_string(o.train_restarts)},
+                       &common, "  ", out / "logs" / "train.log") != 0) {
         std::fprintf(stderr, "rockex reproduce: error: training failed\n");
         return 1;
       }
@@ -227,7 +207,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
         if (o.small_pit) args.push_back("--small");
         args.insert(args.end(), v.args.begin(), v.args.end());
         args.insert(args.end(), o.campaign_args.begin(), o.campaign_args.end());
-        if (RunRockex(args, common, "  ", out / "logs" / (v.name + "-" + cname + ".log")) != 0) {
+        if (cli::RunSelf(args, &common, "  ", out / "logs" / (v.name + "-" + cname + ".log")) != 0) {
           std::fprintf(stderr, "rockex reproduce: error: campaign %s / %s failed (see %s/logs)\n", v.name.c_str(),
                        cname.c_str(), dir.c_str());
           return 1;
