@@ -27,5 +27,7 @@ std::vector<std::string> RunCommand(const std::vector<std::string>& argv, std::c
 using util::SplitCsvLine;
 // The lines joined with '\n', for failure messages.
 std::string JoinLines(const std::vector<std::string>& lines);
+// A whole file's bytes ("" when it cannot be read).
+std::string ReadFile(const std::string& path);
 
 }  // namespace rockex::test

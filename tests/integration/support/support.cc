@@ -4,6 +4,8 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 
 namespace rockex::test {
 
@@ -23,6 +25,11 @@ std::vector<std::string> RunCommand(const std::vector<std::string>& argv, std::c
   const auto status = p.Wait(std::chrono::seconds(30));
   rc = status ? *status : -1;
   return lines;
+}
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
 }
 
 std::string JoinLines(const std::vector<std::string>& lines) {

@@ -20,12 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string ReadFile(const fs::path& p) { return test::ReadFile(p.string()); }
 
 int CountRows(const fs::path& csv) {
   std::ifstream f(csv);

@@ -32,10 +32,7 @@ using namespace std::chrono_literals;
 using test::RunCommand;
 std::string Join(const std::vector<std::string>& lines) { return test::JoinLines(lines); }
 
-std::string ReadFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
-}
+std::string ReadFile(const fs::path& p) { return test::ReadFile(p.string()); }
 
 using test::SplitCsvLine;
 
