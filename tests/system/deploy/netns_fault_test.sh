@@ -3,7 +3,7 @@
 # `compute`, rig1 with a recorder, a 5-trial GP campaign. During trial 1's,
 # 2's and 3's ENGAGE, in turn, the estimator, the optimizer and the mocap
 # bridge get SIGKILL and are restarted 4 s later (the bridge once the episode
-# has failed, at most 10 s) with their own command lines. Asserts, for each fault:
+# has failed, at most 19 s) with their own command lines. Asserts, for each fault:
 #  1. the arm stops safely: IDLE or HOLDING within STOP_BOUND_S = 1.25 s of
 #     rig time after the kill (BucketState stamps: one ENGAGE step's
 #     duration_s, 1 s, plus 10 servo periods between BucketStates and
@@ -76,9 +76,12 @@ for service in estimator optimizer mocap_bridge; do
   t_kill=$KILL_T
   sleep $RESTART_AFTER_S
   # The mocap bridge stays dead until the optimizer has used up its
-  # predict-only steps and failed the episode (at most 10 s).
+  # predict-only steps and failed the episode: --max-lost-steps (5) steps,
+  # each waiting the estimator's --pose-wait-s (2 s) for the frame that
+  # never comes, about 10.6 s after the kill (a 10 s bound restarted the
+  # bridge just as the 5th move began). Up to 19 s.
   if [ "$service" = mocap_bridge ]; then
-    for _ in $(seq 1 60); do
+    for _ in $(seq 1 150); do
       grep -qE "\"episode\":$ep,.*\"stage\":\"STAGE_(FAILED|DONE)\"" "$tmp/cs.out" && break
       sleep 0.1
     done
