@@ -57,11 +57,3 @@ class ModelDomainTracker {
 };
 
 }  // namespace rockex::model_client
-
-// The optimizer's names from before the tracker moved here (services/optimizer
-// is being edited elsewhere); remove once optimizer/main.cc says model_client::.
-namespace rockex::optimizer {
-using model_client::DomainOf;
-using model_client::ModelDomainTracker;
-using model_client::ModelStatusSample;
-}  // namespace rockex::optimizer

@@ -27,6 +27,7 @@ class ModelStatusFeed {
   // servers that publish no usable domain, each once (for a warning).
   std::vector<std::string> Take();
   ModelDomainTracker& tracker() { return tracker_; }
+  const ModelDomainTracker& tracker() const { return tracker_; }
   dds_entity_t condition() const { return reader_.condition(); }
 
  private:

@@ -17,7 +17,7 @@
 #include "dds/types.h"
 #include "dds/waitset.h"
 #include "estimator/dds_convert.h"
-#include "model_client/model_domain.h"
+#include "model_client/model_status.h"
 #include "model_client/remote_predictor.h"
 #include "optimizer/optimizer_core.h"
 #include "util/cli.h"
@@ -43,47 +43,31 @@ struct Options {
   bool use_model_domain = true;
 };
 
-optimizer::ModelStatusSample FromDds(const rockex_ModelStatus& m) {
-  optimizer::ModelStatusSample s;
-  s.server_id = std::string(m.server_id, strnlen(m.server_id, sizeof m.server_id));
-  s.model_id = std::string(m.model_id, strnlen(m.model_id, sizeof m.model_id));
-  s.ready = m.ready;
-  for (std::size_t i = 0; i < s.input_min.size(); ++i) {
-    s.input_min[i] = m.input_min[i];
-    s.input_max[i] = m.input_max[i];
-  }
-  return s;
-}
-
-// ModelStatus from DDS into optimizer::ModelDomainTracker, its domain into
-// the capture optimizer.
+// ModelStatus from DDS (model_client::ModelStatusFeed: the reader, the
+// conversion and the tracker), its domain into the capture optimizer.
 class ModelDomainFeed {
  public:
-  ModelDomainFeed(const dds::Participant& p, control::CaptureOptimizer& optimizer)
-      : optimizer_(optimizer), reader_(p, dds::kModelPartition, dds::profile::Status(8)) {}
-  bool applied() const { return tracker_.applied(); }
+  ModelDomainFeed(const dds::Participant& p, control::CaptureOptimizer& optimizer) : optimizer_(optimizer), feed_(p) {}
+  bool applied() const { return feed_.tracker().applied(); }
   // Waits for a ModelStatus sample (bounded).
-  void WaitForStatus(std::chrono::nanoseconds timeout) const { reader_.WaitForData(timeout); }
+  void WaitForStatus(std::chrono::nanoseconds timeout) const { feed_.WaitForStatus(timeout); }
   void Update(const std::string& last_server) {
-    for (auto& m : reader_.TakeValid()) {
-      const auto s = FromDds(*m);
-      if (!tracker_.Offer(s) && tracker_.warn_about(s.server_id)) {
-        spdlog::warn("model server '{}' publishes no training range; the optimizer queries it unclamped", s.server_id);
-      }
+    for (const auto& id : feed_.Take()) {
+      spdlog::warn("model server '{}' publishes no training range; the optimizer queries it unclamped", id);
     }
-    const auto d = tracker_.Next(last_server);
+    auto& tracker = feed_.tracker();
+    const auto d = tracker.Next(last_server);
     if (!d) return;
     optimizer_.set_domain(*d);
     spdlog::info("model domain {}: x_rb [{:.3f}, {:.3f}] z_rb [{:.3f}, {:.3f}] theta_r [{:.2f}, {:.2f}] "
                  "theta_b [{:.3f}, {:.3f}] lambda_r [{:.3f}, {:.3f}]",
-                 tracker_.applied_key(), d->min(0), d->max(0), d->min(1), d->max(1), d->min(2), d->max(2), d->min(3),
+                 tracker.applied_key(), d->min(0), d->max(0), d->min(1), d->max(1), d->min(2), d->max(2), d->min(3),
                  d->max(3), d->min(4), d->max(4));
   }
 
  private:
   control::CaptureOptimizer& optimizer_;
-  dds::Reader<rockex_ModelStatus> reader_;
-  optimizer::ModelDomainTracker tracker_;
+  model_client::ModelStatusFeed feed_;
 };
 
 int64_t MonotonicNs() {
