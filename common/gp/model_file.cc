@@ -79,10 +79,13 @@ std::string SerializeModel(const RockMotionModel& model, const ModelProvenance& 
   body.set_kernel(kKernelName);
   const bool sparse = model.kind() == ModelKind::kSparseVariational;
   if (sparse) body.set_kind(rockex::model::MODEL_KIND_SPARSE_VARIATIONAL);
+  const bool has_mean = model.mean_function() != MeanFunction::kZero;
+  if (has_mean) body.set_mean_function(rockex::model::MEAN_FUNCTION_BUCKET_KINEMATIC);
 
   rockex::model::ModelFile file;
   file.set_magic(kMagic);
-  file.set_format_version(sparse ? kSparseModelFormatVersion : kModelFormatVersion);
+  file.set_format_version(has_mean ? kMeanFunctionModelFormatVersion
+                                   : (sparse ? kSparseModelFormatVersion : kModelFormatVersion));
   std::string body_bytes;
   if (!body.SerializeToString(&body_bytes)) throw ModelFileError("cannot serialise the model");
   file.set_body_fnv1a64(Fnv1a64(body_bytes));
@@ -116,9 +119,9 @@ LoadedModel ParseModel(std::string_view bytes) {
   Require(file.ParseFromArray(bytes.data(), static_cast<int>(bytes.size())),
           "model file is not a rockex model (protobuf parse failed: truncated or corrupt)");
   Require(file.magic() == kMagic, "model file is not a rockex model (bad magic)");
-  Require(file.format_version() == kModelFormatVersion || file.format_version() == kSparseModelFormatVersion,
+  Require(file.format_version() >= kModelFormatVersion && file.format_version() <= kMeanFunctionModelFormatVersion,
           "model file format version " + std::to_string(file.format_version()) + " is not supported (expected " +
-              std::to_string(kModelFormatVersion) + " or " + std::to_string(kSparseModelFormatVersion) + ")");
+              std::to_string(kModelFormatVersion) + " to " + std::to_string(kMeanFunctionModelFormatVersion) + ")");
   Require(Fnv1a64(file.body()) == file.body_fnv1a64(), "model file is corrupt (checksum mismatch)");
   rockex::model::ModelBody body;
   Require(body.ParseFromString(file.body()), "model file is corrupt (body does not parse)");
@@ -128,6 +131,15 @@ LoadedModel ParseModel(std::string_view bytes) {
   const bool sparse = body.kind() == rockex::model::MODEL_KIND_SPARSE_VARIATIONAL;
   Require(!sparse || file.format_version() >= kSparseModelFormatVersion,
           "model file of format version 1 says it holds a sparse model (format 1 is exact only)");
+  Require(body.mean_function() == rockex::model::MEAN_FUNCTION_ZERO ||
+              body.mean_function() == rockex::model::MEAN_FUNCTION_BUCKET_KINEMATIC,
+          "model file mean function " + std::to_string(static_cast<int>(body.mean_function())) + " is not supported");
+  const MeanFunction mean = body.mean_function() == rockex::model::MEAN_FUNCTION_BUCKET_KINEMATIC
+                                ? MeanFunction::kBucketKinematic
+                                : MeanFunction::kZero;
+  Require(mean == MeanFunction::kZero || file.format_version() >= kMeanFunctionModelFormatVersion,
+          "model file of format version " + std::to_string(file.format_version()) +
+              " says it has a mean function (format 3 and later only)");
   Require(body.kernel() == kKernelName,
           "model file kernel " + util::QuotePrefix(body.kernel()) + " is not supported");
   Require(body.input_dim() == kInputDim, "model file has input_dim " + std::to_string(body.input_dim()) + ", expected 8");
@@ -201,8 +213,8 @@ LoadedModel ParseModel(std::string_view bytes) {
                 " is exact but has inducing inputs");
   }
   std::string error;
-  loaded.model = sparse ? RockMotionModel::CreateSparse(x, y, hyp, inducing, &error)
-                        : RockMotionModel::Create(x, y, hyp, &error);
+  loaded.model = sparse ? RockMotionModel::CreateSparse(x, y, hyp, inducing, &error, mean)
+                        : RockMotionModel::Create(x, y, hyp, &error, mean);
   Require(loaded.model != nullptr, "model file covariance does not factorise: " + error);
   int calibrated = 0;
   for (int j = 0; j < kOutputDim; ++j) {

@@ -16,10 +16,13 @@
 
 namespace rockex::gp {
 
-// Format 1 holds an exact model; format 2 either kind (idl/model_file.proto).
-// Exact models are written as 1, sparse ones as 2; both are read.
+// Format 1 holds an exact model; format 2 either kind; format 3 either kind
+// with a prior mean function (idl/model_file.proto). Each model is written
+// with the lowest version that holds it, so older readers read what they
+// can and refuse what they would misread; all three are read.
 inline constexpr std::uint32_t kModelFormatVersion = 1;
 inline constexpr std::uint32_t kSparseModelFormatVersion = 2;
+inline constexpr std::uint32_t kMeanFunctionModelFormatVersion = 3;
 
 // Any reason a model file cannot be written or used: unreadable, truncated,
 // corrupt (checksum), wrong magic or version, inconsistent sizes, non-finite

@@ -22,12 +22,14 @@ std::unique_ptr<RockMotionModel> RockMotionModel::CreateSparse(const Eigen::Matr
                                                                const Eigen::MatrixXd& outputs,
                                                                const OutputHyperparameters& hyperparameters,
                                                                const OutputInducingInputs& inducing,
-                                                               std::string* error) {
+                                                               std::string* error, MeanFunction mean) {
   CheckShapes(inputs, outputs);
   std::unique_ptr<RockMotionModel> model(new RockMotionModel());
   model->kind_ = ModelKind::kSparseVariational;
+  model->mean_ = mean;
   model->inputs_ = inputs;
   model->outputs_ = outputs;
+  const Eigen::MatrixXd residuals = outputs - EvaluateMean(mean, inputs);
   for (int j = 0; j < kOutputDim; ++j) {
     const auto k = static_cast<std::size_t>(j);
     if (inducing[k].cols() != kInputDim) {
@@ -35,7 +37,7 @@ std::unique_ptr<RockMotionModel> RockMotionModel::CreateSparse(const Eigen::Matr
                                   " must be M x 8");
     }
     std::string why;
-    model->sparse_[k] = SparseGaussianProcess::Create(inputs, outputs.col(j), inducing[k], hyperparameters[k], &why);
+    model->sparse_[k] = SparseGaussianProcess::Create(inputs, residuals.col(j), inducing[k], hyperparameters[k], &why);
     if (!model->sparse_[k]) {
       if (error != nullptr) *error = "output " + std::string(kOutputNames[k]) + ": " + why;
       return nullptr;
@@ -46,15 +48,17 @@ std::unique_ptr<RockMotionModel> RockMotionModel::CreateSparse(const Eigen::Matr
 
 std::unique_ptr<RockMotionModel> RockMotionModel::Create(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                                          const OutputHyperparameters& hyperparameters,
-                                                         std::string* error) {
+                                                         std::string* error, MeanFunction mean) {
   CheckShapes(inputs, outputs);
   std::unique_ptr<RockMotionModel> model(new RockMotionModel());
+  model->mean_ = mean;
   model->inputs_ = inputs;
   model->outputs_ = outputs;
+  const Eigen::MatrixXd residuals = outputs - EvaluateMean(mean, inputs);
   for (int j = 0; j < kOutputDim; ++j) {
     std::string why;
     model->gps_[static_cast<std::size_t>(j)] =
-        GaussianProcess::Create(inputs, outputs.col(j), hyperparameters[static_cast<std::size_t>(j)], &why);
+        GaussianProcess::Create(inputs, residuals.col(j), hyperparameters[static_cast<std::size_t>(j)], &why);
     if (!model->gps_[static_cast<std::size_t>(j)]) {
       if (error != nullptr) *error = "output " + std::string(kOutputNames[static_cast<std::size_t>(j)]) + ": " + why;
       return nullptr;
@@ -98,6 +102,7 @@ PredictStatus RockMotionModel::PredictBatch(const Eigen::MatrixXd& inputs, bool 
       out.variance_gradient.middleCols(j * kInputDim, kInputDim) = p.variance_gradient;
     }
   }
+  AddMean(mean_, inputs, out.mean, want_gradient ? &out.mean_gradient : nullptr);
   return {};
 }
 
@@ -140,7 +145,8 @@ void RockMotionModel::AddRows(const Eigen::MatrixXd& inputs, const Eigen::Matrix
   if (!inputs.allFinite() || !outputs.allFinite()) {
     throw std::invalid_argument("RockMotionModel::AddRows: rows have non-finite values");
   }
-  for (int j = 0; j < kOutputDim; ++j) sparse_[static_cast<std::size_t>(j)]->AddRows(inputs, outputs.col(j));
+  const Eigen::MatrixXd residuals = outputs - EvaluateMean(mean_, inputs);
+  for (int j = 0; j < kOutputDim; ++j) sparse_[static_cast<std::size_t>(j)]->AddRows(inputs, residuals.col(j));
   const Eigen::Index n = inputs_.rows();
   inputs_.conservativeResize(n + inputs.rows(), Eigen::NoChange);
   outputs_.conservativeResize(n + inputs.rows(), Eigen::NoChange);
@@ -167,37 +173,40 @@ void RockMotionModel::SetVarianceCalibration(int output, VarianceCalibration cal
 
 RockMotionFitResult FitRockMotionModel(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                        const FitOptions& options,
-                                       const std::function<void(int output, const FitProgress&)>& output_progress) {
+                                       const std::function<void(int output, const FitProgress&)>& output_progress,
+                                       MeanFunction mean) {
   if (inputs.cols() != kInputDim || outputs.cols() != kOutputDim || inputs.rows() != outputs.rows()) {
     throw std::invalid_argument("FitRockMotionModel: need N x 8 inputs and N x 3 outputs");
   }
   RockMotionFitResult result;
   OutputHyperparameters hyperparameters;
+  const Eigen::MatrixXd residuals = outputs - EvaluateMean(mean, inputs);
   for (int j = 0; j < kOutputDim; ++j) {
     FitOptions o = options;
     o.seed = options.seed + static_cast<std::uint64_t>(j);
     FitProgressFn progress;
     if (output_progress) progress = [&output_progress, j](const FitProgress& p) { output_progress(j, p); };
     auto& r = result.outputs[static_cast<std::size_t>(j)];
-    r = FitGaussianProcess(inputs, outputs.col(j), o, progress);
+    r = FitGaussianProcess(inputs, residuals.col(j), o, progress);
     if (!r.ok) {
       result.error = "output " + std::string(kOutputNames[static_cast<std::size_t>(j)]) + ": " + r.error;
       return result;
     }
     hyperparameters[static_cast<std::size_t>(j)] = r.hyperparameters;
   }
-  result.model = RockMotionModel::Create(inputs, outputs, hyperparameters, &result.error);
+  result.model = RockMotionModel::Create(inputs, outputs, hyperparameters, &result.error, mean);
   result.ok = result.model != nullptr;
   return result;
 }
 
 SparseRockMotionFitResult FitSparseRockMotionModel(
     const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs, const SparseFitOptions& options,
-    const std::function<void(int output, const FitProgress&)>& output_progress) {
+    const std::function<void(int output, const FitProgress&)>& output_progress, MeanFunction mean) {
   if (inputs.cols() != kInputDim || outputs.cols() != kOutputDim || inputs.rows() != outputs.rows()) {
     throw std::invalid_argument("FitSparseRockMotionModel: need N x 8 inputs and N x 3 outputs");
   }
   SparseRockMotionFitResult result;
+  const Eigen::MatrixXd residuals = outputs - EvaluateMean(mean, inputs);
   OutputHyperparameters hyperparameters;
   OutputInducingInputs inducing;
   for (int j = 0; j < kOutputDim; ++j) {
@@ -207,7 +216,7 @@ SparseRockMotionFitResult FitSparseRockMotionModel(
     FitProgressFn progress;
     if (output_progress) progress = [&output_progress, j](const FitProgress& p) { output_progress(j, p); };
     auto& r = result.outputs[k];
-    r = FitSparseGaussianProcess(inputs, outputs.col(j), o, progress);
+    r = FitSparseGaussianProcess(inputs, residuals.col(j), o, progress);
     if (!r.ok) {
       result.error = "output " + std::string(kOutputNames[k]) + ": " + r.error;
       return result;
@@ -215,7 +224,7 @@ SparseRockMotionFitResult FitSparseRockMotionModel(
     hyperparameters[k] = r.hyperparameters;
     inducing[k] = r.inducing_inputs;
   }
-  result.model = RockMotionModel::CreateSparse(inputs, outputs, hyperparameters, inducing, &result.error);
+  result.model = RockMotionModel::CreateSparse(inputs, outputs, hyperparameters, inducing, &result.error, mean);
   result.ok = result.model != nullptr;
   return result;
 }

@@ -2,7 +2,9 @@
 // output y = [dx_rb, dz_rb, dtheta_r], over xi (8 inputs), behind the
 // BatchPredictor interface. A model is of one kind for all outputs: exact
 // GPs (gaussian_process.h) or sparse variational ones
-// (sparse_gaussian_process.h); its users see no difference.
+// (sparse_gaussian_process.h); its users see no difference. Either kind has
+// a prior mean m(xi) (mean_function.h; the paper's is zero): the GPs are
+// conditioned on y - m(X) and a prediction is m(xi) plus theirs.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +14,7 @@
 
 #include "gp/gaussian_process.h"
 #include "gp/kernel.h"
+#include "gp/mean_function.h"
 #include "gp/predictor.h"
 #include "gp/sparse_gaussian_process.h"
 #include "gp/sparse_training.h"
@@ -32,16 +35,19 @@ const char* ModelKindName(ModelKind kind);
 class RockMotionModel final : public BatchPredictor {
  public:
   // Conditions the three GPs on inputs (N x 8) and outputs (N x 3) with
-  // raw-unit hyperparameters. Throws std::invalid_argument on wrong sizes,
-  // non-finite data or invalid hyperparameters; returns nullptr with
-  // `*error` set when a covariance cannot be factorised (cholesky.h).
+  // raw-unit hyperparameters (of the residuals y - m(xi), see `mean`).
+  // Throws std::invalid_argument on wrong sizes, non-finite data or invalid
+  // hyperparameters; returns nullptr with `*error` set when a covariance
+  // cannot be factorised (cholesky.h).
   static std::unique_ptr<RockMotionModel> Create(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
-                                                 const OutputHyperparameters& hyperparameters, std::string* error);
+                                                 const OutputHyperparameters& hyperparameters, std::string* error,
+                                                 MeanFunction mean = MeanFunction::kZero);
   // The sparse kind: output j summarised by inducing[j] (M_j x 8, M_j >= 1;
   // M_j > N is allowed but pointless). Throws and fails as Create.
   static std::unique_ptr<RockMotionModel> CreateSparse(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                                        const OutputHyperparameters& hyperparameters,
-                                                       const OutputInducingInputs& inducing, std::string* error);
+                                                       const OutputInducingInputs& inducing, std::string* error,
+                                                       MeanFunction mean = MeanFunction::kZero);
 
   // BatchPredictor: mean and predictive variance (n x 3) for the n x 8
   // `inputs`; with want_gradient also n x 24 input gradients. Bad input
@@ -51,9 +57,10 @@ class RockMotionModel final : public BatchPredictor {
   PredictStatus PredictBatch(const Eigen::MatrixXd& inputs, bool want_gradient, BatchPrediction& out) const;
 
   const Eigen::MatrixXd& training_inputs() const { return inputs_; }    // N x 8
-  const Eigen::MatrixXd& training_outputs() const { return outputs_; }  // N x 3
+  const Eigen::MatrixXd& training_outputs() const { return outputs_; }  // N x 3, y itself (not y - m)
   Eigen::Index training_size() const { return inputs_.rows(); }
   ModelKind kind() const { return kind_; }
+  MeanFunction mean_function() const { return mean_; }
   // Every accessor taking `output` throws std::out_of_range unless it is in
   // [0, 3); those of one kind throw std::logic_error on a model of the other.
   const GpHyperparameters& hyperparameters(int output) const;
@@ -63,7 +70,8 @@ class RockMotionModel final : public BatchPredictor {
   // Sparse only: absorbs K more rows (inputs K x 8, outputs K x 3, finite)
   // with the hyperparameters and inducing inputs unchanged, O(K M^2) per
   // output (SparseGaussianProcess::AddRows), and appends them to the
-  // training record (a copy of the N + K rows, no arithmetic). Throws
+  // training record (a copy of the N + K rows, no arithmetic; the GPs absorb
+  // y - m of the rows). Throws
   // std::invalid_argument on bad rows (the model is then unchanged).
   // Not thread-safe with Predict.
   void AddRows(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs);
@@ -83,6 +91,7 @@ class RockMotionModel final : public BatchPredictor {
   RockMotionModel() = default;
   static void CheckShapes(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs);
   ModelKind kind_ = ModelKind::kExact;
+  MeanFunction mean_ = MeanFunction::kZero;
   Eigen::MatrixXd inputs_;
   Eigen::MatrixXd outputs_;
   std::array<std::optional<GaussianProcess>, kOutputDim> gps_;           // exact kind
@@ -96,12 +105,13 @@ struct RockMotionFitResult {
   std::unique_ptr<RockMotionModel> model;       // when ok
 };
 
-// Fits the three GPs independently (training.h) and conditions the model.
-// output_progress(j, p) is called after each restart of output j. Seeds
-// differ per output (options.seed + j). Throws as FitGaussianProcess.
+// Fits the three GPs independently (training.h) to y - m(X) and conditions
+// the model. output_progress(j, p) is called after each restart of output
+// j. Seeds differ per output (options.seed + j). Throws as FitGaussianProcess.
 RockMotionFitResult FitRockMotionModel(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs,
                                        const FitOptions& options,
-                                       const std::function<void(int output, const FitProgress&)>& output_progress = {});
+                                       const std::function<void(int output, const FitProgress&)>& output_progress = {},
+                                       MeanFunction mean = MeanFunction::kZero);
 
 struct SparseRockMotionFitResult {
   bool ok = false;
@@ -115,6 +125,7 @@ struct SparseRockMotionFitResult {
 // FitSparseGaussianProcess.
 SparseRockMotionFitResult FitSparseRockMotionModel(
     const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs, const SparseFitOptions& options,
-    const std::function<void(int output, const FitProgress&)>& output_progress = {});
+    const std::function<void(int output, const FitProgress&)>& output_progress = {},
+    MeanFunction mean = MeanFunction::kZero);
 
 }  // namespace rockex::gp

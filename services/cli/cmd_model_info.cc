@@ -24,6 +24,7 @@ nlohmann::ordered_json Describe(const rockex::gp::LoadedModel& m) {
   j["tool_version"] = m.provenance.tool_version;
   j["kernel"] = "ard_squared_exponential";
   j["kind"] = ModelKindName(m.model->kind());
+  j["mean_function"] = MeanFunctionName(m.model->mean_function());
   j["training_size"] = m.model->training_size();
   nlohmann::ordered_json ranges = nlohmann::ordered_json::object();
   for (int d = 0; d < kInputDim; ++d) {
@@ -79,9 +80,9 @@ int RunInfo(const InfoArgs& a) {
   std::printf("dataset %s, written by rockex %s at unix time %lld\n", m.provenance.dataset_hash.c_str(),
               m.provenance.tool_version.c_str(), static_cast<long long>(m.provenance.created_unix_s));
   const bool sparse = m.model->kind() == ModelKind::kSparseVariational;
-  std::printf("kernel ARD squared exponential (eq. 10), raw units; %s GP, training size %lld\n",
+  std::printf("kernel ARD squared exponential (eq. 10), raw units; %s GP, training size %lld, mean function %s\n",
               sparse ? "sparse variational (Titsias' collapsed bound)" : "exact",
-              static_cast<long long>(m.model->training_size()));
+              static_cast<long long>(m.model->training_size()), MeanFunctionName(m.model->mean_function()));
   std::printf("%-9s %12s %12s\n", "input", "min", "max");
   for (int d = 0; d < kInputDim; ++d) {
     std::printf("%-9s %12.6g %12.6g\n", std::string(kInputNames[static_cast<std::size_t>(d)]).c_str(), m.input_min[d],

@@ -27,6 +27,7 @@ struct TrainArgs {
   int max_evaluations = 200;
   bool calibrate_variance = false;
   long sparse = -1;  // -1: exact; 0: sparse with M = gp::DefaultInducingSize(N); M > 0: sparse with M
+  std::string mean = "zero";  // gp::MeanFunctionName
 };
 
 int RunTrain(const TrainArgs& a) {
@@ -43,8 +44,9 @@ int RunTrain(const TrainArgs& a) {
     x = data.inputs(idx, Eigen::all);
     y = data.outputs(idx, Eigen::all);
   }
+  const gp::MeanFunction mean = *gp::ParseMeanFunction(a.mean);  // checked by the option
   std::cerr << "train: " << x.rows() << " of " << data.size() << " rows from " << a.data << " (" << data.content_hash
-            << "), " << a.restarts << " restart(s) per output\n";
+            << "), " << a.restarts << " restart(s) per output, mean function " << a.mean << "\n";
 
   gp::FitOptions options;
   options.restarts = a.restarts;
@@ -81,12 +83,12 @@ int RunTrain(const TrainArgs& a) {
     }
     std::cerr << "train: sparse variational GP, M = " << sparse_options.inducing_size << " inducing inputs per output"
               << (a.sparse == 0 ? " (chosen from N)" : "") << "\n";
-    gp::SparseRockMotionFitResult fit = gp::FitSparseRockMotionModel(x, y, sparse_options, progress);
+    gp::SparseRockMotionFitResult fit = gp::FitSparseRockMotionModel(x, y, sparse_options, progress, mean);
     if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
     model = std::move(fit.model);
     for (int j = 0; j < gp::kOutputDim; ++j) objective[static_cast<std::size_t>(j)] = -fit.outputs[static_cast<std::size_t>(j)].bound;
   } else {
-    gp::RockMotionFitResult fit = gp::FitRockMotionModel(x, y, options, progress);
+    gp::RockMotionFitResult fit = gp::FitRockMotionModel(x, y, options, progress, mean);
     if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
     model = std::move(fit.model);
     for (int j = 0; j < gp::kOutputDim; ++j) objective[static_cast<std::size_t>(j)] = fit.outputs[static_cast<std::size_t>(j)].nll;
@@ -115,6 +117,7 @@ int RunTrain(const TrainArgs& a) {
 
   std::printf("trained on %lld points in %.1f s; model written to %s\n", static_cast<long long>(x.rows()), seconds,
               a.out.c_str());
+  std::printf("mean function %s\n", gp::MeanFunctionName(mean));
   for (int j = 0; j < gp::kOutputDim; ++j) {
     const auto& h = model->hyperparameters(j);
     const std::string name(gp::kOutputNames[static_cast<std::size_t>(j)]);
@@ -157,6 +160,11 @@ const rockex::cli::Registrar kTrain{
           ->expected(0, 1)
           ->default_str("0")
           ->check(rockex::util::NonNegative());
+      sub.add_option("--mean", args->mean,
+                     "prior mean of the GPs: zero (the paper) or bucket_kinematic (the rock stays put while the "
+                     "bucket moves: m = [-dL_b cos phi, -dL_b sin phi, 0]; the GPs learn the rest)")
+          ->check(CLI::IsMember({"zero", "bucket_kinematic"}))
+          ->capture_default_str();
       sub.add_option("--max-evaluations", args->max_evaluations, "objective evaluations per restart")
           ->check(CLI::Range(1, 100000))
           ->capture_default_str();

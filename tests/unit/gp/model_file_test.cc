@@ -202,11 +202,49 @@ TEST(ModelFileTest, FlippedBytesAreAnError) {
   ExpectError(bad, "checksum");
 }
 
+TEST(ModelFileTest, AMeanFunctionModelRoundTripsAsFormat3AndEarlierFormatsCannotClaimOne) {
+  const auto data = testing::MakeSyntheticData(50);
+  const std::unique_ptr<RockMotionModel> zero = MakeModel();
+  OutputHyperparameters hs;
+  for (int j = 0; j < 3; ++j) hs[j] = zero->hyperparameters(j);
+  std::string error;
+  const auto model = RockMotionModel::Create(data.inputs, data.outputs, hs, &error, MeanFunction::kBucketKinematic);
+  ASSERT_TRUE(model) << error;
+  const std::string bytes = SerializeModel(*model, Provenance());
+  const LoadedModel loaded = ParseModel(bytes);
+  EXPECT_EQ(loaded.format_version, kMeanFunctionModelFormatVersion);
+  EXPECT_EQ(loaded.model->mean_function(), MeanFunction::kBucketKinematic);
+  EXPECT_EQ(loaded.model->training_outputs(), data.outputs);  // y itself, not the residuals
+  const auto query = testing::MakeSyntheticData(9, 42);
+  BatchPrediction a, b, z;
+  ASSERT_TRUE(model->Predict(query.inputs, true, a).ok);
+  ASSERT_TRUE(loaded.model->Predict(query.inputs, true, b).ok);
+  ASSERT_TRUE(zero->Predict(query.inputs, true, z).ok);
+  EXPECT_EQ(a.mean, b.mean);
+  EXPECT_EQ(a.mean_gradient, b.mean_gradient);
+  EXPECT_EQ(a.variance, b.variance);
+  EXPECT_GT((a.mean - z.mean).cwiseAbs().maxCoeff(), 1e-4);  // the mean is really there
+  // The zero-mean model still writes format 1 (older readers read it).
+  EXPECT_EQ(ParseModel(SerializeModel(*zero, Provenance())).format_version, kModelFormatVersion);
+
+  rockex::model::ModelFile file;
+  ASSERT_TRUE(file.ParseFromString(bytes));
+  file.set_format_version(kSparseModelFormatVersion);
+  ExpectError(file.SerializeAsString(), "says it has a mean function");
+  rockex::model::ModelBody body;
+  ASSERT_TRUE(body.ParseFromString(file.body()));
+  body.set_mean_function(static_cast<rockex::model::MeanFunction>(7));
+  file.set_format_version(kMeanFunctionModelFormatVersion);
+  file.set_body(body.SerializeAsString());
+  file.set_body_fnv1a64(Fnv1a64(file.body()));
+  ExpectError(file.SerializeAsString(), "mean function 7 is not supported");
+}
+
 TEST(ModelFileTest, WrongVersionAndMagicAreErrors) {
   rockex::model::ModelFile file;
   ASSERT_TRUE(file.ParseFromString(SerializeModel(*MakeModel(), Provenance())));
-  file.set_format_version(kSparseModelFormatVersion + 1);
-  ExpectError(file.SerializeAsString(), "format version 3 is not supported");
+  file.set_format_version(kMeanFunctionModelFormatVersion + 1);
+  ExpectError(file.SerializeAsString(), "format version 4 is not supported");
   file.set_format_version(0);
   ExpectError(file.SerializeAsString(), "format version 0 is not supported");
   file.set_format_version(kModelFormatVersion);

@@ -201,5 +201,79 @@ TEST(RockMotionModelTest, WhatIsForOneKindThrowsOnTheOther) {
                std::invalid_argument);
 }
 
+// The bucket-kinematic mean (mean_function.h): a prediction is m(xi) plus a
+// zero-mean model's prediction of y - m(X); its input gradients are still
+// exact; far from every training input it is m plus the constant prior.
+TEST(RockMotionModelTest, AMeanFunctionModelPredictsTheMeanPlusTheResidualModel) {
+  Fixture f;
+  std::string error;
+  const auto kin = RockMotionModel::Create(f.train.inputs, f.train.outputs, Hyps(), &error, MeanFunction::kBucketKinematic);
+  const Eigen::MatrixXd m_train = EvaluateMean(MeanFunction::kBucketKinematic, f.train.inputs);
+  const auto residual = RockMotionModel::Create(f.train.inputs, f.train.outputs - m_train, Hyps(), &error);
+  ASSERT_TRUE(kin && residual) << error;
+  EXPECT_EQ(kin->mean_function(), MeanFunction::kBucketKinematic);
+  EXPECT_EQ(kin->training_outputs(), f.train.outputs);
+  BatchPrediction a, r;
+  ASSERT_TRUE(kin->Predict(f.query.inputs, true, a).ok);
+  ASSERT_TRUE(residual->Predict(f.query.inputs, true, r).ok);
+  const Eigen::MatrixXd m = EvaluateMean(MeanFunction::kBucketKinematic, f.query.inputs);
+  EXPECT_LT((a.mean - (r.mean + m)).cwiseAbs().maxCoeff(), 1e-15);
+  EXPECT_EQ(a.variance, r.variance);
+  for (int i = 0; i < 7; ++i) {  // m = [-dL cos phi, -dL sin phi, 0]
+    EXPECT_DOUBLE_EQ(m(i, 0), -f.query.inputs(i, 6) * std::cos(f.query.inputs(i, 5)));
+    EXPECT_DOUBLE_EQ(m(i, 1), -f.query.inputs(i, 6) * std::sin(f.query.inputs(i, 5)));
+    EXPECT_EQ(m(i, 2), 0.0);
+  }
+  // Gradients against central differences, every input.
+  for (int d = 0; d < 8; ++d) {
+    const double step = 1e-6;
+    Eigen::MatrixXd xp = f.query.inputs, xm = f.query.inputs;
+    xp.col(d).array() += step;
+    xm.col(d).array() -= step;
+    BatchPrediction pp, pm;
+    ASSERT_TRUE(kin->Predict(xp, false, pp).ok);
+    ASSERT_TRUE(kin->Predict(xm, false, pm).ok);
+    for (int j = 0; j < 3; ++j) {
+      for (int i = 0; i < 7; ++i) {
+        const double fd = (pp.mean(i, j) - pm.mean(i, j)) / (2 * step);
+        EXPECT_NEAR(a.mean_gradient(i, j * 8 + d), fd, 1e-6 * (1.0 + std::abs(fd))) << i << "," << j << "," << d;
+      }
+    }
+  }
+  // Far from the data (x_rb 10 m away): the rock stays put, plus the prior constant.
+  Eigen::MatrixXd far = f.query.inputs.topRows(1);
+  far(0, 0) = 10.0;
+  far(0, 5) = -0.7;
+  far(0, 6) = 0.02;
+  BatchPrediction pf;
+  ASSERT_TRUE(kin->Predict(far, false, pf).ok);
+  EXPECT_NEAR(pf.mean(0, 0), -0.02 * std::cos(-0.7) + Hyps()[0].prior_mean, 1e-12);
+  EXPECT_NEAR(pf.mean(0, 1), -0.02 * std::sin(-0.7) + Hyps()[1].prior_mean, 1e-12);
+  EXPECT_NEAR(pf.mean(0, 2), Hyps()[2].prior_mean, 1e-12);
+}
+
+TEST(RockMotionModelTest, ASparseMeanFunctionModelAddsRowsAsOneCreatedOnAllRows) {
+  Fixture f;
+  std::string error;
+  const OutputInducingInputs z = Inducing(f.train.inputs);
+  const auto all = RockMotionModel::CreateSparse(f.train.inputs, f.train.outputs, Hyps(), z, &error,
+                                                 MeanFunction::kBucketKinematic);
+  auto grown = RockMotionModel::CreateSparse(f.train.inputs.topRows(50), f.train.outputs.topRows(50), Hyps(), z, &error,
+                                             MeanFunction::kBucketKinematic);
+  ASSERT_TRUE(all && grown) << error;
+  grown->AddRows(f.train.inputs.bottomRows(30), f.train.outputs.bottomRows(30));
+  BatchPrediction a, b;
+  ASSERT_TRUE(all->Predict(f.query.inputs, false, a).ok);
+  ASSERT_TRUE(grown->Predict(f.query.inputs, false, b).ok);
+  EXPECT_LT((a.mean - b.mean).cwiseAbs().maxCoeff(), 1e-9 * std::sqrt(Hyps()[0].signal_variance));
+}
+
+TEST(RockMotionModelTest, MeanFunctionNamesRoundTrip) {
+  for (const MeanFunction m : {MeanFunction::kZero, MeanFunction::kBucketKinematic}) {
+    EXPECT_EQ(ParseMeanFunction(MeanFunctionName(m)), m);
+  }
+  EXPECT_FALSE(ParseMeanFunction("kinematic").has_value());
+}
+
 }  // namespace
 }  // namespace rockex::gp
