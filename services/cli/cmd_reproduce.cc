@@ -27,24 +27,33 @@ using namespace rockex;
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-// A row of the table: a controller and the campaign flags that make it.
+// A row of the table: a controller and the campaign flags that make it, and
+// when train_args is not empty its own model: trained with those extra
+// `rockex train` flags on the same dataset as the table's model.
 struct Variant {
   std::string name;
   std::string controller;           // rockex campaign --controller
   std::vector<std::string> args;    // more rockex campaign flags
   std::string description;
+  std::vector<std::string> train_args;
 };
 
 // The variants known by name. "paper" is the paper's method and is always
 // a row, so every other row is measured against it.
 const std::vector<Variant>& KnownVariants() {
   static const std::vector<Variant> v{
-      {"paper", "gp", {}, "the paper's controller: argmin J (eq. 20-22) each step, one step ahead, random data"},
-      {"scripted", "scripted", {}, "the scripted push (the Fig. 1 heuristic): straight ahead, then the scoop"},
+      {"paper", "gp", {}, "the paper's controller: argmin J (eq. 20-22) each step, one step ahead, random data", {}},
+      {"scripted", "scripted", {}, "the scripted push (the Fig. 1 heuristic): straight ahead, then the scoop", {}},
       {"dl-min", "gp", {"--optimizer-arg=--dl-min=0.005"},
-       "the paper's controller, the bucket always advancing (dL_b >= 5 mm)"},
-      {"horizon2", "gp", {"--optimizer-arg=--horizon=2"}, "look-ahead over 2 steps, the first move applied"},
-      {"horizon3", "gp", {"--optimizer-arg=--horizon=3"}, "look-ahead over 3 steps, the first move applied"},
+       "the paper's controller, the bucket always advancing (dL_b >= 5 mm)", {}},
+      {"horizon2", "gp", {"--optimizer-arg=--horizon=2"}, "look-ahead over 2 steps, the first move applied", {}},
+      {"horizon3", "gp", {"--optimizer-arg=--horizon=3"}, "look-ahead over 3 steps, the first move applied", {}},
+      {"kinematic", "gp", {},
+       "the paper's controller on a model with the bucket-kinematic prior mean (the GPs learn the rock's motion "
+       "relative to 'the rock stays put'; same data, trained with --mean bucket_kinematic)",
+       {"--mean", "bucket_kinematic"}},
+      {"kinematic-h2", "gp", {"--optimizer-arg=--horizon=2"},
+       "kinematic, with the look-ahead over 2 steps", {"--mean", "bucket_kinematic"}},
   };
   return v;
 }
@@ -55,6 +64,7 @@ struct ReproduceOptions {
   int trials = 50;
   int parallel = 2;
   std::string model;                 // given: no collection, no training
+  std::string data;                  // the dataset of --model, for variants that train their own model
   // The collection recipe (issue 16: 1500 rows of random motion on the two
   // training rocks gave the best flat-soil rates measured so far).
   int rows = 1500;
@@ -84,14 +94,20 @@ std::vector<Variant> SelectVariants(const ReproduceOptions& o) {
   for (const auto& def : o.custom_variants) {
     const auto eq = def.find('=');
     if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--variant '" + def + "': NAME=CONTROLLER[,FLAG...]");
-    Variant v{def.substr(0, eq), "", {}, "custom: " + def.substr(eq + 1)};
+    Variant v{def.substr(0, eq), "", {}, "custom: " + def.substr(eq + 1), {}};
     std::stringstream ss(def.substr(eq + 1));
     std::string item;
     std::getline(ss, v.controller, ',');
     if (v.controller != "gp" && v.controller != "scripted") {
       throw std::invalid_argument("--variant '" + def + "': controller must be gp or scripted");
     }
-    while (std::getline(ss, item, ',')) v.args.push_back(item);
+    while (std::getline(ss, item, ',')) {
+      if (item.rfind("train:", 0) == 0) {
+        v.train_args.push_back(item.substr(6));
+      } else {
+        v.args.push_back(item);
+      }
+    }
     all[v.name] = v;
   }
   std::vector<Variant> out{all.at("paper")};
@@ -123,7 +139,10 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
   const fs::path out(o.out);
   fs::create_directories(out / "logs");
   const fs::path cache = out / "soil-cache";
-  const int total_steps = (o.model.empty() ? 3 : 0) + static_cast<int>(variants.size() * conditions.size());
+  int own_models = 0;
+  for (const auto& v : variants) own_models += v.train_args.empty() ? 0 : 1;
+  const int total_steps =
+      (o.model.empty() ? 3 : 0) + own_models + static_cast<int>(variants.size() * conditions.size());
   int step = 0;
   auto banner = [&](const std::string& what) {
     std::printf("== %d/%d %s\n", ++step, total_steps, what.c_str());
@@ -132,8 +151,10 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
 
   // 1. The model.
   std::string model = o.model;
+  std::string dataset_csv = o.data;
   nlohmann::json recipe;
   if (model.empty()) {
+    dataset_csv = (out / "data" / "dataset.csv").string();
     const int episodes = (o.rows + o.steps_per_episode - 1) / o.steps_per_episode;
     recipe = {{"rows_asked", o.rows},        {"episodes", episodes}, {"steps_per_episode", o.steps_per_episode},
               {"rocks", "train_small,train_large"}, {"soil", "flat"}, {"collect_seed", o.collect_seed},
@@ -180,6 +201,44 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
   }
   const long model_rows = static_cast<long>(loaded.model->training_size());
 
+  // 1b. The variants' own models: the same dataset, their train flags.
+  std::map<std::string, std::string> variant_model;        // variant -> model file
+  std::map<std::string, std::string> variant_model_hash;   // variant -> file hash
+  for (const auto& v : variants) {
+    variant_model[v.name] = model;
+    variant_model_hash[v.name] = loaded.file_hash;
+    if (v.train_args.empty()) continue;
+    if (dataset_csv.empty()) {
+      std::fprintf(stderr, "rockex reproduce: error: variant %s trains its own model: give --data (the dataset of --model)\n",
+                   v.name.c_str());
+      return util::kUsageError;
+    }
+    fs::create_directories(out / "models");
+    const std::string own = (out / "models" / (v.name + ".pb")).string();
+    if (!fs::exists(own)) {
+      std::string flags;
+      for (const auto& a : v.train_args) flags += " " + a;
+      banner("training " + v.name + "'s model on the same dataset (train" + flags + ")");
+      std::vector<std::string> train{"train", "--data", dataset_csv, "--out", own, "--restarts",
+                                     std::to_string(o.train_restarts)};
+      train.insert(train.end(), v.train_args.begin(), v.train_args.end());
+      if (cli::RunSelf(train, &common, "  ", out / "logs" / ("train-" + v.name + ".log")) != 0) {
+        std::fprintf(stderr, "rockex reproduce: error: training %s's model failed\n", v.name.c_str());
+        return 1;
+      }
+    } else {
+      ++step;
+      std::printf("%s's model: %s from an earlier run\n", v.name.c_str(), own.c_str());
+    }
+    try {
+      variant_model_hash[v.name] = gp::LoadModelFile(own).file_hash;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "rockex reproduce: error: model %s: %s\n", own.c_str(), e.what());
+      return 1;
+    }
+    variant_model[v.name] = own;
+  }
+
   // 2. Every cell.
   nlohmann::json cells = nlohmann::json::array();
   std::map<std::pair<std::string, std::string>, campaign::CellSummary> table;
@@ -192,7 +251,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       if (fs::exists(summary)) {
         const auto s = nlohmann::json::parse(ReadFile(summary), nullptr, false);
         complete = !s.is_discarded() && s.value("trials", 0) + s.value("aborted", 0) == o.trials &&
-                   s.value("seed", uint64_t{0}) == o.seed && s.value("model", std::string()) == model;
+                   s.value("seed", uint64_t{0}) == o.seed && s.value("model", std::string()) == variant_model[v.name];
       }
       if (complete) {
         ++step;
@@ -201,7 +260,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
         banner(v.name + " on " + cname + ": " + std::to_string(o.trials) + " trials, " + std::to_string(o.parallel) +
                " rigs at once");
         std::vector<std::string> args{"campaign", "--condition", cname, "--trials", std::to_string(o.trials),
-                                      "--model", model, "--controller", v.controller, "--seed", std::to_string(o.seed),
+                                      "--model", variant_model[v.name], "--controller", v.controller, "--seed", std::to_string(o.seed),
                                       "--parallel", std::to_string(o.parallel), "--out", dir.string(),
                                       "--cache-dir", cache.string()};
         if (o.small_pit) args.push_back("--small");
@@ -238,7 +297,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
                        {"per_rock", rocks},
                        {"paper_rate", campaign::PaperRate(c)},
                        {"seed", o.seed},
-                       {"model_hash", loaded.file_hash},
+                       {"model_hash", variant_model_hash[v.name]},
                        {"dir", dir.string()}});
     }
   }
@@ -247,7 +306,8 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
   nlohmann::json vjson = nlohmann::json::array();
   for (const auto& v : variants) {
     vjson.push_back({{"name", v.name}, {"controller", v.controller}, {"campaign_args", v.args},
-                     {"description", v.description}});
+                     {"train_args", v.train_args}, {"model", variant_model[v.name]},
+                     {"model_hash", variant_model_hash[v.name]}, {"description", v.description}});
   }
   const nlohmann::json doc{{"trials_per_cell", o.trials}, {"evaluation_seed", o.seed}, {"parallel", o.parallel},
                            {"small_pit", o.small_pit}, {"model", model}, {"model_hash", loaded.file_hash},
@@ -272,7 +332,11 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
     md << " " << paper << " |\n";
   }
   md << "\nVariants:\n\n";
-  for (const auto& v : variants) md << "- **" << v.name << "**: " << v.description << "\n";
+  for (const auto& v : variants) {
+    md << "- **" << v.name << "**: " << v.description;
+    if (!v.train_args.empty()) md << " (its own model " << variant_model_hash[v.name] << ")";
+    md << "\n";
+  }
   md << "\nFailures per cell (reason: trials):\n\n";
   for (const auto& v : variants) {
     for (const auto c : conditions) {
@@ -307,6 +371,8 @@ const cli::Registrar kReproduce{
           ->check(CLI::Range(1, 16))
           ->capture_default_str();
       app.add_option("--model", o->model, "a trained model: skip collection and training");
+      app.add_option("--data", o->data,
+                     "with --model: its dataset CSV, on which variants with their own model (train: flags) are trained");
       app.add_option("--rows", o->rows, "collection recipe: training rows (random motions)")
           ->check(CLI::Range(20, 1000000))
           ->capture_default_str();
@@ -320,8 +386,9 @@ const cli::Registrar kReproduce{
           ->delimiter(',')
           ->capture_default_str();
       app.add_option("--variant", o->custom_variants,
-                     "define a row: NAME=CONTROLLER[,campaign flag...] (repeat), e.g. "
-                     "look=gp,--optimizer-arg=--horizon=2");
+                     "define a row: NAME=CONTROLLER[,campaign flag...][,train:train flag...] (repeat), e.g. "
+                     "look=gp,--optimizer-arg=--horizon=2; a train: flag gives the row its own model, trained on "
+                     "the same dataset with that rockex train flag (kin=gp,train:--mean=bucket_kinematic)");
       app.add_option("--conditions", o->conditions, "conditions (rows of the table)")->delimiter(',')->capture_default_str();
       app.add_flag("--small", o->small_pit, "the small fast pit (tests, quick checks)");
       app.add_option("--campaign-arg", o->campaign_args, "extra rockex campaign flag for every cell (repeat)");
