@@ -38,6 +38,7 @@ struct EvalArgs {
   int table_size = 0;
   bool by_episode = false;  // test rows are whole episodes (at least test_size rows), not random rows
   std::vector<int> sparse;  // M of the sparse models compared with the exact one on each split
+  std::string mean = "zero";  // every model's prior mean (gp::MeanFunctionName)
 };
 
 // Running mean and standard deviation.
@@ -72,19 +73,21 @@ void ScoreModel(const rockex::gp::RockMotionModel& model, const Eigen::MatrixXd&
 
 // Fits on (xtr, ytr) and scores on (xte, yte); adds one value per output.
 void Score(const Eigen::MatrixXd& xtr, const Eigen::MatrixXd& ytr, const Eigen::MatrixXd& xte,
-           const Eigen::MatrixXd& yte, const rockex::gp::FitOptions& options, Metrics& m) {
-  const rockex::gp::RockMotionFitResult fit = rockex::gp::FitRockMotionModel(xtr, ytr, options);
+           const Eigen::MatrixXd& yte, const rockex::gp::FitOptions& options, rockex::gp::MeanFunction mean,
+           Metrics& m) {
+  const rockex::gp::RockMotionFitResult fit = rockex::gp::FitRockMotionModel(xtr, ytr, options, {}, mean);
   if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
   ScoreModel(*fit.model, ytr, xte, yte, m);
 }
 
 // The same with a sparse model of M inducing inputs per output.
 void ScoreSparse(const Eigen::MatrixXd& xtr, const Eigen::MatrixXd& ytr, const Eigen::MatrixXd& xte,
-                 const Eigen::MatrixXd& yte, const rockex::gp::FitOptions& options, int m_inducing, Metrics& m) {
+                 const Eigen::MatrixXd& yte, const rockex::gp::FitOptions& options, int m_inducing,
+                 rockex::gp::MeanFunction mean, Metrics& m) {
   rockex::gp::SparseFitOptions o;
   o.fit = options;
   o.inducing_size = std::min<Eigen::Index>(m_inducing, xtr.rows());
-  const rockex::gp::SparseRockMotionFitResult fit = rockex::gp::FitSparseRockMotionModel(xtr, ytr, o);
+  const rockex::gp::SparseRockMotionFitResult fit = rockex::gp::FitSparseRockMotionModel(xtr, ytr, o, {}, mean);
   if (!fit.ok) throw std::runtime_error("sparse training failed: " + fit.error);
   ScoreModel(*fit.model, ytr, xte, yte, m);
 }
@@ -94,6 +97,7 @@ void DrawPlots(const fs::path& out) { rockex::cli::RunPlotScript("eval", "eval_p
 int RunEval(EvalArgs a) {
   using namespace rockex;
   const rig::Dataset data = rig::ReadDataset(a.data, 2);
+  const gp::MeanFunction mean = *gp::ParseMeanFunction(a.mean);  // checked by the option
   const Eigen::Index n = data.size();
   if (a.test_size < 1 || a.test_size >= n) {
     throw std::runtime_error("--test-size " + std::to_string(a.test_size) + " must be in [1, " +
@@ -167,9 +171,9 @@ int RunEval(EvalArgs a) {
       Eigen::MatrixXd xtr = data.inputs(train, Eigen::all), ytr = data.outputs(train, Eigen::all);
       Eigen::MatrixXd xte = data.inputs(test, Eigen::all), yte = data.outputs(test, Eigen::all);
       options.seed = a.seed + static_cast<std::uint64_t>(1000 * k + static_cast<std::size_t>(r));
-      Score(xtr, ytr, xte, yte, options, curve[k]);
+      Score(xtr, ytr, xte, yte, options, mean, curve[k]);
       for (std::size_t i = 0; i < a.sparse.size(); ++i) {
-        ScoreSparse(xtr, ytr, xte, yte, options, a.sparse[i], sparse_curve[k][i]);
+        ScoreSparse(xtr, ytr, xte, yte, options, a.sparse[i], mean, sparse_curve[k][i]);
         std::fprintf(stderr, "eval: size %d repeat %d/%d sparse M=%d: NMSE %.3g %.3g %.3g  NLPD %.3g %.3g %.3g\n", s,
                      r + 1, a.repeats, a.sparse[i], sparse_curve[k][i].nmse[0].values.back(),
                      sparse_curve[k][i].nmse[1].values.back(), sparse_curve[k][i].nmse[2].values.back(),
@@ -184,7 +188,7 @@ int RunEval(EvalArgs a) {
         const double lambda_mean = xtr.col(rig::kLambdaR).mean();
         xtr.col(rig::kLambdaR).setConstant(lambda_mean);
         xte.col(rig::kLambdaR).setConstant(lambda_mean);
-        Score(xtr, ytr, xte, yte, options, mean_length);
+        Score(xtr, ytr, xte, yte, options, mean, mean_length);
       }
       const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       std::fprintf(stderr, "eval: size %d repeat %d/%d: NMSE %.3g %.3g %.3g  NLPD %.3g %.3g %.3g  (%.0f s)\n", s, r + 1,
@@ -294,6 +298,9 @@ const rockex::cli::Registrar kEval{
           ->capture_default_str();
       sub.add_flag("--by-episode", args->by_episode,
                    "test on whole episodes (at least --test-size rows), train on rows of the other episodes");
+      sub.add_option("--mean", args->mean, "every model's prior mean: zero (the paper) or bucket_kinematic")
+          ->check(CLI::IsMember({"zero", "bucket_kinematic"}))
+          ->capture_default_str();
       sub.add_option("--sparse", args->sparse,
                      "also fit sparse models with these M (comma separated; capped at the training size) on the same "
                      "splits and write sparse_vs_exact.csv")
