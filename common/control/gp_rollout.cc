@@ -19,7 +19,7 @@ const std::vector<int> kPoseAngleRows = {ukf::kThetaR};
 // exact part is (theta_b, lambda_r), and the model's rows for them.
 BeliefStep Combine(const Eigen::MatrixXd& chi, const Eigen::VectorXd& wm, const Eigen::VectorXd& wc,
                    const RockState& mean, const Command& u, const Eigen::Ref<const Eigen::MatrixXd>& mu,
-                   const Eigen::Ref<const Eigen::MatrixXd>& var) {
+                   const Eigen::Ref<const Eigen::MatrixXd>& var, const CaptureMetric& metric) {
   const Eigen::MatrixXd y = chi + mu.transpose();  // 3 x m
   const Eigen::VectorXd m = ukf::WeightedMean(y, wm, kPoseAngleRows);
   const Eigen::MatrixXd r = ukf::Residuals(y, m, kPoseAngleRows);
@@ -31,22 +31,22 @@ BeliefStep Combine(const Eigen::MatrixXd& chi, const Eigen::VectorXd& wm, const 
   BeliefStep out;
   out.next.mean << m, util::WrapAngle(mean(ukf::kThetaB) + u(ukf::kDthetaB)), mean(ukf::kLambdaR);
   out.next.covariance = p;
-  out.expected_distance_sq = CaptureCost(m(ukf::kXrb), m(ukf::kZrb), Eigen::Vector3d::Zero(), p.diagonal());
+  out.expected_distance_sq = CaptureCost(m(ukf::kXrb), m(ukf::kZrb), Eigen::Vector3d::Zero(), p.diagonal(), metric);
   return out;
 }
 
 }  // namespace
 
-GpRollout::GpRollout(gp::BatchPredictor& predictor, ukf::SigmaPointParams sigma)
-    : predictor_(predictor), weights_(ukf::MakeSigmaWeights(kPoseDim, sigma)) {}
+GpRollout::GpRollout(gp::BatchPredictor& predictor, ukf::SigmaPointParams sigma, CaptureMetric metric)
+    : predictor_(predictor), weights_(ukf::MakeSigmaWeights(kPoseDim, sigma)), metric_(metric) {}
 
 int GpRollout::RowsFor(const RockBelief& belief) { return belief.covariance.isZero(0.0) ? 1 : 2 * kPoseDim + 1; }
 
 BeliefStep GpRollout::FromPrediction(const RockState& x, const Command& u, const Eigen::Vector3d& mean,
-                                     const Eigen::Vector3d& variance) {
+                                     const Eigen::Vector3d& variance, const CaptureMetric& metric) {
   const Eigen::MatrixXd chi = x.head<kPoseDim>();
   const Eigen::VectorXd wm = Eigen::VectorXd::Ones(1), wc = Eigen::VectorXd::Zero(1);
-  return Combine(chi, wm, wc, x, u, mean.transpose(), variance.transpose());
+  return Combine(chi, wm, wc, x, u, mean.transpose(), variance.transpose(), metric);
 }
 
 gp::PredictStatus GpRollout::Step(const std::vector<RockBelief>& beliefs, const std::vector<Command>& commands,
@@ -107,7 +107,7 @@ gp::PredictStatus GpRollout::Step(const std::vector<RockBelief>& beliefs, const 
     const bool point = m == 1;
     out[i] = Combine(chi[i], point ? point_w : weights_.mean, point ? point_wc : weights_.covariance,
                      beliefs[i].mean, commands[i], prediction_.mean.middleRows(first[i], m),
-                     prediction_.variance.middleRows(first[i], m));
+                     prediction_.variance.middleRows(first[i], m), metric_);
   }
   return {};
 }

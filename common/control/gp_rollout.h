@@ -54,7 +54,8 @@ class GpRollout {
   // ukf::SigmaPointParams (alpha = 1, beta = 2, kappa = 0 by default: with
   // n = 3, Wm_0 = 0 and every weight >= 0). Throws std::invalid_argument
   // when they are out of range (ukf::MakeSigmaWeights).
-  explicit GpRollout(gp::BatchPredictor& predictor, ukf::SigmaPointParams sigma = {});
+  // expected_distance_sq is measured in `metric` (cost.h; default Euclidean).
+  explicit GpRollout(gp::BatchPredictor& predictor, ukf::SigmaPointParams sigma = {}, CaptureMetric metric = {});
 
   // Moves beliefs[i] by commands[i] (u = [phi, dL_b, dtheta_b]) for every i,
   // in ONE Predict of sum_i rows_i rows (1 for a point belief, 7 otherwise),
@@ -69,9 +70,9 @@ class GpRollout {
   // What Step gives a point belief at x for command u when the model's
   // prediction at [x (clamped), u] is already known (mean, variance: one row
   // [dx_rb, dz_rb, dtheta_r]): no model call. expected_distance_sq is then
-  // CaptureCost(x_rb, z_rb, mean, variance) exactly.
+  // CaptureCost(x_rb, z_rb, mean, variance, metric) exactly.
   static BeliefStep FromPrediction(const RockState& x, const Command& u, const Eigen::Vector3d& mean,
-                                   const Eigen::Vector3d& variance);
+                                   const Eigen::Vector3d& variance, const CaptureMetric& metric = {});
 
   // Rows a belief puts in a Step's request: 1 for a point, 7 otherwise.
   static int RowsFor(const RockBelief& belief);
@@ -81,6 +82,7 @@ class GpRollout {
  private:
   gp::BatchPredictor& predictor_;
   ukf::SigmaWeights weights_;
+  CaptureMetric metric_;
   Eigen::MatrixXd inputs_;
   gp::BatchPrediction prediction_;
   long predict_calls_ = 0;

@@ -41,7 +41,7 @@ std::vector<ScoredCommand> FirstMoves(const RockState& x, const OptimizeResult& 
 }  // namespace
 
 LookaheadPlanner::LookaheadPlanner(CaptureOptimizer& optimizer, LookaheadConfig config)
-    : optimizer_(optimizer), config_(config), rollout_(optimizer.predictor(), config.sigma) {
+    : optimizer_(optimizer), config_(config), rollout_(optimizer.predictor(), config.sigma, optimizer.config().metric) {
   if (config_.horizon < 1 || config_.first_moves < 1 || config_.continuation_directions < 1 ||
       !(config_.first_move_separation_m > 0.0) || !std::isfinite(config_.first_move_separation_m)) {
     throw std::invalid_argument(
@@ -97,7 +97,8 @@ LookaheadResult LookaheadPlanner::Plan(const RockState& x_hat) {
   std::vector<std::vector<Command>> moves(k_moves);
   std::vector<std::vector<double>> distance(k_moves);
   for (std::size_t s = 0; s < k_moves; ++s) {
-    const BeliefStep one = GpRollout::FromPrediction(x_hat, first[s].u, first[s].mean, first[s].variance);
+    const BeliefStep one = GpRollout::FromPrediction(x_hat, first[s].u, first[s].mean, first[s].variance,
+                                                       optimizer_.config().metric);
     belief[s] = one.next;
     moves[s] = {first[s].u};
     distance[s] = {one.expected_distance_sq};

@@ -10,7 +10,7 @@
 namespace rockex::control {
 
 ModelEngagePolicy::ModelEngagePolicy(CaptureOptimizer& optimizer, ModelEngageConfig config)
-    : config_(config), planner_(optimizer, config.lookahead) {
+    : config_(config), metric_(optimizer.config().metric), planner_(optimizer, config.lookahead) {
   if (!(config_.capture_radius_m > 0.0) || !(config_.lost_radius_m > config_.capture_radius_m) ||
       !(config_.step_duration_s > 0.0)) {
     throw std::invalid_argument("ModelEngagePolicy: need 0 < capture_radius < lost_radius and duration > 0");
@@ -20,12 +20,19 @@ ModelEngagePolicy::ModelEngagePolicy(CaptureOptimizer& optimizer, ModelEngageCon
 EngageOutcome ModelEngagePolicy::Step(const ControllerInputs& in, int) {
   EngageOutcome out;
   const double r_r = std::hypot(in.estimate(ukf::kXrb), in.estimate(ukf::kZrb));
+  // Captured in the metric J minimises (the Euclidean r_R with the paper's).
+  const double d_capture = CaptureDistance(in.estimate(ukf::kXrb), in.estimate(ukf::kZrb), metric_);
   char buf[128];
-  if (r_r < config_.capture_radius_m) {
+  if (d_capture < config_.capture_radius_m) {
     // The scoop is scripted and blind: it starts only on a measured rock,
     // not on one the filter coasts through lost tracking with.
     if (in.estimate_updated) {
-      std::snprintf(buf, sizeof buf, "captured: r_R %.4f m < r_S %.4f m", r_r, config_.capture_radius_m);
+      if (metric_.z_weight == 1.0) {
+        std::snprintf(buf, sizeof buf, "captured: r_R %.4f m < r_S %.4f m", r_r, config_.capture_radius_m);
+      } else {
+        std::snprintf(buf, sizeof buf, "captured: r_R %.4f m, weighted %.4f m < r_S %.4f m", r_r, d_capture,
+                      config_.capture_radius_m);
+      }
       out.kind = EngageOutcome::Kind::kCaptured;
     } else {
       std::snprintf(buf, sizeof buf, "r_R %.4f m < r_S on a predict-only estimate: waiting for the rock pose", r_r);

@@ -1,6 +1,7 @@
 // The paper's ENGAGE stage (Fig. 3b, eq. 20-22): each step, move by the
 // command minimising the predicted rock-to-bucket distance J; captured once
-// r_R = hypot(x_rb, z_rb) < r_S (Fig. 3c). With lookahead.horizon H > 1 the
+// r_R = hypot(x_rb, z_rb) < r_S (Fig. 3c), or, with the optimizer's
+// CaptureMetric weighting z_rb, once the distance in that metric is. With lookahead.horizon H > 1 the
 // move is the first of the H-step sequence of least expected summed
 // distance (lookahead.h); H = 1 is the paper's controller unchanged.
 #pragma once
@@ -32,6 +33,7 @@ class ModelEngagePolicy final : public EngagePolicy {
 
  private:
   ModelEngageConfig config_;
+  CaptureMetric metric_;  // the optimizer's: the capture test measures what J minimises
   LookaheadPlanner planner_;
 };
 

@@ -79,6 +79,9 @@ CaptureOptimizer::CaptureOptimizer(gp::BatchPredictor& predictor, OptimizerConfi
       !(config_.start_separation >= 0.0)) {
     throw std::invalid_argument("CaptureOptimizer: invalid optimizer settings");
   }
+  if (!(config_.metric.z_weight > 0.0) || !std::isfinite(config_.metric.z_weight)) {
+    throw std::invalid_argument("CaptureOptimizer: the capture metric's z weight must be finite and > 0");
+  }
   set_domain(config_.domain);
   lower_ << b.phi_min_rad, b.dl_min_m, b.dtheta_min_rad;
   upper_ << b.phi_max_rad, b.dl_max_m, b.dtheta_max_rad;
@@ -168,14 +171,14 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat, OptimizeAltern
       p.u = us.row(i).transpose();
       p.mean = pred.mean.row(i).transpose();
       p.variance = pred.variance.row(i).transpose();
-      p.cost = CaptureCost(x_rb, z_rb, p.mean, p.variance);
+      p.cost = CaptureCost(x_rb, z_rb, p.mean, p.variance, config_.metric);
       if (!gradient) continue;
-      // J = s^2 + |r|^2 with s = sqrt(Var dx + Var dz): Gauss-Newton Hessian of
-      // the sum of squares, so the variance term has curvature too.
-      const Eigen::Vector2d r(x_rb + p.mean(0), z_rb + p.mean(1));
-      const Eigen::Matrix<double, 2, 3> a = ResidualJacobian(pred.mean_gradient.row(i));
-      const Eigen::RowVector3d gv = VarianceSumGradient(pred.variance_gradient.row(i));
-      const double sv = std::sqrt(std::max(p.variance(0) + p.variance(1), 1e-300));
+      // J = s^2 + |r|^2 with s = sqrt(Var dx + w Var dz): Gauss-Newton Hessian
+      // of the sum of squares, so the variance term has curvature too.
+      const Eigen::Vector2d r = CaptureResidual(x_rb, z_rb, p.mean, config_.metric);
+      const Eigen::Matrix<double, 2, 3> a = ResidualJacobian(pred.mean_gradient.row(i), config_.metric);
+      const Eigen::RowVector3d gv = VarianceSumGradient(pred.variance_gradient.row(i), config_.metric);
+      const double sv = std::sqrt(std::max(VarianceSum(p.variance, config_.metric), 1e-300));
       const Eigen::RowVector3d gs = gv / (2.0 * sv);
       p.gradient = (gv + 2.0 * r.transpose() * a).transpose();
       p.gauss_newton = 2.0 * (gs.transpose() * gs + a.transpose() * a);

@@ -76,6 +76,7 @@ struct StateDomain {
 struct OptimizerConfig {
   CommandBounds bounds;
   StateDomain domain;
+  CaptureMetric metric;          // J's distance (cost.h); default: the paper's
   int candidate_count = 128;     // >= 17 (16 directions + zero move), points in the batched first call
   int refine_starts = 4;         // >= 0; 0 = candidates only
   int max_predict_calls = 5;     // >= 1, per Optimize

@@ -54,6 +54,11 @@ const std::vector<Variant>& KnownVariants() {
        {"--mean", "bucket_kinematic"}},
       {"kinematic-h2", "gp", {"--optimizer-arg=--horizon=2"},
        "kinematic, with the look-ahead over 2 steps", {"--mean", "bucket_kinematic"}},
+      {"zw4", "gp", {"--optimizer-arg=--z-weight=4"},
+       "the paper's controller with z_rb weighted 4x in J and in the capture test (a rock above or below the "
+       "capture point is farther than one ahead of it)", {}},
+      {"kinematic-zw4", "gp", {"--optimizer-arg=--z-weight=4"}, "kinematic and zw4 together",
+       {"--mean", "bucket_kinematic"}},
   };
   return v;
 }

@@ -136,8 +136,9 @@ int Run(Options& o, const util::CommonOptions& common) {
   ws.Attach(buckets.condition(), 2);
   ws.Attach(episodes.condition(), 3);
   ws.Attach(guard.get(), 4);
-  spdlog::info("started: controller {}, r_S {} m, dL_max {} m, dtheta [{}, {}] rad, max steps {}, horizon {}, {}",
-               o.controller, o.engage.capture_radius_m, o.optimizer.bounds.dl_max_m, o.optimizer.bounds.dtheta_min_rad,
+  spdlog::info("started: controller {}, r_S {} m, z weight {}, dL_max {} m, dtheta [{}, {}] rad, max steps {}, "
+               "horizon {}, {}",
+               o.controller, o.engage.capture_radius_m, o.optimizer.metric.z_weight, o.optimizer.bounds.dl_max_m, o.optimizer.bounds.dtheta_min_rad,
                o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps, o.engage.lookahead.horizon,
                o.start ? "starting episode " + std::to_string(o.episode) : std::string("waiting for EpisodeEvent BEGIN"));
 
@@ -227,6 +228,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"gp", "scripted"}))
       ->capture_default_str();
   app.add_option("--r-s", o.engage.capture_radius_m, "capture radius r_S (m): SCOOP once r_R < r_S")
+      ->check(util::Positive())
+      ->capture_default_str();
+  app.add_option("--z-weight", o.optimizer.metric.z_weight,
+                 "capture metric: weight w of z_rb in J (eq. 21 with w Var dz + w (z_rb + E dz)^2) and in the capture "
+                 "test sqrt(x_rb^2 + w z_rb^2) < r_S (1: the paper's Euclidean distance)")
       ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--lost-radius", o.engage.lost_radius_m, "FAILED once r_R exceeds this (m)")->capture_default_str();

@@ -253,5 +253,30 @@ TEST(CaptureOptimizer, BadConfigThrows) {
   EXPECT_THROW(opt.Optimize(RockState::Constant(std::nan(""))), std::invalid_argument);
 }
 
+// A z-weighted metric: the optimum at dL_max is the direction minimising
+// (x - dL cos phi)^2 + w (z - dL sin phi)^2 (found here by a fine scan), which
+// climbs more steeply toward a rock above than the Euclidean atan2(z, x).
+TEST(CaptureOptimizer, WeightedMetricOptimumMinimisesTheWeightedDistance) {
+  StillRockPredictor model(1e-6);
+  OptimizerConfig cfg = FullCircle();
+  cfg.metric.z_weight = 4.0;
+  CaptureOptimizer opt(model, cfg);
+  const double x = 0.1, z = 0.05, dl = 0.02;
+  const OptimizeResult r = opt.Optimize(RockState(x, z, 0.0, 0.0, 0.15));
+  ASSERT_TRUE(r.ok) << r.error;
+  double best_phi = 0.0, best = 1e9;
+  for (double phi = -1.0; phi <= 1.5; phi += 1e-5) {
+    const double j = (x - dl * std::cos(phi)) * (x - dl * std::cos(phi)) + 4.0 * (z - dl * std::sin(phi)) * (z - dl * std::sin(phi));
+    if (j < best) best = j, best_phi = phi;
+  }
+  EXPECT_NEAR(r.u(1), dl, 1e-6);
+  EXPECT_NEAR(r.u(0), best_phi, 1e-3);
+  EXPECT_GT(r.u(0), std::atan2(z, x) + 0.1);
+  EXPECT_NEAR(r.cost, best + 1e-6 + 4.0 * 1e-6, 1e-9);
+  OptimizerConfig bad;
+  bad.metric.z_weight = 0.0;
+  EXPECT_THROW(CaptureOptimizer(model, bad), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rockex::control

@@ -258,5 +258,25 @@ TEST(StageMachineConfigTest, InvalidConfigThrows) {
   EXPECT_STREQ(ToString(Stage::kEngage), "ENGAGE");
 }
 
+// With a z-weighted capture metric the capture test measures what J
+// minimises: a rock 0.10 m ahead and 0.07 m above the capture point is within
+// r_S = 0.13 m (r_R 0.122 m) but not in the metric with w = 4 (0.172 m).
+TEST(ModelEngagePolicyTest, TheCaptureTestUsesTheOptimizersMetric) {
+  testing::StillRockPredictor model(1e-8);
+  ControllerInputs in = Inputs(0.10, 0.07);
+  ModelEngageConfig engage;
+  engage.capture_radius_m = 0.13;
+  CaptureOptimizer euclidean(model, {});
+  EXPECT_EQ(ModelEngagePolicy(euclidean, engage).Step(in, 0).kind, EngageOutcome::Kind::kCaptured);
+  OptimizerConfig weighted;
+  weighted.metric.z_weight = 4.0;
+  CaptureOptimizer opt(model, weighted);
+  ModelEngagePolicy policy(opt, engage);
+  const EngageOutcome out = policy.Step(in, 0);
+  ASSERT_EQ(out.kind, EngageOutcome::Kind::kMove);
+  EXPECT_GT(out.move.dz_m, 0.0);  // up toward the rock: the height error costs four times as much
+  EXPECT_EQ(policy.Step(Inputs(0.10, 0.02), 0).kind, EngageOutcome::Kind::kCaptured);  // 0.108 m
+}
+
 }  // namespace
 }  // namespace rockex::control
