@@ -7,6 +7,7 @@
 // intervals, failure reasons, per-rock rates, model hash and seeds) with a
 // bar chart. Every step is a child `rockex` process whose progress lines are
 // shown; a cell already complete in DIR is not run again (rerun to resume).
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -219,11 +220,24 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       return util::kUsageError;
     }
     fs::create_directories(out / "models");
-    const std::string own = (out / "models" / (v.name + ".pb")).string();
+    // Named for its train flags, so rows with the same flags share one model.
+    std::string stem;
+    for (const auto& a : v.train_args) {
+      for (const char ch : a) {
+        if (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.') {
+          stem += ch;
+        } else if (!stem.empty() && stem.back() != '_') {
+          stem += '_';
+        }
+      }
+      if (!stem.empty() && stem.back() != '_') stem += '_';
+    }
+    while (!stem.empty() && stem.back() == '_') stem.pop_back();
+    const std::string own = (out / "models" / (stem + ".pb")).string();
     if (!fs::exists(own)) {
       std::string flags;
       for (const auto& a : v.train_args) flags += " " + a;
-      banner("training " + v.name + "'s model on the same dataset (train" + flags + ")");
+      banner("training the model of " + v.name + " on the same dataset (train" + flags + ")");
       std::vector<std::string> train{"train", "--data", dataset_csv, "--out", own, "--restarts",
                                      std::to_string(o.train_restarts)};
       train.insert(train.end(), v.train_args.begin(), v.train_args.end());
@@ -233,7 +247,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       }
     } else {
       ++step;
-      std::printf("%s's model: %s from an earlier run\n", v.name.c_str(), own.c_str());
+      std::printf("%s's model: %s (trained earlier)\n", v.name.c_str(), own.c_str());
     }
     try {
       variant_model_hash[v.name] = gp::LoadModelFile(own).file_hash;

@@ -3,10 +3,13 @@
 // and the scripted push on train-rocks-flat, 2 trials each with 2 rigs at
 // once. The table's cells must be those of the campaigns' own trials.csv,
 // the JSON must carry the model hash, seeds and per-rock rates, and a rerun
-// with the same flags must not run any campaign again.
+// with the same flags must not run any campaign again. A row with its own
+// model (kinematic: train --mean bucket_kinematic) added afterwards trains
+// that model on the same dataset and runs only its own cell.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -82,6 +85,32 @@ TEST(Reproduce, Table2FromCollectionToFigureAndAResumeRunsNothingAgain) {
   EXPECT_EQ(again.find("starting the model server"), std::string::npos) << again;
   EXPECT_NE(again.find("not run again"), std::string::npos) << again;
   EXPECT_EQ(ReadFile(dir / "table.md"), md);
+
+  // A row with its own model: trained on the same dataset, its cell alone runs.
+  std::vector<std::string> with_own = argv;
+  with_own[std::find(with_own.begin(), with_own.end(), "scripted") - with_own.begin()] = "scripted,kinematic";
+  const auto own = test::JoinLines(test::RunCommand(with_own, 600s, rc));
+  ASSERT_EQ(rc, 0) << own;
+  EXPECT_NE(own.find("training the model of kinematic on the same dataset (train --mean bucket_kinematic)"),
+            std::string::npos) << own;
+  EXPECT_NE(own.find("kinematic on train-rocks-flat: 2 trials"), std::string::npos) << own;
+  EXPECT_EQ(own.find("paper on train-rocks-flat: 2 trials"), std::string::npos) << own;
+  const fs::path own_model = dir / "models" / "mean_bucket_kinematic.pb";
+  ASSERT_TRUE(fs::exists(own_model)) << own;
+  int info_rc = -1;
+  const auto info = nlohmann::json::parse(test::JoinLines(
+      test::RunCommand({test::BinPath("rockex"), "model-info", "--model", own_model.string(), "--json"}, 60s, info_rc)));
+  ASSERT_EQ(info_rc, 0);
+  EXPECT_EQ(info.at("mean_function"), "bucket_kinematic");
+  EXPECT_EQ(info.at("dataset_hash"), nlohmann::json::parse(test::JoinLines(test::RunCommand(
+                                         {test::BinPath("rockex"), "model-info", "--model",
+                                          (dir / "model.pb").string(), "--json"}, 60s, info_rc))).at("dataset_hash"));
+  const auto doc2 = nlohmann::json::parse(ReadFile(dir / "table.json"));
+  ASSERT_EQ(doc2.at("cells").size(), 3u);
+  EXPECT_EQ(doc2.at("cells")[2].at("variant"), "kinematic");
+  EXPECT_EQ(doc2.at("cells")[2].at("model_hash"), info.at("file_hash"));
+  EXPECT_NE(doc2.at("cells")[2].at("model_hash"), hash);
+  EXPECT_EQ(doc2.at("cells")[1].at("model_hash"), hash);
   if (!::testing::Test::HasFailure()) fs::remove_all(dir);
 }
 
