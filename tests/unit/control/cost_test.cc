@@ -19,31 +19,35 @@ TEST(CaptureCost, InputIsStateThenCommand) {
   for (int i = 0; i < 8; ++i) EXPECT_EQ(xi(i), i + 1.0);
 }
 
-// dJ/du from the GP input gradients matches central differences of J.
+// dJ/du (in `metric`) from the model's input gradients against central
+// differences of J, at one state and command.
+void ExpectGradientMatchesFiniteDifferences(gp::BatchPredictor& model, const CaptureMetric& metric) {
+  const RockState x(0.07, -0.03, 0.1, 0.2, 0.15);
+  const Command u(0.4, 0.012, 0.01);
+  gp::BatchPrediction p;
+  ASSERT_TRUE(model.Predict(BuildGpInput(x, u), true, p).ok);
+  const Eigen::Vector3d g = CaptureCostGradient(x(0), x(1), p.mean.row(0).transpose(), p.mean_gradient.row(0),
+                                                p.variance_gradient.row(0), metric);
+  for (int k = 0; k < 3; ++k) {
+    const double h = 1e-6;
+    Command up = u, um = u;
+    up(k) += h;
+    um(k) -= h;
+    gp::BatchPrediction a, b;
+    ASSERT_TRUE(model.Predict(BuildGpInput(x, up), false, a).ok);
+    ASSERT_TRUE(model.Predict(BuildGpInput(x, um), false, b).ok);
+    const double fd = (CaptureCost(x(0), x(1), a.mean.row(0).transpose(), a.variance.row(0).transpose(), metric) -
+                       CaptureCost(x(0), x(1), b.mean.row(0).transpose(), b.variance.row(0).transpose(), metric)) /
+                      (2 * h);
+    EXPECT_NEAR(g(k), fd, 1e-7 * std::max(1.0, std::abs(fd))) << "k = " << k << ", z weight " << metric.z_weight;
+  }
+}
+
 TEST(CaptureCost, GradientMatchesFiniteDifferences) {
   testing::StillRockPredictor still(3e-6);
   testing::DoubleWellPredictor well;
-  for (gp::BatchPredictor* model : std::initializer_list<gp::BatchPredictor*>{&still, &well}) {
-    const RockState x(0.07, -0.03, 0.1, 0.2, 0.15);
-    const Command u(0.4, 0.012, 0.01);
-    gp::BatchPrediction p;
-    ASSERT_TRUE(model->Predict(BuildGpInput(x, u), true, p).ok);
-    const Eigen::Vector3d g = CaptureCostGradient(x(0), x(1), p.mean.row(0).transpose(), p.mean_gradient.row(0),
-                                                  p.variance_gradient.row(0));
-    for (int k = 0; k < 3; ++k) {
-      const double h = 1e-6;
-      Command up = u, um = u;
-      up(k) += h;
-      um(k) -= h;
-      gp::BatchPrediction a, b;
-      ASSERT_TRUE(model->Predict(BuildGpInput(x, up), false, a).ok);
-      ASSERT_TRUE(model->Predict(BuildGpInput(x, um), false, b).ok);
-      const double fd = (CaptureCost(x(0), x(1), a.mean.row(0).transpose(), a.variance.row(0).transpose()) -
-                         CaptureCost(x(0), x(1), b.mean.row(0).transpose(), b.variance.row(0).transpose())) /
-                        (2 * h);
-      EXPECT_NEAR(g(k), fd, 1e-7 * std::max(1.0, std::abs(fd))) << "k = " << k;
-    }
-  }
+  ExpectGradientMatchesFiniteDifferences(still, {});
+  ExpectGradientMatchesFiniteDifferences(well, {});
 }
 
 // The weighted metric (CaptureMetric): worked value with w = 4, the same
@@ -60,30 +64,19 @@ TEST(CaptureCost, WeightedMetricWorkedValueAndDistance) {
 }
 
 TEST(CaptureCost, WeightedGradientMatchesFiniteDifferences) {
-  testing::StillRockPredictor well(3e-6);  // its dz depends on the command
-  const CaptureMetric w{3.0};
+  testing::StillRockPredictor still(3e-6);  // its dz depends on the command
+  testing::DoubleWellPredictor well;
+  ExpectGradientMatchesFiniteDifferences(still, {3.0});
+  ExpectGradientMatchesFiniteDifferences(well, {3.0});
+  // The weight is really used.
   const RockState x(0.07, -0.03, 0.1, 0.2, 0.15);
-  const Command u(0.4, 0.012, 0.01);
   gp::BatchPrediction p;
-  ASSERT_TRUE(well.Predict(BuildGpInput(x, u), true, p).ok);
-  const Eigen::Vector3d g = CaptureCostGradient(x(0), x(1), p.mean.row(0).transpose(), p.mean_gradient.row(0),
-                                                p.variance_gradient.row(0), w);
+  ASSERT_TRUE(still.Predict(BuildGpInput(x, Command(0.4, 0.012, 0.01)), true, p).ok);
+  const Eigen::Vector3d g3 = CaptureCostGradient(x(0), x(1), p.mean.row(0).transpose(), p.mean_gradient.row(0),
+                                                 p.variance_gradient.row(0), {3.0});
   const Eigen::Vector3d g1 = CaptureCostGradient(x(0), x(1), p.mean.row(0).transpose(), p.mean_gradient.row(0),
                                                  p.variance_gradient.row(0));
-  EXPECT_GT((g - g1).norm(), 1e-6 * g1.norm());  // the weight is really used
-  for (int k = 0; k < 3; ++k) {
-    const double h = 1e-6;
-    Command up = u, um = u;
-    up(k) += h;
-    um(k) -= h;
-    gp::BatchPrediction a, b;
-    ASSERT_TRUE(well.Predict(BuildGpInput(x, up), false, a).ok);
-    ASSERT_TRUE(well.Predict(BuildGpInput(x, um), false, b).ok);
-    const double fd = (CaptureCost(x(0), x(1), a.mean.row(0).transpose(), a.variance.row(0).transpose(), w) -
-                       CaptureCost(x(0), x(1), b.mean.row(0).transpose(), b.variance.row(0).transpose(), w)) /
-                      (2 * h);
-    EXPECT_NEAR(g(k), fd, 1e-7 * std::max(1.0, std::abs(fd))) << "k = " << k;
-  }
+  EXPECT_GT((g3 - g1).norm(), 1e-3 * g1.norm());
 }
 
 }  // namespace
