@@ -30,8 +30,9 @@ GpInput BuildGpInput(const RockState& x_hat, const Command& u);
 // (z_weight = 1). A z_weight > 1 makes a height error cost more than the
 // same error along the digging direction: the scripted scoop captures a rock
 // that is level with the capture point 0.1 m ahead of it, not one the bucket
-// has dived 0.06-0.09 m below (every such scoop on disturbed soil left the
-// rock outside, tuning seed 5), yet both are within r_S = 0.13 m.
+// has dived 0.06-0.09 m below (each of the 4 such scoops on disturbed soil
+// left the rock outside: tuning seed 5, bucket-kinematic demo model), yet
+// both are within r_S = 0.13 m.
 struct CaptureMetric {
   double z_weight = 1.0;  // > 0, finite
 };

@@ -1,9 +1,10 @@
 // The paper's ENGAGE stage (Fig. 3b, eq. 20-22): each step, move by the
 // command minimising the predicted rock-to-bucket distance J; captured once
-// r_R = hypot(x_rb, z_rb) < r_S (Fig. 3c), or, with the optimizer's
-// CaptureMetric weighting z_rb, once the distance in that metric is. With lookahead.horizon H > 1 the
-// move is the first of the H-step sequence of least expected summed
-// distance (lookahead.h); H = 1 is the paper's controller unchanged.
+// r_R = hypot(x_rb, z_rb) < r_S (Fig. 3c), or, when the optimizer's
+// CaptureMetric weights z_rb, once the distance in that metric is. With
+// lookahead.horizon H > 1 the move is the first of the H-step sequence of
+// least expected summed distance (lookahead.h); H = 1 is the paper's
+// controller unchanged.
 #pragma once
 
 #include "control/lookahead.h"

@@ -138,8 +138,8 @@ int Run(Options& o, const util::CommonOptions& common) {
   ws.Attach(guard.get(), 4);
   spdlog::info("started: controller {}, r_S {} m, z weight {}, dL_max {} m, dtheta [{}, {}] rad, max steps {}, "
                "horizon {}, {}",
-               o.controller, o.engage.capture_radius_m, o.optimizer.metric.z_weight, o.optimizer.bounds.dl_max_m, o.optimizer.bounds.dtheta_min_rad,
-               o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps, o.engage.lookahead.horizon,
+               o.controller, o.engage.capture_radius_m, o.optimizer.metric.z_weight, o.optimizer.bounds.dl_max_m,
+               o.optimizer.bounds.dtheta_min_rad, o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps, o.engage.lookahead.horizon,
                o.start ? "starting episode " + std::to_string(o.episode) : std::string("waiting for EpisodeEvent BEGIN"));
 
   // Ready once the rig's streams and the model are there (bounded; what is
