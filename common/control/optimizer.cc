@@ -120,10 +120,174 @@ void CaptureOptimizer::set_domain(const StateDomain& domain) {
   config_.domain = domain;
 }
 
+namespace {
+
+// Step 1's and every later call's model evaluation: the commands `us`
+// (rows) at the clamped estimate in ONE batched Predict, each with its J in
+// `metric` and, with `gradient`, dJ/du and the Gauss-Newton Hessian. Counts
+// the calls and rows in `result`; a failed or malformed reply sets
+// result.error and returns false.
+class BatchEvaluator {
+ public:
+  BatchEvaluator(gp::BatchPredictor& predictor, const RockState& x_query, double x_rb_m, double z_rb_m,
+                 const CaptureMetric& metric, OptimizeResult& result, long& total_calls)
+      : predictor_(predictor), x_query_(x_query), x_rb_(x_rb_m), z_rb_(z_rb_m), metric_(metric), result_(result),
+        total_calls_(total_calls) {}
+
+  bool operator()(const Eigen::MatrixXd& us, std::vector<Point>& out, bool gradient) {
+    inputs_.resize(us.rows(), gp::kInputDim);
+    for (Eigen::Index i = 0; i < us.rows(); ++i) {
+      const rig::BucketAction a = rig::CanonicalAction({us(i, ukf::kPhi), us(i, ukf::kDlB), us(i, ukf::kDthetaB)});
+      inputs_.row(i) << x_query_.transpose(), a.phi_rad, a.dL_b_m, a.dtheta_b_rad;
+    }
+    ++result_.predict_calls;
+    ++total_calls_;
+    result_.evaluations += static_cast<int>(us.rows());
+    const gp::PredictStatus st = predictor_.Predict(inputs_, gradient, pred_);
+    if (!st.ok) {
+      result_.error = "predict failed: " + st.error;
+      return false;
+    }
+    if (!WellFormed(us.rows(), gradient)) return false;
+    out.resize(us.rows());
+    for (Eigen::Index i = 0; i < us.rows(); ++i) Score(i, us.row(i).transpose(), gradient, out[i]);
+    return true;
+  }
+
+ private:
+  bool WellFormed(Eigen::Index n, bool gradient) {
+    const int g = gp::kOutputDim * gp::kInputDim;
+    if (pred_.mean.rows() != n || pred_.mean.cols() != 3 || pred_.variance.rows() != n || pred_.variance.cols() != 3 ||
+        (gradient && (pred_.mean_gradient.rows() != n || pred_.mean_gradient.cols() != g ||
+                      pred_.variance_gradient.rows() != n || pred_.variance_gradient.cols() != g))) {
+      result_.error = gradient ? "predict returned a reply of the wrong shape (gradients requested)"
+                               : "predict returned a reply of the wrong shape";
+      return false;
+    }
+    if (!pred_.mean.allFinite() || !pred_.variance.allFinite() ||
+        (gradient && (!pred_.mean_gradient.allFinite() || !pred_.variance_gradient.allFinite()))) {
+      result_.error = "predict returned non-finite values";
+      return false;
+    }
+    return true;
+  }
+
+  void Score(Eigen::Index i, const Command& u, bool gradient, Point& p) const {
+    p.u = u;
+    p.mean = pred_.mean.row(i).transpose();
+    p.variance = pred_.variance.row(i).transpose();
+    p.cost = CaptureCost(x_rb_, z_rb_, p.mean, p.variance, metric_);
+    if (!gradient) return;
+    // J = s^2 + |r|^2 with s = sqrt(Var dx + w Var dz): Gauss-Newton Hessian
+    // of the sum of squares, so the variance term has curvature too.
+    const Eigen::Vector2d r = CaptureResidual(x_rb_, z_rb_, p.mean, metric_);
+    const Eigen::Matrix<double, 2, 3> a = ResidualJacobian(pred_.mean_gradient.row(i), metric_);
+    const Eigen::RowVector3d gv = VarianceSumGradient(pred_.variance_gradient.row(i), metric_);
+    const double sv = std::sqrt(std::max(VarianceSum(p.variance, metric_), 1e-300));
+    const Eigen::RowVector3d gs = gv / (2.0 * sv);
+    p.gradient = (gv + 2.0 * r.transpose() * a).transpose();
+    p.gauss_newton = 2.0 * (gs.transpose() * gs + a.transpose() * a);
+  }
+
+  gp::BatchPredictor& predictor_;
+  const RockState& x_query_;
+  const double x_rb_, z_rb_;
+  const CaptureMetric& metric_;
+  OptimizeResult& result_;
+  long& total_calls_;
+  Eigen::MatrixXd inputs_;
+  gp::BatchPrediction pred_;
+};
+
+// Step 2's starts: the best candidates (`order`: indices of `evaluated` by
+// cost) at least start_separation apart in box-normalised units.
+std::vector<Start> DistinctStarts(const std::vector<Point>& evaluated, const std::vector<int>& order,
+                                  const Eigen::Vector3d& span, const OptimizerConfig& config) {
+  std::vector<Start> starts;
+  for (int idx : order) {
+    if (static_cast<int>(starts.size()) >= config.refine_starts) break;
+    const Eigen::Vector3d un = evaluated[idx].u.cwiseQuotient(span);
+    bool far = true;
+    for (const Start& s : starts) far = far && (s.at.u.cwiseQuotient(span) - un).norm() >= config.start_separation;
+    if (!far) continue;
+    Start s;
+    s.at = evaluated[idx];
+    s.radius = config.initial_trust_radius;
+    starts.push_back(s);
+  }
+  return starts;
+}
+
+// Step 2's trial points of one active start: the minimiser of its quadratic
+// model within the bounds and each trust radius, written to rows
+// s.first_trial .. + kTrialsPerStart of `us`. Returns false (and leaves
+// `rows` where it was) when the start is stationary for its model.
+bool ProposeTrials(nlopt::opt& sub, Start& s, const Eigen::Vector3d& lower, const Eigen::Vector3d& upper,
+                   const Eigen::Vector3d& span, Eigen::MatrixXd& us, Eigen::Index& rows) {
+  std::vector<double> lo(3), hi(3), d(3);
+  Quadratic q{s.at.gradient, s.at.gauss_newton + s.correction};
+  sub.set_min_objective(&Quadratic::Eval, &q);
+  s.first_trial = static_cast<int>(rows);
+  for (double factor : kRadiusFactors) {
+    const double radius = std::min(factor * s.radius, 1.0);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(std::max(lower(k) - s.at.u(k), -radius * span(k)), 0.0);
+      hi[k] = std::max(std::min(upper(k) - s.at.u(k), radius * span(k)), 0.0);
+      d[k] = 0.0;
+    }
+    sub.set_lower_bounds(lo);
+    sub.set_upper_bounds(hi);
+    double q_min = 0.0;
+    try {
+      sub.optimize(d, q_min);
+    } catch (const std::exception&) {
+      // NLopt gave up (roundoff on a flat model): d holds its last iterate.
+    }
+    const Eigen::Vector3d step(d[0], d[1], d[2]);
+    us.row(rows++) = (s.at.u + step).cwiseMax(lower).cwiseMin(upper).transpose();
+  }
+  const Eigen::Vector3d full = us.row(s.first_trial).transpose() - s.at.u;
+  if (full.cwiseQuotient(span).cwiseAbs().maxCoeff() < 1e-12) {
+    rows = s.first_trial;
+    return false;  // e.g. a bound-constrained minimum
+  }
+  return true;
+}
+
+// Step 2's update of one start from its evaluated trials: it moves to its
+// best trial if that lowers J (radius following the winning factor, SR1
+// correction of its Hessian), else shrinks; `best` keeps the best point seen.
+void AcceptTrials(Start& s, const std::vector<Point>& trials, const Eigen::Vector3d& span, double min_trust_radius,
+                  Point& best) {
+  int winner = -1;
+  for (int t = 0; t < kTrialsPerStart; ++t) {
+    const Point& p = trials[s.first_trial + t];
+    if (p.cost < best.cost) best = p;
+    if (p.cost < s.at.cost && (winner < 0 || p.cost < trials[s.first_trial + winner].cost)) winner = t;
+  }
+  if (winner < 0) {
+    s.radius *= kRadiusFactors[kTrialsPerStart - 1] * 0.5;
+  } else {
+    const Point& p = trials[s.first_trial + winner];
+    const Eigen::Vector3d step = p.u - s.at.u;
+    const double step_norm = step.cwiseQuotient(span).cwiseAbs().maxCoeff();
+    s.radius = std::max(std::min(kRadiusFactors[winner] * s.radius, 1.0), 2.0 * step_norm);
+    // SR1 secant correction so that (H_GN + M) step = change of gradient.
+    const Eigen::Vector3d v = p.gradient - s.at.gradient - (p.gauss_newton + s.correction) * step;
+    const double vd = v.dot(step);
+    if (std::abs(vd) > 1e-8 * v.norm() * step.norm()) {
+      s.correction += v * v.transpose() / vd;
+    }
+    s.at = p;
+  }
+  if (s.radius < min_trust_radius) s.active = false;
+}
+
+}  // namespace
+
 OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat, OptimizeAlternatives* alternatives) {
   if (!x_hat.allFinite()) throw std::invalid_argument("CaptureOptimizer::Optimize: non-finite estimate");
   OptimizeResult result;
-  const double x_rb = x_hat(ukf::kXrb), z_rb = x_hat(ukf::kZrb);
   // The model is asked at the estimate clamped into its domain; dtheta_b is
   // narrowed so theta_b stays (or moves back) inside it.
   const RockState x_query = x_hat.cwiseMax(config_.domain.min).cwiseMin(config_.domain.max);
@@ -131,62 +295,10 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat, OptimizeAltern
   std::tie(lower(2), upper(2)) = DthetaRange(config_.bounds, config_.domain, x_hat(ukf::kThetaB));
   const Eigen::Vector3d span = (upper - lower).cwiseMax(1e-12);
   const Eigen::Vector3d full_span = (upper_ - lower_).cwiseMax(1e-12);
+  BatchEvaluator evaluate(predictor_, x_query, x_hat(ukf::kXrb), x_hat(ukf::kZrb), config_.metric, result,
+                          total_predict_calls_);
 
-  Eigen::MatrixXd inputs;
-  gp::BatchPrediction pred;
-  // Evaluates the commands in `us` (rows) in one batched call.
-  // With `gradient` false the points get cost, mean and variance only (no
-  // gradient, no Gauss-Newton Hessian): half the model's work per point.
-  auto evaluate = [&](const Eigen::MatrixXd& us, std::vector<Point>& out, bool gradient) -> bool {
-    inputs.resize(us.rows(), gp::kInputDim);
-    for (Eigen::Index i = 0; i < us.rows(); ++i) {
-      const rig::BucketAction a = rig::CanonicalAction({us(i, ukf::kPhi), us(i, ukf::kDlB), us(i, ukf::kDthetaB)});
-      inputs.row(i) << x_query.transpose(), a.phi_rad, a.dL_b_m, a.dtheta_b_rad;
-    }
-    ++result.predict_calls;
-    ++total_predict_calls_;
-    result.evaluations += static_cast<int>(us.rows());
-    const gp::PredictStatus st = predictor_.Predict(inputs, gradient, pred);
-    if (!st.ok) {
-      result.error = "predict failed: " + st.error;
-      return false;
-    }
-    const Eigen::Index n = us.rows();
-    const int g = gp::kOutputDim * gp::kInputDim;
-    if (pred.mean.rows() != n || pred.mean.cols() != 3 || pred.variance.rows() != n || pred.variance.cols() != 3 ||
-        (gradient && (pred.mean_gradient.rows() != n || pred.mean_gradient.cols() != g ||
-                      pred.variance_gradient.rows() != n || pred.variance_gradient.cols() != g))) {
-      result.error = gradient ? "predict returned a reply of the wrong shape (gradients requested)"
-                              : "predict returned a reply of the wrong shape";
-      return false;
-    }
-    if (!pred.mean.allFinite() || !pred.variance.allFinite() ||
-        (gradient && (!pred.mean_gradient.allFinite() || !pred.variance_gradient.allFinite()))) {
-      result.error = "predict returned non-finite values";
-      return false;
-    }
-    out.resize(n);
-    for (Eigen::Index i = 0; i < n; ++i) {
-      Point& p = out[i];
-      p.u = us.row(i).transpose();
-      p.mean = pred.mean.row(i).transpose();
-      p.variance = pred.variance.row(i).transpose();
-      p.cost = CaptureCost(x_rb, z_rb, p.mean, p.variance, config_.metric);
-      if (!gradient) continue;
-      // J = s^2 + |r|^2 with s = sqrt(Var dx + w Var dz): Gauss-Newton Hessian
-      // of the sum of squares, so the variance term has curvature too.
-      const Eigen::Vector2d r = CaptureResidual(x_rb, z_rb, p.mean, config_.metric);
-      const Eigen::Matrix<double, 2, 3> a = ResidualJacobian(pred.mean_gradient.row(i), config_.metric);
-      const Eigen::RowVector3d gv = VarianceSumGradient(pred.variance_gradient.row(i), config_.metric);
-      const double sv = std::sqrt(std::max(VarianceSum(p.variance, config_.metric), 1e-300));
-      const Eigen::RowVector3d gs = gv / (2.0 * sv);
-      p.gradient = (gv + 2.0 * r.transpose() * a).transpose();
-      p.gauss_newton = 2.0 * (gs.transpose() * gs + a.transpose() * a);
-    }
-    return true;
-  };
-
-  // The candidate set, with its dtheta_b column mapped into this step's range.
+  // 1. The candidate set, with its dtheta_b column mapped into this step's range.
   Eigen::MatrixXd candidates = candidates_;
   candidates.col(2) = ((candidates_.col(2).array() - lower_(2)) * ((upper(2) - lower(2)) / full_span(2)) + lower(2))
                           .cwiseMax(lower(2))
@@ -199,101 +311,35 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat, OptimizeAltern
   Point best = evaluated[order[0]];
   result.best_candidate_cost = best.cost;
 
-  // Distinct starts: best candidates at least start_separation apart.
-  std::vector<Start> starts;
-  for (int idx : order) {
-    if (static_cast<int>(starts.size()) >= config_.refine_starts) break;
-    const Eigen::Vector3d un = evaluated[idx].u.cwiseQuotient(span);
-    bool far = true;
-    for (const Start& s : starts) far = far && (s.at.u.cwiseQuotient(span) - un).norm() >= config_.start_separation;
-    if (!far) continue;
-    Start s;
-    s.at = evaluated[idx];
-    s.radius = config_.initial_trust_radius;
-    starts.push_back(s);
-  }
-  // The starts' gradients, in one small call: only they need them, and
-  // asking the model for gradients at every candidate would double the
-  // screening's cost (it is the step's largest batch).
+  // 2. Distinct starts, their gradients in one small call: only they need
+  // them, and asking the model for gradients at every candidate would double
+  // the screening's cost (it is the step's largest batch).
+  std::vector<Start> starts = DistinctStarts(evaluated, order, span, config_);
   if (!starts.empty() && result.predict_calls < config_.max_predict_calls) {
     Eigen::MatrixXd at(static_cast<Eigen::Index>(starts.size()), 3);
     for (std::size_t i = 0; i < starts.size(); ++i) at.row(static_cast<Eigen::Index>(i)) = starts[i].at.u.transpose();
     std::vector<Point> with_gradient;
-    if (!evaluate(at, with_gradient, /*gradient=*/true)) {
-      result.ok = false;
-      return result;
-    }
+    if (!evaluate(at, with_gradient, /*gradient=*/true)) return result;
     for (std::size_t i = 0; i < starts.size(); ++i) starts[i].at = with_gradient[i];
   } else {
     starts.clear();  // no budget left to refine
   }
 
+  // Trust-region rounds: every active start's trials in one call per round.
   nlopt::opt sub(nlopt::LD_SLSQP, 3);
   sub.set_xtol_abs(1e-14);
   sub.set_maxeval(100);
   std::vector<Point> trials;
   Eigen::MatrixXd us(static_cast<Eigen::Index>(starts.size()) * kTrialsPerStart, 3);
-  std::vector<double> lo(3), hi(3), d(3);
   while (result.predict_calls < config_.max_predict_calls) {
     Eigen::Index rows = 0;
     for (Start& s : starts) {
-      if (!s.active) continue;
-      Quadratic q{s.at.gradient, s.at.gauss_newton + s.correction};
-      sub.set_min_objective(&Quadratic::Eval, &q);
-      s.first_trial = static_cast<int>(rows);
-      for (double factor : kRadiusFactors) {
-        const double radius = std::min(factor * s.radius, 1.0);
-        for (int k = 0; k < 3; ++k) {
-          lo[k] = std::min(std::max(lower(k) - s.at.u(k), -radius * span(k)), 0.0);
-          hi[k] = std::max(std::min(upper(k) - s.at.u(k), radius * span(k)), 0.0);
-          d[k] = 0.0;
-        }
-        sub.set_lower_bounds(lo);
-        sub.set_upper_bounds(hi);
-        double q_min = 0.0;
-        try {
-          sub.optimize(d, q_min);
-        } catch (const std::exception&) {
-          // NLopt gave up (roundoff on a flat model): d holds its last iterate.
-        }
-        const Eigen::Vector3d step(d[0], d[1], d[2]);
-        us.row(rows++) = (s.at.u + step).cwiseMax(lower).cwiseMin(upper).transpose();
-      }
-      const Eigen::Vector3d full = us.row(s.first_trial).transpose() - s.at.u;
-      if (full.cwiseQuotient(span).cwiseAbs().maxCoeff() < 1e-12) {
-        s.active = false;  // stationary for its model (e.g. a bound-constrained minimum)
-        rows = s.first_trial;
-      }
+      if (s.active && !ProposeTrials(sub, s, lower, upper, span, us, rows)) s.active = false;
     }
     if (rows == 0) break;
-    if (!evaluate(us.topRows(rows), trials, /*gradient=*/true)) {
-      result.ok = false;
-      return result;
-    }
+    if (!evaluate(us.topRows(rows), trials, /*gradient=*/true)) return result;
     for (Start& s : starts) {
-      if (!s.active) continue;
-      int winner = -1;
-      for (int t = 0; t < kTrialsPerStart; ++t) {
-        const Point& p = trials[s.first_trial + t];
-        if (p.cost < best.cost) best = p;
-        if (p.cost < s.at.cost && (winner < 0 || p.cost < trials[s.first_trial + winner].cost)) winner = t;
-      }
-      if (winner < 0) {
-        s.radius *= kRadiusFactors[kTrialsPerStart - 1] * 0.5;
-      } else {
-        const Point& p = trials[s.first_trial + winner];
-        const Eigen::Vector3d step = p.u - s.at.u;
-        const double step_norm = step.cwiseQuotient(span).cwiseAbs().maxCoeff();
-        s.radius = std::max(std::min(kRadiusFactors[winner] * s.radius, 1.0), 2.0 * step_norm);
-        // SR1 secant correction so that (H_GN + M) step = change of gradient.
-        const Eigen::Vector3d v = p.gradient - s.at.gradient - (p.gauss_newton + s.correction) * step;
-        const double vd = v.dot(step);
-        if (std::abs(vd) > 1e-8 * v.norm() * step.norm()) {
-          s.correction += v * v.transpose() / vd;
-        }
-        s.at = p;
-      }
-      if (s.radius < config_.min_trust_radius) s.active = false;
+      if (s.active) AcceptTrials(s, trials, span, config_.min_trust_radius, best);
     }
   }
 
@@ -307,10 +353,10 @@ OptimizeResult CaptureOptimizer::Optimize(const RockState& x_hat, OptimizeAltern
                      [](const ScoredCommand& a, const ScoredCommand& b) { return a.cost < b.cost; });
   }
 
+  // 3. The best point ever evaluated, reported as scored (phi 0 when dL_b is 0).
   result.ok = true;
   result.error.clear();
   result.u = best.u;
-  // Report the command as scored (phi 0 when dL_b is 0).
   result.u(ukf::kPhi) = rig::CanonicalAction({best.u(ukf::kPhi), best.u(ukf::kDlB), best.u(ukf::kDthetaB)}).phi_rad;
   result.cost = best.cost;
   result.predicted_mean = best.mean;
