@@ -32,6 +32,7 @@
 #include <vector>
 
 #include "recording/rotating_writer.h"
+#include "rig_schema/rig_schema.h"
 
 namespace rockex::recorder {
 
@@ -58,13 +59,8 @@ struct RotationAction {
 RotationAction RotationDecision(RotateMode mode, const EpisodeMark& mark, std::optional<uint32_t> file_episode,
                                 bool file_ended);
 
-// One recorded topic.
-struct TopicSpec {
-  std::string dds_topic;   // "RockPose"
-  std::string type_name;   // "rockex::RockPose"
-  std::string idl_text;    // schema data
-  std::string partition;   // "rig/rig1"
-};
+// One recorded topic (the rig's schema source, shared with the live view).
+using rig_schema::TopicSpec;
 
 struct RecordedSample {
   uint32_t topic_index = 0;          // into the TopicSpec list
