@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # One-command setup: installs the Debian packages rockex needs (only those
-# missing), then configures and builds into build/. Idempotent; quiet when
-# there is nothing to do.
+# missing), then configures and builds into build/, showing its progress.
+# Idempotent.
 #   deploy/setup.sh [--no-build] [--build-type T] [--sanitize] [--bench]
 # --bench also installs what the benchmark baselines need (scikit-learn).
 set -euo pipefail
@@ -30,6 +30,7 @@ packages=(
   libprotobuf-dev protobuf-compiler
   libspdlog-dev libbox2d-dev
   libcli11-dev nlohmann-json3-dev
+  libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev zlib1g-dev
   python3 python3-numpy python3-matplotlib
@@ -61,8 +62,12 @@ if [ ${#missing[@]} -gt 0 ]; then
   "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-# npm packages for the MCAP reference-reader test, installed into tests/js.
-if [ -f "$here/tests/js/package.json" ] && [ ! -d "$here/tests/js/node_modules" ]; then
+# npm packages for the tests that check rockex against reference JavaScript
+# libraries (MCAP readers, the Foxglove WebSocket client), into tests/js.
+# Again when the lock file changed since the last install.
+js="$here/tests/js"
+if [ -f "$js/package.json" ] && { [ ! -f "$js/node_modules/.package-lock.json" ] ||
+   [ "$js/package-lock.json" -nt "$js/node_modules/.package-lock.json" ]; }; then
   echo "setup: installing npm packages for tests/js"
   (cd "$here/tests/js" && npm ci --silent --no-audit --no-fund >/dev/null 2>&1 || npm install --silent --no-audit --no-fund >/dev/null)
 fi
@@ -76,11 +81,31 @@ if [ ! -f "$build_dir/CMakeCache.txt" ]; then
     || { cat "$build_dir.configure.log" >&2; exit 1; }
   rm -f "$build_dir.configure.log"
 fi
-# Quiet on success; the full log on failure.
+# Progress while it builds (a fresh 2-core machine takes minutes): the
+# percentage and elapsed time on one updating line on a terminal, a line per
+# 10% otherwise (CI logs); the full log on failure.
 log=$(mktemp)
-if ! cmake --build "$build_dir" -j "$jobs" >"$log" 2>&1; then
+progress() {
+  local start=$SECONDS last=-10 pct line
+  while IFS= read -r line; do
+    printf '%s\n' "$line" >>"$log"
+    [[ $line =~ ^\[\ *([0-9]+)%\] ]] || continue
+    pct=${BASH_REMATCH[1]}
+    if [ -t 1 ]; then
+      printf '\rsetup: building %3d%% (%d s)' "$pct" $((SECONDS - start))
+    elif [ $((pct / 10)) -gt $((last / 10)) ]; then
+      printf 'setup: building %3d%% (%d s)\n' "$pct" $((SECONDS - start))
+      last=$pct
+    fi
+  done
+  [ -t 1 ] && printf '\n'
+  return 0
+}
+echo "setup: building rockex in $build_dir with $jobs jobs"
+if ! cmake --build "$build_dir" -j "$jobs" 2>&1 | progress; then
   grep -E "error|Error" -A3 "$log" | head -80 >&2
   echo "setup: build failed; full log: $log" >&2
   exit 1
 fi
 rm -f "$log"
+echo "setup: build done"
