@@ -1,5 +1,9 @@
 #include "services/foxglove_bridge/ws_server.h"
 
+// Boost 1.74's asio/awaitable.hpp uses std::exchange without <utility>
+// (GCC 12 no longer brings it in transitively).
+#include <utility>
+
 #include <atomic>
 #include <boost/asio.hpp>
 #include <boost/beast/core.hpp>
@@ -169,6 +173,10 @@ class Session : public std::enable_shared_from_this<Session> {
 
 struct WsServer::Impl {
   Impl(BridgeCore& c, WsServerOptions o) : core(c), options(std::move(o)), acceptor(ioc) {}
+  ~Impl() {
+    beast::error_code ignored;
+    acceptor.close(ignored);
+  }
 
   void Accept() {
     acceptor.async_accept([this](beast::error_code ec, tcp::socket socket) {
@@ -182,11 +190,13 @@ struct WsServer::Impl {
     });
   }
 
+  // Sessions left in the io_context refer to core, options and live when it
+  // destroys them: those are declared (so destroyed) before (after) it.
   BridgeCore& core;
   WsServerOptions options;
+  std::atomic<std::size_t> live{0};
   net::io_context ioc{1};
   tcp::acceptor acceptor;
-  std::atomic<std::size_t> live{0};
 };
 
 WsServer::WsServer(BridgeCore& core, WsServerOptions options) : impl_(std::make_unique<Impl>(core, std::move(options))) {

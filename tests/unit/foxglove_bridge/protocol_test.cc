@@ -95,7 +95,9 @@ TEST(Protocol, MalformedClientTextIsAnErrorNotAnException) {
     const auto r = ParseClientText(text);
     EXPECT_FALSE(r.message.has_value() && !std::holds_alternative<UnsupportedOp>(*r.message))
         << "accepted: " << text.substr(0, 80);
-    if (!r.message) EXPECT_FALSE(r.error.empty());
+    if (!r.message) {
+      EXPECT_FALSE(r.error.empty());
+    }
   }
 }
 
