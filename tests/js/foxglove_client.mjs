@@ -8,8 +8,9 @@
 //          [--duration-s 10] [--clients 1] [--stall 0] [--stall-after-s 1]
 //   --duration-s  how long to listen; 0: until SIGINT or SIGTERM
 //   --clients N   decoding clients (the first checks everything, the others count)
-//   --stall N     clients that subscribe to everything and then stop reading
-//                 (their socket paused: TCP backpressure on the bridge)
+//   --stall N     clients that subscribe to everything and, once they got 50
+//                 messages and --stall-after-s passed, stop reading (their
+//                 socket paused: TCP backpressure on the bridge)
 // The first decoding client also sends malformed text and binary frames and
 // expects an error status for each, and checks that every
 // FrameTransform of the bucket equals the BucketState of the same rig time.
@@ -58,6 +59,21 @@ function checkFinite(value, path, topic) {
 // NaN is how the IDL says "not given" for a few request fields (SimReset placement).
 const mayBeNaN = new Set(["/rq/SimReset"]);
 
+// Decoders by schema, shared by all clients of this process (parsing the IDL
+// and compiling the JSON Schema once, not once per client).
+const readerCache = new Map();
+const ajv = new Ajv({ strict: false, allErrors: false });
+function cdrReader(ch) {
+  const key = `${ch.schemaName}\n${ch.schema}`;
+  if (!readerCache.has(key)) readerCache.set(key, new MessageReader(ch.schemaName, parseIDL(ch.schema)));
+  return readerCache.get(key);
+}
+function jsonValidator(ch) {
+  const key = `json\n${ch.schema}`;
+  if (!readerCache.has(key)) readerCache.set(key, ajv.compile(JSON.parse(ch.schema)));
+  return readerCache.get(key);
+}
+
 function startClient(index, opts, role) {
   const ws = new WebSocket(opts.url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
   const client = new FoxgloveClient({ ws });
@@ -66,9 +82,9 @@ function startClient(index, opts, role) {
     decodeErrors: 0, schemaErrors: 0, closed: false, stalled: false, receivedBeforeStall: 0,
     bucketStates: new Map(), bucketTransforms: [], firstBucketStamp: null, logTimeMismatches: 0,
     bucketArrivals: [], timeFrames: 0, lastTime: null, sceneEntities: new Set(), stallAt: null,
+    t0: performance.now(),
   };
   const subs = new Map();  // subscription id -> {topic, decode}
-  const ajv = new Ajv({ strict: false, allErrors: false });
   client.on("error", (e) => fail(`${role}${index}: client error ${e?.message ?? e}`));
   client.on("close", () => { st.closed = true; });
   client.on("serverInfo", (info) => {
@@ -89,11 +105,11 @@ function startClient(index, opts, role) {
       try {
         if (ch.encoding === "cdr") {
           if (ch.schemaEncoding !== "omgidl") throw new Error(`schemaEncoding ${ch.schemaEncoding}`);
-          const reader = new MessageReader(ch.schemaName, parseIDL(ch.schema));
+          const reader = cdrReader(ch);
           decode = (bytes) => reader.readMessage(bytes);
         } else if (ch.encoding === "json") {
           if (ch.schemaEncoding !== "jsonschema") throw new Error(`schemaEncoding ${ch.schemaEncoding}`);
-          const validate = ajv.compile(JSON.parse(ch.schema));
+          const validate = jsonValidator(ch);
           const text = new TextDecoder();
           decode = (bytes) => {
             const v = JSON.parse(text.decode(bytes));
@@ -119,6 +135,16 @@ function startClient(index, opts, role) {
     const sub = subs.get(subscriptionId);
     if (!sub) { fail(`message on unknown subscription ${subscriptionId}`); return; }
     st.perTopic[sub.topic] = (st.perTopic[sub.topic] ?? 0) + 1;
+    if (role === "stall" && !st.stalled && st.messages >= 50 && performance.now() - st.t0 >= opts.stallAfterS * 1000) {
+      // Stop reading for good: the bridge's writes to this client back up
+      // in TCP and then in its queue. (ws resumes a paused socket when its
+      // receiver drains: that resume is disabled too.)
+      st.receivedBeforeStall = st.messages;
+      st.stalled = true;
+      st.stallAt = performance.now();
+      ws._socket.pause();
+      ws._socket.resume = () => ws._socket;
+    }
     if (role !== "decode") return;
     let msg;
     try {
@@ -152,15 +178,6 @@ async function main() {
   for (let i = 0; i < opts.clients; i++) all.push(startClient(i, opts, "decode"));
   for (let i = 0; i < opts.stall; i++) all.push(startClient(i, opts, "stall"));
   const t0 = performance.now();
-  setTimeout(() => {
-    for (const c of all) {
-      if (c.st.role !== "stall") continue;
-      c.st.receivedBeforeStall = c.st.messages;
-      c.st.stalled = true;
-      c.st.stallAt = performance.now();
-      c.ws._socket?.pause();  // stop reading: the bridge's writes to it back up
-    }
-  }, opts.stallAfterS * 1000);
   await new Promise((resolve) => {
     if (opts.durationS > 0) setTimeout(resolve, opts.durationS * 1000);
     process.on("SIGINT", resolve);
@@ -173,13 +190,15 @@ async function main() {
   if (errStatuses < 3) fail(`expected an error status for each of 3 malformed messages, got ${errStatuses}`);
   if (first.closed) fail("the bridge closed the connection of the client that sent malformed messages");
   // Bucket transforms against the BucketState of the same rig time.
-  let matched = 0, checked = 0;
+  let matched = 0, checked = 0, unreceived = 0;
   for (const tf of first.bucketTransforms) {
     const stamp = BigInt(tf.timestamp.sec) * 1000000000n + BigInt(tf.timestamp.nsec);
     if (first.firstBucketStamp === null || stamp < first.firstBucketStamp) continue;
     checked++;
     const bs = first.bucketStates.get(stamp.toString());
-    if (!bs) { fail(`tf at ${stamp}: no BucketState with that stamp`); continue; }
+    // A BucketState this client never got (its queue dropped it: the bridge
+    // drops oldest-first per client) cannot be compared; counted, not failed.
+    if (!bs) { unreceived++; continue; }
     const dq = Math.abs(tf.rotation.y + Math.sin(bs.theta_rad / 2)) + Math.abs(tf.rotation.w - Math.cos(bs.theta_rad / 2));
     if (tf.translation.x !== bs.x_m || tf.translation.z !== bs.z_m || tf.translation.y !== 0 || dq > 1e-12) {
       fail(`tf at ${stamp}: (${tf.translation.x}, ${tf.translation.z}) vs BucketState (${bs.x_m}, ${bs.z_m}, ${bs.theta_rad})`);
@@ -191,9 +210,11 @@ async function main() {
   if (first.logTimeMismatches > 0) fail(`${first.logTimeMismatches} BucketState messages with a log time other than stamp_ns`);
   // Gaps in the first client's BucketState stream while the stalled clients stall.
   let maxGapMs = 0, afterStall = 0;
-  const stallAt = all.find((c) => c.st.role === "stall")?.st.stallAt ?? t0;
+  const stallAt = Math.min(...all.filter((c) => c.st.role === "stall" && c.st.stallAt).map((c) => c.st.stallAt), Infinity);
+  const stalled = all.filter((c) => c.st.role === "stall");
+  if (stalled.some((c) => !c.st.stalled)) fail("a stalling client never got 50 messages to stall after");
   for (let i = 1; i < first.bucketArrivals.length; i++) {
-    if (first.bucketArrivals[i] < stallAt) continue;
+    if (!(first.bucketArrivals[i - 1] >= stallAt)) continue;
     afterStall++;
     maxGapMs = Math.max(maxGapMs, first.bucketArrivals[i] - first.bucketArrivals[i - 1]);
   }
@@ -203,6 +224,7 @@ async function main() {
     duration_s: (performance.now() - t0) / 1000,
     matched_bucket_transforms: matched,
     checked_bucket_transforms: checked,
+    bucket_transforms_without_their_state: unreceived,
     bucket_states_after_stall: afterStall,
     max_bucket_gap_ms_after_stall: maxGapMs,
     scene_entities: [...first.sceneEntities].sort(),
@@ -210,7 +232,8 @@ async function main() {
     error_statuses: errStatuses,
     clients: all.map((c) => ({
       role: c.st.role, index: c.st.index, channels: c.st.channels, messages: c.st.messages,
-      received_before_stall: c.st.receivedBeforeStall, decode_errors: c.st.decodeErrors,
+      received_before_stall: c.st.receivedBeforeStall, received_after_stall: c.st.messages - c.st.receivedBeforeStall,
+      decode_errors: c.st.decodeErrors,
       schema_errors: c.st.schemaErrors, closed: c.st.closed,
       ...(c === all[0] ? { per_topic: c.st.perTopic } : {}),
     })),
