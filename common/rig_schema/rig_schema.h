@@ -16,12 +16,15 @@ namespace rockex::rig_schema {
 inline constexpr const char* kSchemaEncoding = "omgidl";
 inline constexpr const char* kMessageEncoding = "cdr";
 
-// One rig topic and its schema.
+// One rig topic and its schema. A channel derived from the rig's topics
+// (the scene: json with a jsonschema) sets the two encodings.
 struct TopicSpec {
-  std::string dds_topic;   // "RockPose"
+  std::string dds_topic;   // "RockPose"; for a derived channel its name ("scene")
   std::string type_name;   // "rockex::RockPose" (the schema name)
-  std::string idl_text;    // schema data
+  std::string idl_text;    // schema data (the IDL text, or a derived channel's schema)
   std::string partition;   // "rig/rig1"
+  std::string schema_encoding = kSchemaEncoding;
+  std::string message_encoding = kMessageEncoding;
 };
 
 // Every Catalog() topic of the rig partition (model_partition false),

@@ -13,5 +13,5 @@ const char* FrameTransformJsonSchema() { return R\"rockexjson(${_tf_json})rockex
 ")
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/schemas/SceneUpdate.json ${CMAKE_CURRENT_SOURCE_DIR}/schemas/FrameTransform.json)
-rockex_library(NAME rockex_scene SOURCES rig_scene.cc ${_schema_cc}
-  DEPS rockex_dds rockex_sim rockex_idl nlohmann_json::nlohmann_json)
+rockex_library(NAME rockex_scene SOURCES rig_scene.cc scene_stream.cc ${_schema_cc}
+  DEPS rockex_rig_schema rockex_dds rockex_sim rockex_idl nlohmann_json::nlohmann_json)

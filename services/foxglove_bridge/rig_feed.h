@@ -9,9 +9,8 @@
 //   2. publish the CDR bytes unchanged on topic i's channel, log time = the
 //      sample's own rig stamp, or the rig clock for types without one;
 //   3. a time frame when the rig clock moved on by min_time_step;
-//   4. when something drawn changed: the scene and the transforms, at most
-//      once per min_scene_interval (wall clock) for the fast pose streams,
-//      at once for the per-step topics (estimate, decision, episode, reset).
+//   4. the scene and transforms when scene::SceneStream says they are due
+//      (the rule the recorder's --with-scene uses too), if subscribed.
 // Nothing here blocks: the core queues and drops.
 #pragma once
 
@@ -23,7 +22,7 @@
 #include <vector>
 
 #include "rig_schema/rig_schema.h"
-#include "scene/rig_scene.h"
+#include "scene/scene_stream.h"
 #include "services/foxglove_bridge/bridge_core.h"
 
 namespace rockex::foxglove {
@@ -56,19 +55,16 @@ class RigFeed {
   const std::string& rig() const { return rig_; }
 
  private:
-  void EmitScene();
-
   BridgeCore& core_;
   std::string rig_;
   std::vector<rig_schema::TopicSpec> topics_;
   RigFeedOptions options_;
-  scene::RigScene scene_;
+  scene::SceneStream scene_;
   std::vector<uint32_t> topic_channels_;
   uint32_t scene_channel_ = 0, tf_channel_ = 0;
   RigFeedStats stats_;
   int64_t last_time_frame_ns_ = -1;
-  bool scene_pending_ = false;
-  std::chrono::steady_clock::time_point last_scene_{};
+  std::vector<scene::SceneMessage> scene_out_;
 };
 
 }  // namespace rockex::foxglove

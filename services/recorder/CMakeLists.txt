@@ -7,4 +7,4 @@ rockex_library(NAME rockex_pipeline
   DEPS rockex_recording rockex_rig_schema rockex_dds rockex_rig rockex_idl_text rockex_idl)
 
 rockex_executable(NAME rockex-recorder SOURCES main.cc
-  DEPS rockex_pipeline rockex_dds rockex_util rockex_idl CycloneDDS::ddsc spdlog::spdlog Threads::Threads)
+  DEPS rockex_pipeline rockex_scene rockex_dds rockex_util rockex_idl CycloneDDS::ddsc spdlog::spdlog Threads::Threads)

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <iostream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -25,6 +26,7 @@
 #include "dds/raw.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
+#include "scene/scene_stream.h"
 #include "services/recorder/bounded_queue.h"
 #include "services/recorder/recorder_core.h"
 #include "services/recorder/rig_topics.h"
@@ -49,6 +51,7 @@ struct Options {
   int history_depth = 4096;
   double stats_interval_s = 10.0;
   std::vector<std::string> topics;
+  bool with_scene = false;
 };
 
 int64_t NowNs() {
@@ -76,9 +79,18 @@ int Run(const Options& o, const util::CommonOptions& common) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
+  // --with-scene: the live view's derived scene channels too (scene::SceneStream,
+  // the Foxglove bridge's rule), so a recording shows the same 3-D panel.
+  std::vector<TopicSpec> specs = ToTopicSpecs(entries, common.rig);
+  std::optional<scene::SceneStream> scene_stream;
+  const auto scene_index = static_cast<uint32_t>(specs.size());
+  if (o.with_scene) {
+    for (auto& t : scene::SceneTopicSpecs(common.rig)) specs.push_back(std::move(t));
+    scene_stream.emplace(common.rig);
+  }
   std::unique_ptr<RecorderCore> core;
   try {
-    core = std::make_unique<RecorderCore>(cfg, ToTopicSpecs(entries, common.rig));
+    core = std::make_unique<RecorderCore>(cfg, specs);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -143,6 +155,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
   // reader again; then the round in source time order (OrderRound), so that
   // an episode's first samples go to its own file.
   std::vector<RecordedSample> round;
+  std::vector<scene::SceneMessage> scene_out;
   auto take = [&](std::size_t i, int64_t now) {
     auto samples = readers[i]->Take(256);
     for (auto& s : samples) {
@@ -152,8 +165,21 @@ int Run(const Options& o, const util::CommonOptions& common) {
       r.source_timestamp_ns = s.source_timestamp_ns;
       r.receive_time_ns = now;
       if (static_cast<int>(i) == episode_index) r.episode = ParseEpisodeMark(s.cdr);
+      if (scene_stream) {
+        scene_out.clear();
+        scene_stream->Feed(entries[i]->topic, s.cdr, scene_out);
+      }
       r.cdr = std::move(s.cdr);
       round.push_back(std::move(r));
+      for (auto& m : scene_out) {
+        RecordedSample d;
+        d.topic_index = scene_index + (m.channel == scene::SceneMessage::Channel::kScene ? 0 : 1);
+        d.source_timestamp_ns = s.source_timestamp_ns;  // the sample it was drawn from
+        d.receive_time_ns = now;
+        d.cdr.assign(m.json.begin(), m.json.end());
+        round.push_back(std::move(d));
+      }
+      scene_out.clear();
     }
     return !samples.empty();
   };
@@ -243,6 +269,9 @@ int main(int argc, char** argv) {
       ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--topics", o.topics, "record only these rig topics (default: all)")->delimiter(',');
+  app.add_flag("--with-scene", o.with_scene,
+               "also record the derived 3-D scene (/<rig>/scene, /<rig>/tf: foxglove.SceneUpdate and "
+               "FrameTransform as JSON), as the Foxglove bridge serves it");
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("recorder", common.rig, common.log_level);
   try {

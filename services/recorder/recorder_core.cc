@@ -61,13 +61,13 @@ RecorderCore::RecorderCore(RecorderConfig config, std::vector<TopicSpec> topics)
     if (t.idl_text.empty()) throw std::invalid_argument("recorder: no IDL text for " + t.type_name);
     recording::Schema s;
     s.name = t.type_name;
-    s.encoding = rig_schema::kSchemaEncoding;
+    s.encoding = t.schema_encoding;
     s.data = t.idl_text;
     const uint16_t schema_id = writer_->AddSchema(s);
     recording::Channel c;
     c.schema_id = schema_id;
     c.topic = ChannelTopic(config_.rig, t.dds_topic);
-    c.message_encoding = rig_schema::kMessageEncoding;
+    c.message_encoding = t.message_encoding;
     c.metadata = {{"partition", t.partition}, {"type", t.type_name}, {"dds_topic", t.dds_topic}};
     channel_ids_.push_back(writer_->AddChannel(c));
   }

@@ -5,7 +5,8 @@
 // MCAP layout: one Schema per type (encoding "omgidl", name
 // "rockex::<Type>", data = the IDL text of the idl/*.idl file defining it),
 // one Channel per DDS topic (topic "/<rig>/<dds topic>", message encoding
-// "cdr", metadata partition, type, dds_topic), one Message per sample:
+// "cdr", metadata partition, type, dds_topic), one Message per sample
+// (derived channels, the scene, carry their own encodings: TopicSpec):
 // data = CDR with its 4-byte encapsulation header, log_time = receive time
 // (ns since the Unix epoch), publish_time = the writer's source timestamp
 // (ns; clamped at 0), sequence = 1, 2, ... per channel over the whole

@@ -1,5 +1,6 @@
 // Decodes an MCAP file with the reference readers (@mcap/core indexed and
-// streaming, @foxglove/omgidl-serialization for CDR), so rockex's own writer
+// streaming, @foxglove/omgidl-serialization for CDR, JSON.parse for the
+// derived scene's json channels), so rockex's own writer
 // and recovery are checked against code that is not ours.
 //
 // usage: node mcap_decode.mjs FILE
@@ -42,6 +43,13 @@ async function main() {
   const readers = new Map();  // channel id -> MessageReader
   const readerFor = (channel, schema) => {
     let r = readers.get(channel.id);
+    if (!r && channel.messageEncoding === "json") {
+      // The derived scene (rockex-recorder --with-scene): JSON with a JSON Schema.
+      if (!schema || schema.encoding !== "jsonschema") throw new Error(`channel ${channel.topic}: schema is not jsonschema`);
+      const text = new TextDecoder();
+      r = { readMessage: (data) => JSON.parse(text.decode(data)) };
+      readers.set(channel.id, r);
+    }
     if (!r) {
       if (channel.messageEncoding !== "cdr") throw new Error(`channel ${channel.topic}: encoding ${channel.messageEncoding}`);
       if (!schema || schema.encoding !== "omgidl") throw new Error(`channel ${channel.topic}: schema is not omgidl`);

@@ -103,6 +103,13 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   std::filesystem::remove_all(work);
   RigProcesses rig_processes({rig, {"--small"}, true, {}, work, ""});
 
+  // The recorder with the same derived scene (scene::SceneStream), checked
+  // below with the reference MCAP readers.
+  Process recorder({BinPath("rockex-recorder"), "--domain", std::to_string(TestDomain()), "--rig", rig, "--out",
+                    work + "/recordings", "--rotate", "none", "--with-scene"},
+                   {}, work + "/recorder.log");
+  ASSERT_TRUE(recorder.WaitFor("recording", 30s)) << "recorder did not start; see " << work << "/recorder.log";
+
   // A small queue, so that the stalled clients' drops show within the test.
   const std::string bridge_log = work + "/foxglove_bridge.log";
   Process bridge({BinPath("rockex-foxglove_bridge"), "--domain", std::to_string(TestDomain()), "--rig", rig,
@@ -122,7 +129,7 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
 
   auto step = [&](uint32_t k, std::vector<double>& times) {
     const auto t0 = Clock::now();
-    const auto done = client.Relative(0.02, 0.0, 0.0, 1.0, 60s);
+    const auto done = client.Relative(k % 2 == 0 ? 0.02 : -0.02, 0.0, 0.0, 1.0, 60s);
     times.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
     ASSERT_TRUE(done) << "step " << k << " did not complete";
     client.DrainUntil([&] { return !client.poses.empty(); }, 5s);
@@ -143,7 +150,14 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   std::this_thread::sleep_for(3s);  // connected, subscribed, the stalled ones stalled
   const auto cpu2 = cpu();
   const double node_cpu0 = ProcessCpuSeconds(clients.pid());
-  for (uint32_t k = 3; k < 9; ++k) step(k, with_clients);
+  // At least 6 steps; then on (back and forth) until the stalled clients'
+  // queues overflow, which the bridge logs within its 1 s stats interval.
+  auto drops_logged = [&] {
+    std::ifstream in(bridge_log);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return std::regex_search(text, std::regex("dropped [1-9]"));
+  };
+  for (uint32_t k = 3; k < 9 || (k < 80 && !drops_logged()); ++k) step(k, with_clients);
   const auto cpu3 = cpu();
   const double node_cpu1 = ProcessCpuSeconds(clients.pid());
   std::this_thread::sleep_for(1s);
@@ -206,14 +220,39 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   // Where the time goes (CPU seconds per step): the bridge, rig_sim, and the
   // one node process that runs all 22 clients on the same 2 cores.
   const double n_alone = static_cast<double>(alone.size()), n_with = static_cast<double>(with_clients.size());
-  std::printf("rig steps: alone p50 %.3f s max %.3f s; with 22 clients p50 %.3f s max %.3f s\n"
+  std::printf("rig steps: %zu alone p50 %.3f s max %.3f s; %zu with 22 clients p50 %.3f s max %.3f s\n"
               "cpu per step: bridge %.3f s alone, %.3f s with clients; rig_sim %.3f / %.3f s; clients (node) %.3f s\n"
               "bridge summary dropped=%llu; first client %d messages, %d bucket transforms matched\n",
-              Percentile(alone, 0.5), Percentile(alone, 1.0), Percentile(with_clients, 0.5),
-              Percentile(with_clients, 1.0), (cpu1[0] - cpu0[0]) / n_alone, (cpu3[0] - cpu2[0]) / n_with,
+              alone.size(), Percentile(alone, 0.5), Percentile(alone, 1.0), with_clients.size(),
+              Percentile(with_clients, 0.5), Percentile(with_clients, 1.0), (cpu1[0] - cpu0[0]) / n_alone, (cpu3[0] - cpu2[0]) / n_with,
               (cpu1[1] - cpu0[1]) / n_alone, (cpu3[1] - cpu2[1]) / n_with, (node_cpu1 - node_cpu0) / n_with,
               static_cast<unsigned long long>(dropped), first["messages"].get<int>(),
               summary["matched_bucket_transforms"].get<int>());
+  // The recording carries the scene channels too, readable by @mcap/core.
+  recorder.Signal(SIGINT);
+  std::string mcap;
+  for (const auto& l : recorder.ReadAll(30s)) {
+    if (l.rfind("file ", 0) == 0) mcap = l.substr(5);
+  }
+  EXPECT_EQ(recorder.Wait(10s), std::optional<int>(0));
+  ASSERT_FALSE(mcap.empty()) << "the recorder named no file";
+  Process decoder({node, js_dir + "/mcap_decode.mjs", mcap}, {}, work + "/mcap_decode.log");
+  int scenes = 0, transforms = 0, with_bucket = 0;
+  for (const auto& l : decoder.ReadAll(120s)) {
+    const json m = json::parse(l, nullptr, false);
+    if (m.is_discarded()) continue;
+    if (m["topic"] == "/" + rig + "/scene") {
+      ++scenes;
+      for (const auto& e : m["fields"]["entities"]) with_bucket += e["id"] == "bucket";
+    }
+    if (m["topic"] == "/" + rig + "/tf") ++transforms;
+  }
+  EXPECT_EQ(decoder.Wait(10s), std::optional<int>(0)) << "see " << work << "/mcap_decode.log";
+  EXPECT_GT(scenes, 0);
+  EXPECT_GT(transforms, 0);
+  EXPECT_GT(with_bucket, 0);
+  std::printf("recording %s: %d scene and %d transform messages\n", mcap.c_str(), scenes, transforms);
+
   RecordProperty("step_p50_alone_s", std::to_string(Percentile(alone, 0.5)));
   RecordProperty("step_p50_with_clients_s", std::to_string(Percentile(with_clients, 0.5)));
   RecordProperty("bridge_dropped", std::to_string(dropped));
