@@ -110,22 +110,11 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
                    {}, work + "/recorder.log");
   ASSERT_TRUE(recorder.WaitFor("recording", 30s)) << "recorder did not start; see " << work << "/recorder.log";
 
-  // A small queue, so that the stalled clients' drops show within the test.
-  const std::string bridge_log = work + "/foxglove_bridge.log";
-  Process bridge({BinPath("rockex-foxglove_bridge"), "--domain", std::to_string(TestDomain()), "--rig", rig,
-                  "--port", "0", "--queue-depth", "64", "--stats-interval-s", "1"},
-                 {}, bridge_log);
-  const auto listening = bridge.WaitFor("listening", 20s);
-  ASSERT_TRUE(listening) << "bridge did not start; see " << bridge_log;
-  const std::string port = listening->substr(listening->rfind(':') + 1);
-  ASSERT_TRUE(bridge.WaitFor("ready", 20s));
-
   RigClient client(rig);
   ASSERT_TRUE(client.Connect(30s)) << "rig did not come up; see " << work;
   const auto reset = client.Reset(1, "train_small", 7, 120s);
   ASSERT_TRUE(reset.ok) << reset.error;
   FakeController controller(rig);
-  ASSERT_TRUE(controller.decisions.WaitForReaders(1, 10s));  // the bridge's reader
 
   auto step = [&](uint32_t k, std::vector<double>& times) {
     const auto t0 = Clock::now();
@@ -136,11 +125,28 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
     ASSERT_FALSE(client.poses.empty());
     controller.Step(*done, client.poses.back(), k);
   };
-  // Step times of the rig with the bridge attached and no client...
-  std::vector<double> alone, with_clients;
-  auto cpu = [&] { return std::array<double, 2>{ProcessCpuSeconds(bridge.pid()), ProcessCpuSeconds(rig_processes.rig_sim().pid())}; };
+  // Step times of the rig without the bridge...
+  std::vector<double> no_bridge, alone, with_clients;
+  for (uint32_t k = 0; k < 3; ++k) step(k, no_bridge);
+
+  // A small queue, so that the stalled clients' drops show within the test.
+  const std::string bridge_log = work + "/foxglove_bridge.log";
+  Process bridge({BinPath("rockex-foxglove_bridge"), "--domain", std::to_string(TestDomain()), "--rig", rig, "--port",
+                  "0", "--queue-depth", "64", "--stats-interval-s", "1"},
+                 {}, bridge_log);
+  const auto listening = bridge.WaitFor("listening", 20s);
+  ASSERT_TRUE(listening) << "bridge did not start; see " << bridge_log;
+  const std::string port = listening->substr(listening->rfind(':') + 1);
+  ASSERT_TRUE(bridge.WaitFor("ready", 20s));
+
+  ASSERT_TRUE(controller.decisions.WaitForReaders(2, 10s));  // the recorder's and the bridge's readers
+
+  // ...with the bridge attached and no client...
+  auto cpu = [&] {
+    return std::array<double, 2>{ProcessCpuSeconds(bridge.pid()), ProcessCpuSeconds(rig_processes.rig_sim().pid())};
+  };
   const auto cpu0 = cpu();
-  for (uint32_t k = 0; k < 3; ++k) step(k, alone);
+  for (uint32_t k = 3; k < 6; ++k) step(k, alone);
   const auto cpu1 = cpu();
 
   // ...and with 20 decoding clients and 2 that stop reading after 1 s.
@@ -157,7 +163,7 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return std::regex_search(text, std::regex("dropped [1-9]"));
   };
-  for (uint32_t k = 3; k < 9 || (k < 80 && !drops_logged()); ++k) step(k, with_clients);
+  for (uint32_t k = 6; k < 12 || (k < 80 && !drops_logged()); ++k) step(k, with_clients);
   const auto cpu3 = cpu();
   const double node_cpu1 = ProcessCpuSeconds(clients.pid());
   std::this_thread::sleep_for(1s);
@@ -220,9 +226,11 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   // Where the time goes (CPU seconds per step): the bridge, rig_sim, and the
   // one node process that runs all 22 clients on the same 2 cores.
   const double n_alone = static_cast<double>(alone.size()), n_with = static_cast<double>(with_clients.size());
-  std::printf("rig steps: %zu alone p50 %.3f s max %.3f s; %zu with 22 clients p50 %.3f s max %.3f s\n"
+  std::printf("rig steps: %zu without the bridge p50 %.3f s max %.3f s; %zu with it, no client, p50 %.3f s max %.3f s; "
+              "%zu with 22 clients p50 %.3f s max %.3f s\n"
               "cpu per step: bridge %.3f s alone, %.3f s with clients; rig_sim %.3f / %.3f s; clients (node) %.3f s\n"
               "bridge summary dropped=%llu; first client %d messages, %d bucket transforms matched\n",
+              no_bridge.size(), Percentile(no_bridge, 0.5), Percentile(no_bridge, 1.0),
               alone.size(), Percentile(alone, 0.5), Percentile(alone, 1.0), with_clients.size(),
               Percentile(with_clients, 0.5), Percentile(with_clients, 1.0), (cpu1[0] - cpu0[0]) / n_alone, (cpu3[0] - cpu2[0]) / n_with,
               (cpu1[1] - cpu0[1]) / n_alone, (cpu3[1] - cpu2[1]) / n_with, (node_cpu1 - node_cpu0) / n_with,
@@ -253,6 +261,7 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   EXPECT_GT(with_bucket, 0);
   std::printf("recording %s: %d scene and %d transform messages\n", mcap.c_str(), scenes, transforms);
 
+  RecordProperty("step_p50_no_bridge_s", std::to_string(Percentile(no_bridge, 0.5)));
   RecordProperty("step_p50_alone_s", std::to_string(Percentile(alone, 0.5)));
   RecordProperty("step_p50_with_clients_s", std::to_string(Percentile(with_clients, 0.5)));
   RecordProperty("bridge_dropped", std::to_string(dropped));
