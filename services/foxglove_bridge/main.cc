@@ -93,7 +93,13 @@ int Run(const Options& o, const util::CommonOptions& common) {
   for (std::size_t s = 0; s < sources.size(); ++s) ws.Attach(sources[s].reader->condition(), static_cast<intptr_t>(s + 1));
   ws.Attach(guard.get(), 0);
 
-  WsServer server(core, o.server);
+  std::unique_ptr<WsServer> server_owner;
+  try {
+    server_owner = std::make_unique<WsServer>(core, o.server);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  WsServer& server = *server_owner;
   std::thread net([&] { server.Run(); });
   spdlog::info("serving rigs {} on ws://{}:{} ({} channels, queue {} per client)", rig_list, o.server.address,
                server.port(), core.channels().size(), o.queue_depth);
