@@ -5,7 +5,8 @@
 // MCAP layout: one Schema per type (encoding "omgidl", name
 // "rockex::<Type>", data = the IDL text of the idl/*.idl file defining it),
 // one Channel per DDS topic (topic "/<rig>/<dds topic>", message encoding
-// "cdr", metadata partition, type, dds_topic), one Message per sample:
+// "cdr", metadata partition, type, dds_topic), one Message per sample
+// (derived channels, the scene, carry their own encodings: TopicSpec):
 // data = CDR with its 4-byte encapsulation header, log_time = receive time
 // (ns since the Unix epoch), publish_time = the writer's source timestamp
 // (ns; clamped at 0), sequence = 1, 2, ... per channel over the whole
@@ -32,6 +33,7 @@
 #include <vector>
 
 #include "recording/rotating_writer.h"
+#include "rig_schema/rig_schema.h"
 
 namespace rockex::recorder {
 
@@ -58,13 +60,8 @@ struct RotationAction {
 RotationAction RotationDecision(RotateMode mode, const EpisodeMark& mark, std::optional<uint32_t> file_episode,
                                 bool file_ended);
 
-// One recorded topic.
-struct TopicSpec {
-  std::string dds_topic;   // "RockPose"
-  std::string type_name;   // "rockex::RockPose"
-  std::string idl_text;    // schema data
-  std::string partition;   // "rig/rig1"
-};
+// One recorded topic (the rig's schema source, shared with the live view).
+using rig_schema::TopicSpec;
 
 struct RecordedSample {
   uint32_t topic_index = 0;          // into the TopicSpec list
