@@ -3,7 +3,8 @@ set(ROCKEX_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/rig.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/estimation.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/model.idl
-  ${CMAKE_CURRENT_SOURCE_DIR}/rpc_test.idl)
+  ${CMAKE_CURRENT_SOURCE_DIR}/rpc_test.idl
+  ${CMAKE_CURRENT_SOURCE_DIR}/rpc_status.idl)
 
 idlc_generate(TARGET rockex_idl FILES ${ROCKEX_IDL_FILES} WARNINGS no-implicit-extensibility)
 target_link_libraries(rockex_idl INTERFACE CycloneDDS::ddsc)

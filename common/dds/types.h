@@ -1,5 +1,6 @@
 // Every rockex DDS type with its topic name: the one place that ties the IDL
-// (idl/*.idl, generated into rig.h, estimation.h, model.h) to topic names.
+// (idl/*.idl, generated into rig.h, estimation.h, model.h; rpc_status.h has
+// the rpc status codes, no types) to topic names.
 // idl/README.md tables the same names with their QoS and partitions.
 #pragma once
 
@@ -9,6 +10,7 @@
 #include "estimation.h"
 #include "model.h"
 #include "rig.h"
+#include "rpc_status.h"
 #include "rpc_test.h"
 
 namespace rockex::dds {

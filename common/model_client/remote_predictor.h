@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "dds/participant.h"
-#include "dds/rpc.h"
+#include "dds/rpc_client.h"
 #include "gp/predictor.h"
 
 namespace rockex::model_client {

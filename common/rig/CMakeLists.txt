@@ -1,4 +1,5 @@
-# rockex_rig: the rig's quantities (features) and the dataset CSV. No DDS.
+# rockex_rig: the rig's quantities (features), its messages as plain types
+# (messages.h; their DDS converters are in common/dds) and the dataset CSV. No DDS.
 rockex_library(NAME rockex_rig
-  SOURCES dataset.cc features.cc
+  SOURCES dataset.cc features.cc messages.cc
   DEPS Eigen3::Eigen rockex_util)

@@ -18,17 +18,6 @@ std::string Fmt(const char* fmt, double a, double b = 0.0, double c = 0.0) {
 
 }  // namespace
 
-const char* ToString(Mode mode) {
-  switch (mode) {
-    case Mode::kIdle: return "IDLE";
-    case Mode::kMoving: return "MOVING";
-    case Mode::kStopping: return "STOPPING";
-    case Mode::kHolding: return "HOLDING";
-    case Mode::kFault: return "FAULT";
-  }
-  return "?";
-}
-
 ArmDriverCore::ArmDriverCore(const DriverConfig& config)
     : config_(config), traj_(config.limits, config.servo_dt_s) {
   const Workspace& w = config.workspace;
@@ -52,10 +41,10 @@ std::vector<DriverState> ArmDriverCore::TakeStates() {
   return out;
 }
 
-void ArmDriverCore::SetMode(Mode m) {
+void ArmDriverCore::SetMode(rig::BucketMode m) {
   if (state_.mode == m) return;
   state_.mode = m;
-  if (m != Mode::kMoving && m != Mode::kStopping) state_.velocity = ArmVelocity{};
+  if (m != rig::BucketMode::kMoving && m != rig::BucketMode::kStopping) state_.velocity = ArmVelocity{};
   Snapshot();
 }
 
@@ -86,11 +75,11 @@ SubmitResult ArmDriverCore::Submit(const Command& c) {
   }
   last_id_by_writer_[c.writer] = c.command_id;
 
-  if (c.kind == CommandKind::kStop) {
+  if (c.kind == rig::CommandKind::kStop) {
     if (!busy()) return Complete(c);
     stop_command_id_ = c.command_id;
     state_.active_command_id = c.command_id;
-    if (state_.mode == Mode::kMoving) BeginStop("stopped by command " + std::to_string(c.command_id), false);
+    if (state_.mode == rig::BucketMode::kMoving) BeginStop("stopped by command " + std::to_string(c.command_id), false);
     return {SubmitOutcome::kAccepted, {}};
   }
 
@@ -104,15 +93,15 @@ SubmitResult ArmDriverCore::Submit(const Command& c) {
                          config_.max_command_age_s));
   }
 
-  if (c.kind == CommandKind::kClearFault) {
+  if (c.kind == rig::CommandKind::kClearFault) {
     if (busy()) return Reject(c, std::string("cannot clear a fault while ") + ToString(state_.mode));
-    if (state_.mode == Mode::kHolding) {
+    if (state_.mode == rig::BucketMode::kHolding) {
       traj_.Hold(state_.pose);  // the measured pose: after a fault the setpoint chain may be fiction
       feedback_stale_ = false;
       missed_periods_ = 0;
       awaiting_ = false;
       fault_stop_ = false;
-      state_.mode = Mode::kIdle;  // Complete() publishes the mode change with the completion
+      state_.mode = rig::BucketMode::kIdle;  // Complete() publishes the mode change with the completion
       state_.velocity = ArmVelocity{};
     }
     return Complete(c);
@@ -123,14 +112,14 @@ SubmitResult ArmDriverCore::Submit(const Command& c) {
       !std::isfinite(c.duration_s)) {
     return Reject(c, "non-finite value in command");
   }
-  if (state_.mode == Mode::kHolding) return Reject(c, "holding after fault (" + state_.reason + "): send CLEAR_FAULT");
+  if (state_.mode == rig::BucketMode::kHolding) return Reject(c, "holding after fault (" + state_.reason + "): send CLEAR_FAULT");
   if (busy()) return Reject(c, "busy: command " + std::to_string(state_.active_command_id) + " is executing");
   if (!(c.duration_s > 0.0)) return Reject(c, Fmt("duration %.4f s must be > 0", c.duration_s));
   if (c.duration_s > config_.max_duration_s) {
     return Reject(c, Fmt("duration %.3f s exceeds max %.3f s", c.duration_s, config_.max_duration_s));
   }
   const ArmPose start = traj_.current();
-  const ArmPose target = c.kind == CommandKind::kRelative
+  const ArmPose target = c.kind == rig::CommandKind::kRelative
                              ? ArmPose{start.x_m + c.dx_m, start.z_m + c.dz_m, start.theta_rad + c.dtheta_rad}
                              : ArmPose{c.dx_m, c.dz_m, c.dtheta_rad};
   const Workspace& w = config_.workspace;
@@ -144,23 +133,23 @@ SubmitResult ArmDriverCore::Submit(const Command& c) {
   state_.active_command_id = c.command_id;
   state_.reason.clear();
   steps_since_state_ = 0;
-  SetMode(Mode::kMoving);
+  SetMode(rig::BucketMode::kMoving);
   return {SubmitOutcome::kAccepted, {}};
 }
 
 void ArmDriverCore::RequestStop(const std::string& reason) {
-  if (state_.mode == Mode::kMoving) BeginStop(reason, false);
+  if (state_.mode == rig::BucketMode::kMoving) BeginStop(reason, false);
 }
 
 void ArmDriverCore::BeginStop(const std::string& reason, bool fault) {
   if (fault) fault_stop_ = true;
-  if (fault || state_.mode != Mode::kStopping) state_.reason = reason;
+  if (fault || state_.mode != rig::BucketMode::kStopping) state_.reason = reason;
   if (!busy()) {
-    if (fault) SetMode(Mode::kHolding);
+    if (fault) SetMode(rig::BucketMode::kHolding);
     return;
   }
   traj_.BeginStop();
-  SetMode(Mode::kStopping);
+  SetMode(rig::BucketMode::kStopping);
   if (!traj_.Active() && !awaiting_) Finish();
 }
 
@@ -194,7 +183,7 @@ void ArmDriverCore::OnFeedback(const Feedback& fb) {
     state_.pose = fb.pose;
     state_.stamp_ns = fb.stamp_ns;
     traj_.Hold(fb.pose);
-    if (first || state_.mode == Mode::kIdle) Snapshot();
+    if (first || state_.mode == rig::BucketMode::kIdle) Snapshot();
     return;
   }
   if (!awaiting_ || fb.seq != outstanding_.seq) {
@@ -241,11 +230,11 @@ void ArmDriverCore::OnMissedPeriod() {
 
 void ArmDriverCore::Finish() {
   state_.velocity = ArmVelocity{};
-  if (state_.mode == Mode::kMoving) {
+  if (state_.mode == rig::BucketMode::kMoving) {
     state_.last_completed_command_id = state_.active_command_id;
     state_.active_command_id = 0;
     state_.reason.clear();
-    SetMode(Mode::kIdle);
+    SetMode(rig::BucketMode::kIdle);
     return;
   }
   // Stopping.
@@ -255,9 +244,9 @@ void ArmDriverCore::Finish() {
     stop_command_id_ = 0;
   }
   if (fault_stop_) {
-    SetMode(Mode::kHolding);
+    SetMode(rig::BucketMode::kHolding);
   } else {
-    SetMode(Mode::kIdle);
+    SetMode(rig::BucketMode::kIdle);
   }
 }
 

@@ -91,7 +91,7 @@ class ArmDriverCore {
   // Stopping without feedback: setpoints do not wait, the caller paces them.
   bool open_loop() const { return feedback_stale_ && busy(); }
   // Moving or stopping (setpoints still to come or unacknowledged).
-  bool busy() const { return state_.mode == Mode::kMoving || state_.mode == Mode::kStopping; }
+  bool busy() const { return state_.mode == rig::BucketMode::kMoving || state_.mode == rig::BucketMode::kStopping; }
 
   // Feedback from the backend. seq 0: a pose report (adopted as the held pose
   // when idle or holding; while busy it is a fault). seq of the outstanding
@@ -114,7 +114,7 @@ class ArmDriverCore {
   SubmitResult Complete(const Command& c);
   void BeginStop(const std::string& reason, bool fault);
   void Finish();  // the last setpoint of a move or stop is acknowledged (or stale)
-  void SetMode(Mode m);
+  void SetMode(rig::BucketMode m);
   void Snapshot() { pending_.push_back(state_); }
 
   DriverConfig config_;

@@ -1,11 +1,14 @@
 // Plain data the arm driver core exchanges with its service and its backends:
 // poses, limits, commands, setpoints, feedback and the published state. They
-// mirror idl/rig.idl (BucketCommand, ArmSetpoint, ArmFeedback, BucketState)
-// without DDS, so the logic is tested without a network.
+// carry idl/rig.idl's BucketCommand, ArmSetpoint, ArmFeedback and BucketState
+// without DDS (pose and velocity grouped for the trajectory; the enums are
+// common/rig's), so the logic is tested without a network.
 #pragma once
 
 #include <cstdint>
 #include <string>
+
+#include "rig/messages.h"
 
 namespace rockex::arm_driver {
 
@@ -41,14 +44,12 @@ struct Workspace {
   }
 };
 
-enum class CommandKind { kRelative, kAbsolute, kStop, kClearFault };  // = rockex_CommandKind order
-
 // BucketCommand. RELATIVE: (a, b, c) = (dx_m, dz_m, dtheta_rad); ABSOLUTE:
 // the target (x_m, z_m, theta_rad).
 struct Command {
   uint64_t command_id = 0;     // > 0, strictly increasing per writer
   uint64_t writer = 0;         // who sent it (DDS publication handle); ids are checked per writer
-  CommandKind kind = CommandKind::kRelative;
+  rig::CommandKind kind = rig::CommandKind::kRelative;
   double dx_m = 0.0;
   double dz_m = 0.0;
   double dtheta_rad = 0.0;
@@ -77,16 +78,12 @@ struct Feedback {
   std::string reason;
 };
 
-enum class Mode { kIdle, kMoving, kStopping, kHolding, kFault };  // = rockex_BucketMode order
-
-const char* ToString(Mode mode);
-
 // BucketState.
 struct DriverState {
   int64_t stamp_ns = 0;        // rig clock of the feedback the pose comes from
   ArmPose pose;                // measured (last feedback)
   ArmVelocity velocity;        // of the last acknowledged setpoint; zero at rest
-  Mode mode = Mode::kIdle;
+  rig::BucketMode mode = rig::BucketMode::kIdle;
   uint64_t active_command_id = 0;
   uint64_t last_completed_command_id = 0;
   uint64_t last_rejected_command_id = 0;

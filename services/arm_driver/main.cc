@@ -13,6 +13,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/endpoint.h"
+#include "dds/rig_convert.h"
 #include "dds/sample.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
@@ -37,21 +38,15 @@ struct Options {
   DriverConfig config;
 };
 
-Command FromDds(const rockex_BucketCommand& c, uint64_t writer) {
-  Command out;
-  out.command_id = c.command_id;
-  out.writer = writer;
-  out.kind = static_cast<CommandKind>(c.kind);
-  out.dx_m = c.dx_m;
-  out.dz_m = c.dz_m;
-  out.dtheta_rad = c.dtheta_rad;
-  out.duration_s = c.duration_s;
-  out.issued_ns = c.issued_ns;
-  out.source = c.source;
-  return out;
+// The command as the core takes it: the one rig::BucketCommand and its writer.
+Command FromDds(const rockex_BucketCommand& m, uint64_t writer) {
+  const rig::BucketCommand c = dds::FromDds(m);
+  return Command{c.command_id, writer, c.kind, c.dx_m, c.dz_m, c.dtheta_rad, c.duration_s, c.issued_ns, c.source};
 }
 
-void ToDds(const DriverState& s, rockex_BucketState& b) {
+// The arm's state as the one rig::BucketState (its converter is dds::ToDds).
+rig::BucketState ToBucketState(const DriverState& s) {
+  rig::BucketState b;
   b.stamp_ns = s.stamp_ns;
   b.x_m = s.pose.x_m;
   b.z_m = s.pose.z_m;
@@ -59,21 +54,12 @@ void ToDds(const DriverState& s, rockex_BucketState& b) {
   b.vx_mps = s.velocity.vx_mps;
   b.vz_mps = s.velocity.vz_mps;
   b.omega_radps = s.velocity.omega_radps;
-  b.mode = static_cast<rockex_BucketMode>(s.mode);
+  b.mode = s.mode;
   b.active_command_id = s.active_command_id;
   b.last_completed_command_id = s.last_completed_command_id;
   b.last_rejected_command_id = s.last_rejected_command_id;
-  dds::CopyString(b.reason, s.reason);
-}
-
-const char* KindName(CommandKind k) {
-  switch (k) {
-    case CommandKind::kRelative: return "RELATIVE";
-    case CommandKind::kAbsolute: return "ABSOLUTE";
-    case CommandKind::kStop: return "STOP";
-    case CommandKind::kClearFault: return "CLEAR_FAULT";
-  }
-  return "?";
+  b.reason = s.reason;
+  return b;
 }
 
 int Run(const Options& o, const util::CommonOptions& common) {
@@ -101,11 +87,11 @@ int Run(const Options& o, const util::CommonOptions& common) {
                backend->name(), o.servo_hz, L.v_max_mps, L.omega_max_radps, L.a_max_mps2, L.alpha_max_radps2,
                W.x_min_m, W.x_max_m, W.z_min_m, W.z_max_m, W.theta_min_rad, W.theta_max_rad);
 
-  Mode last_mode = core.state().mode;
+  rig::BucketMode last_mode = core.state().mode;
   auto last_publish = Clock::now();
   auto publish = [&](const DriverState& s) {
     dds::Owned<rockex_BucketState> b;
-    ToDds(s, *b);
+    dds::ToDds(ToBucketState(s), *b);
     try {
       state_writer.Write(*b);
     } catch (const std::exception& e) {
@@ -113,7 +99,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
     last_publish = Clock::now();
     if (s.mode != last_mode) {
-      const bool bad = s.mode == Mode::kHolding || s.mode == Mode::kFault;
+      const bool bad = s.mode == rig::BucketMode::kHolding || s.mode == rig::BucketMode::kFault;
       spdlog::log(bad ? spdlog::level::warn : spdlog::level::info, "mode {} -> {}{}{}", ToString(last_mode),
                   ToString(s.mode), s.reason.empty() ? "" : ": ", s.reason);
       last_mode = s.mode;
@@ -145,11 +131,11 @@ int Run(const Options& o, const util::CommonOptions& common) {
       const Command c = FromDds(*r, r.info.publication_handle);
       const SubmitResult res = core.Submit(c);
       if (res.outcome == SubmitOutcome::kRejected) {
-        spdlog::warn("rejected command {} ({} from '{}'): {}", c.command_id, KindName(c.kind), c.source, res.reason);
+        spdlog::warn("rejected command {} ({} from '{}'): {}", c.command_id, rig::ToString(c.kind), c.source, res.reason);
       } else if (res.outcome == SubmitOutcome::kIgnored) {
         spdlog::debug("ignored command {}: {}", c.command_id, res.reason);
       } else {
-        spdlog::debug("accepted command {} ({} from '{}')", c.command_id, KindName(c.kind), c.source);
+        spdlog::debug("accepted command {} ({} from '{}')", c.command_id, rig::ToString(c.kind), c.source);
       }
     }
     if (!core.ready() && now - last_query > std::chrono::seconds(1) && backend->connected()) {

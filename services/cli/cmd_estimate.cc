@@ -42,7 +42,7 @@ int RunEstimate(const EstimateArgs& a) {
   if (!f) throw std::runtime_error("cannot write " + a.out);
   f << "episode,step,command_id,stamp_ns,x_rb,z_rb,theta_r,theta_b,lambda_r,var_x_rb,var_z_rb,var_theta_r,"
        "var_theta_b,var_lambda_r,innovation_x,innovation_z,innovation_theta,nis,updated,stale,reason\n";
-  const estimator::OfflineStats stats = estimator::EstimateRecording(a.recording, core, [&](const estimator::Estimate& e) {
+  const estimator::OfflineStats stats = estimator::EstimateRecording(a.recording, core, [&](const rig::RockEstimate& e) {
     char buf[640];
     std::snprintf(buf, sizeof buf,
                   "%u,%llu,%llu,%lld,%.9g,%.9g,%.9g,%.9g,%.9g,%.6g,%.6g,%.6g,%.6g,%.6g,%.9g,%.9g,%.9g,%.6g,%d,%d,",

@@ -163,11 +163,11 @@ std::vector<StudyTrial> RunTrials(const std::vector<fs::path>& files, gp::BatchP
   std::vector<StudyTrial> out;
   for (const fs::path& file : files) {
     estimator::EstimatorCore core(model, config);
-    std::vector<estimator::Estimate> estimates;
+    std::vector<rig::RockEstimate> estimates;
     const estimator::OfflineStats stats = estimator::EstimateRecording(
-        file.string(), core, [&](const estimator::Estimate& e) { estimates.push_back(e); });
+        file.string(), core, [&](const rig::RockEstimate& e) { estimates.push_back(e); });
     for (const estimator::RecordedEpisode& ep : stats.episodes) {
-      std::vector<estimator::Estimate> mine;
+      std::vector<rig::RockEstimate> mine;
       for (const auto& e : estimates) {
         if (e.episode == ep.episode) mine.push_back(e);
       }

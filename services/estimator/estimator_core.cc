@@ -15,7 +15,7 @@ namespace rockex::estimator {
 namespace {
 
 EstimateNote NoPoseNote(const PoseSelection& sel) {
-  return sel.kind == PoseSelection::Kind::kTrackingLost ? EstimateNote::kTrackingLost : EstimateNote::kNoPose;
+  return sel.kind == PoseSelection::Kind::kTrackingLost ? rig::EstimateNote::kTrackingLost : rig::EstimateNote::kNoPose;
 }
 
 int64_t SecondsToNs(double s) { return static_cast<int64_t>(std::llround(s * 1e9)); }
@@ -120,7 +120,7 @@ bool EstimatorCore::SetModelDomain(const ModelDomain& model, std::string& error)
   return true;
 }
 
-void EstimatorCore::OnCommand(const BucketCommandSample& command, int64_t now_ns) {
+void EstimatorCore::OnCommand(const rig::BucketCommand& command, int64_t now_ns) {
   if (!std::isfinite(command.dx_m) || !std::isfinite(command.dz_m) || !std::isfinite(command.dtheta_rad)) {
     ++rejected_samples_;
     return;
@@ -140,7 +140,7 @@ std::optional<EstimatorCore::Pose> EstimatorCore::PoseAtOrBefore(int64_t t_ns) c
   return std::nullopt;
 }
 
-void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns) {
+void EstimatorCore::OnBucketState(const rig::BucketState& state, int64_t now_ns) {
   if (!std::isfinite(state.x_m) || !std::isfinite(state.z_m) || !std::isfinite(state.theta_rad)) {
     ++rejected_samples_;
     return;
@@ -173,7 +173,7 @@ void EstimatorCore::OnBucketState(const BucketStateSample& state, int64_t now_ns
   TryResolve(now_ns, false);
 }
 
-void EstimatorCore::OnRockPose(const RockPoseSample& pose, int64_t now_ns) {
+void EstimatorCore::OnRockPose(const rig::RockPose& pose, int64_t now_ns) {
   if (config_.body_id >= 0 && pose.body_id != config_.body_id) return;
   if (!std::isfinite(pose.x_m) || !std::isfinite(pose.z_m) || !std::isfinite(pose.theta_rad)) {
     ++rejected_samples_;
@@ -183,8 +183,8 @@ void EstimatorCore::OnRockPose(const RockPoseSample& pose, int64_t now_ns) {
   TryResolve(now_ns, false);
 }
 
-void EstimatorCore::OnEpisodeEvent(const EpisodeEventSample& event, int64_t /*now_ns*/) {
-  if (!event.begin) return;
+void EstimatorCore::OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t /*now_ns*/) {
+  if (!event.begin()) return;
   if (have_episode_ && event.episode == episode_) return;  // a repeat (transient-local) of the current one
   have_episode_ = true;
   episode_ = event.episode;
@@ -206,8 +206,8 @@ void EstimatorCore::Poll(int64_t now_ns) { TryResolve(now_ns, false); }
 
 void EstimatorCore::Flush() { TryResolve(0, true); }
 
-std::vector<Estimate> EstimatorCore::TakeEstimates() {
-  std::vector<Estimate> out;
+std::vector<rig::RockEstimate> EstimatorCore::TakeEstimates() {
+  std::vector<rig::RockEstimate> out;
   out.swap(out_);
   return out;
 }
@@ -246,7 +246,7 @@ std::string EstimatorCore::ConditionThetaB(double theta_b_rad) {
 }
 
 void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
-  const BucketStateSample& end = step.end;
+  const rig::BucketState& end = step.end;
   std::optional<ukf::RockMeasurement> z;
   int64_t stamp = end.stamp_ns;
   if (sel.pose) {
@@ -257,12 +257,12 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
 
   if (!initialized_) {
     if (!domain_) {
-      Emit(step, EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0,
+      Emit(step, rig::EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0,
            "not initialised: no model domain yet (ModelStatus)");
       return;
     }
     if (!z) {
-      Emit(step, EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0,
+      Emit(step, rig::EstimateNote::kNotInitialised, stamp, false, true, no_innovation, 0.0,
            "not initialised: " + sel.reason);
       return;
     }
@@ -272,7 +272,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     // rock. That pair is no pose of either scene; wait for a state of this
     // episode (the controller syncs again on a stale estimate).
     if (end.stamp_ns < episode_begin_ns_) {
-      Emit(step, EstimateNote::kBeforeBegin, stamp, false, true, no_innovation, 0.0,
+      Emit(step, rig::EstimateNote::kBeforeBegin, stamp, false, true, no_innovation, 0.0,
            Fmt("not initialised: the bucket state that ended step %llu (rig %.3f s) predates the episode's BEGIN "
                "(%.3f s)",
                static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episode_begin_ns_ * 1e-9));
@@ -282,7 +282,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
            config_.initial_length_variance);
     initialized_ = true;
     step_ = 0;
-    Emit(step, EstimateNote::kInitialised, stamp, true, false, no_innovation, 0.0,
+    Emit(step, rig::EstimateNote::kInitialised, stamp, true, false, no_innovation, 0.0,
          "initialised from the measurement");
     return;
   }
@@ -296,7 +296,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   if (step.command) {
     if (auto p = PoseAtOrBefore(step.command->issued_ns)) start = p;
   }
-  if (step.command && step.command->kind == CommandKind::kRelative) {
+  if (step.command && step.command->kind == rig::CommandKind::kRelative) {
     const auto& c = *step.command;
     motion = rig::BucketMotion{c.dx_m, c.dz_m, c.dtheta_rad};
   } else if (start) {
@@ -308,10 +308,10 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   if (!motion) {
     if (z) {
       Anchor(*z, end.theta_rad, length_m, length_var);
-      Emit(step, EstimateNote::kMotionUnknown, stamp, true, false, no_innovation, 0.0,
+      Emit(step, rig::EstimateNote::kMotionUnknown, stamp, true, false, no_innovation, 0.0,
            "bucket motion unknown: re-anchored on the measurement");
     } else {
-      Emit(step, EstimateNote::kMotionUnknown, stamp, false, true, no_innovation, 0.0,
+      Emit(step, rig::EstimateNote::kMotionUnknown, stamp, false, true, no_innovation, 0.0,
            "bucket motion unknown and " + sel.reason);
     }
     return;
@@ -320,7 +320,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   if (a.dL_b_m > max_step_through_model_m()) {
     if (z) {
       Anchor(*z, end.theta_rad, length_m, length_var);
-      Emit(step, EstimateNote::kOutsideDomain, stamp, true, false, no_innovation, 0.0,
+      Emit(step, rig::EstimateNote::kOutsideDomain, stamp, true, false, no_innovation, 0.0,
            Fmt("move of %.3f m outside the model's domain: re-anchored on the measurement", a.dL_b_m));
     } else {
       ukf::RockState m = ukf_.mean();
@@ -332,7 +332,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
       p(ukf::kXrb, ukf::kXrb) += grow;
       p(ukf::kZrb, ukf::kZrb) += grow;
       ukf_.Initialize(m, p);
-      Emit(step, EstimateNote::kOutsideDomain, stamp, false, false, no_innovation, 0.0,
+      Emit(step, rig::EstimateNote::kOutsideDomain, stamp, false, false, no_innovation, 0.0,
            Fmt("move of %.3f m outside the model's domain, ", a.dL_b_m) + sel.reason +
                ": shifted assuming the rock stayed");
     }
@@ -343,20 +343,20 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   const ukf::GpUkfStepResult r = ukf_.Step(u, z);
   if (r.updated && config_.nis_gate > 0.0 && r.nis > config_.nis_gate) {
     Anchor(*z, end.theta_rad, length_m, length_var);
-    Emit(step, EstimateNote::kGated, stamp, true, false, r.innovation, r.nis,
+    Emit(step, rig::EstimateNote::kGated, stamp, true, false, r.innovation, r.nis,
          Fmt("innovation gated (NIS %.1f): re-anchored on the measurement, lambda_r kept", r.nis));
     return;
   }
   if (!r.predicted) {
     if (z) Anchor(*z, end.theta_rad, length_m, length_var);
-    Emit(step, EstimateNote::kPredictFailed, stamp, false, true, no_innovation, 0.0,
+    Emit(step, rig::EstimateNote::kPredictFailed, stamp, false, true, no_innovation, 0.0,
          "prediction failed: " + r.status.error);
     return;
   }
   const std::string angle = ConditionThetaB(end.theta_rad);
   const std::string angle_note = angle.empty() ? "" : "; " + angle;
   if (!r.status.ok()) {
-    Emit(step, EstimateNote::kUpdateFailed, stamp, false, false, no_innovation, 0.0,
+    Emit(step, rig::EstimateNote::kUpdateFailed, stamp, false, false, no_innovation, 0.0,
          "update failed (predict only): " + r.status.error + angle_note);
     return;
   }
@@ -364,12 +364,12 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     Emit(step, NoPoseNote(sel), stamp, false, false, no_innovation, 0.0, "predict only: " + sel.reason + angle_note);
     return;
   }
-  Emit(step, EstimateNote::kUpdated, stamp, true, false, r.innovation, r.nis, angle);
+  Emit(step, rig::EstimateNote::kUpdated, stamp, true, false, r.innovation, r.nis, angle);
 }
 
 void EstimatorCore::Emit(const PendingStep& step, EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
                          const Eigen::Vector3d& innovation, double nis, std::string reason) {
-  Estimate e;
+  rig::RockEstimate e;
   e.stamp_ns = stamp_ns;
   e.step = step_;
   e.command_id = step.command_id;

@@ -71,9 +71,9 @@
 #include <string>
 #include <vector>
 
-#include "estimator/estimator_types.h"
 #include "estimator/pose_selector.h"
 #include "gp/predictor.h"
+#include "rig/messages.h"
 #include "rig/step_sampler.h"
 #include "ukf/gp_ukf.h"
 
@@ -168,17 +168,17 @@ class EstimatorCore {
   double max_step_through_model_m() const;
 
   // now_ns: the caller's monotonic clock (only bounds the pose wait).
-  void OnCommand(const BucketCommandSample& command, int64_t now_ns);
-  void OnBucketState(const BucketStateSample& state, int64_t now_ns);
-  void OnRockPose(const RockPoseSample& pose, int64_t now_ns);
-  void OnEpisodeEvent(const EpisodeEventSample& event, int64_t now_ns);
+  void OnCommand(const rig::BucketCommand& command, int64_t now_ns);
+  void OnBucketState(const rig::BucketState& state, int64_t now_ns);
+  void OnRockPose(const rig::RockPose& pose, int64_t now_ns);
+  void OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns);
   // Resolves a pending step whose pose wait has timed out.
   void Poll(int64_t now_ns);
   // Resolves a pending step now with the poses at hand (end of a recording).
   void Flush();
 
   // Estimates produced since the last call, oldest first.
-  std::vector<Estimate> TakeEstimates();
+  std::vector<rig::RockEstimate> TakeEstimates();
 
   bool initialized() const { return initialized_; }
   // Commands, bucket states and rock poses ignored for a non-finite number.
@@ -194,9 +194,9 @@ class EstimatorCore {
   };
   struct PendingStep {
     uint64_t command_id = 0;
-    std::optional<BucketCommandSample> command;
+    std::optional<rig::BucketCommand> command;
     std::optional<Pose> previous_end;  // the last completion before this one
-    BucketStateSample end;
+    rig::BucketState end;
     int64_t deadline_ns = 0;
   };
   // Bucket states kept for the start pose of a step (PoseAtOrBefore): a
@@ -220,9 +220,9 @@ class EstimatorCore {
   ukf::LinearMeasurementModel bucket_angle_;
   std::optional<ModelDomain> domain_;
   PoseBuffer poses_;
-  std::map<uint64_t, BucketCommandSample> commands_;
+  std::map<uint64_t, rig::BucketCommand> commands_;
   int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)
-  std::deque<BucketStateSample> states_;
+  std::deque<rig::BucketState> states_;
   std::optional<Pose> last_end_;
   uint64_t last_completed_seen_ = 0;
   bool seen_bucket_ = false;
@@ -232,7 +232,7 @@ class EstimatorCore {
   uint32_t episode_ = 0;
   uint64_t step_ = 0;
   uint64_t rejected_samples_ = 0;
-  std::vector<Estimate> out_;
+  std::vector<rig::RockEstimate> out_;
 };
 
 }  // namespace rockex::estimator

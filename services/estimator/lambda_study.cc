@@ -7,13 +7,13 @@
 
 namespace rockex::estimator {
 
-LambdaTrial TrialFromEstimates(const std::vector<Estimate>& estimates, std::string rock_id, double true_length_m) {
+LambdaTrial TrialFromEstimates(const std::vector<rig::RockEstimate>& estimates, std::string rock_id, double true_length_m) {
   LambdaTrial t;
   t.rock_id = std::move(rock_id);
   t.true_length_m = true_length_m;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   bool started = false;
-  for (const Estimate& e : estimates) {
+  for (const rig::RockEstimate& e : estimates) {
     if (!started) {
       if (e.step != 0 || e.stale) continue;
       started = true;

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "estimator/estimator_types.h"
+#include "rig/messages.h"
 
 namespace rockex::estimator {
 
@@ -27,7 +27,7 @@ struct LambdaTrial {
 // (a later estimate of the same step replaces the earlier; a skipped step
 // repeats the previous value with NaN NIS). Stale estimates keep the last
 // value. Empty length_m when the episode never initialised.
-LambdaTrial TrialFromEstimates(const std::vector<Estimate>& estimates, std::string rock_id, double true_length_m);
+LambdaTrial TrialFromEstimates(const std::vector<rig::RockEstimate>& estimates, std::string rock_id, double true_length_m);
 
 struct LambdaStepStats {
   int step = 0;

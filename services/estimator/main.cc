@@ -15,7 +15,7 @@
 #include "dds/error.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
-#include "estimator/dds_convert.h"
+#include "dds/rig_convert.h"
 #include "estimator/estimator_core.h"
 #include "estimator/filter_options.h"
 #include "gp/model_file.h"
@@ -152,26 +152,26 @@ int Run(const Options& o, const util::CommonOptions& common) {
     ws.Wait(core.step_pending() ? 5ms : 50ms);
     follow_domain();
     // Commands before states, so a step's command is known at its completion.
-    for (auto& c : commands.TakeValid()) core.OnCommand(estimator::FromDds(*c), MonotonicNs());
+    for (auto& c : commands.TakeValid()) core.OnCommand(dds::FromDds(*c), MonotonicNs());
     for (auto& e : episodes.TakeValid()) {
-      const auto ev = estimator::FromDds(*e);
+      const auto ev = dds::FromDds(*e);
       const uint32_t before = core.episode();
       core.OnEpisodeEvent(ev, MonotonicNs());
-      if (ev.begin && (core.episode() != before || !core.initialized())) {
+      if (ev.begin() && (core.episode() != before || !core.initialized())) {
         spdlog::info("episode {} begins: estimator re-initialises", ev.episode);
       }
     }
-    for (auto& r : poses.TakeValid(256)) core.OnRockPose(estimator::FromDds(*r), MonotonicNs());
-    for (auto& b : buckets.TakeValid()) core.OnBucketState(estimator::FromDds(*b), MonotonicNs());
+    for (auto& r : poses.TakeValid(256)) core.OnRockPose(dds::FromDds(*r), MonotonicNs());
+    for (auto& b : buckets.TakeValid()) core.OnBucketState(dds::FromDds(*b), MonotonicNs());
     core.Poll(MonotonicNs());
     if (core.rejected_samples() != rejected) {
       spdlog::warn("{} rig sample(s) with a non-finite number ignored ({} so far)", core.rejected_samples() - rejected,
                    core.rejected_samples());
       rejected = core.rejected_samples();
     }
-    for (const estimator::Estimate& e : core.TakeEstimates()) {
+    for (const rig::RockEstimate& e : core.TakeEstimates()) {
       dds::Owned<rockex_RockEstimate> m;
-      estimator::ToDds(e, *m);
+      dds::ToDds(e, *m);
       try {
         estimates.Write(*m);
         ++published;

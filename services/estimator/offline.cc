@@ -5,7 +5,7 @@
 #include <stdexcept>
 #include <string_view>
 
-#include "estimator/dds_convert.h"
+#include "dds/rig_convert.h"
 #include "dds/raw.h"
 #include "dds/types.h"
 #include "recording/mcap_reader.h"
@@ -30,7 +30,7 @@ bool Decode(std::span<const uint8_t> bytes, dds::Owned<T>& out) {
 }  // namespace
 
 OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core,
-                               const std::function<void(const Estimate&)>& on_estimate) {
+                               const std::function<void(const rig::RockEstimate&)>& on_estimate) {
   recording::McapReader reader(mcap_path);
   std::map<uint16_t, Kind> kinds;
   for (const auto& [id, ch] : reader.channels()) {
@@ -47,7 +47,7 @@ OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core
   }
   OfflineStats stats;
   auto drain = [&] {
-    for (const Estimate& e : core.TakeEstimates()) {
+    for (const rig::RockEstimate& e : core.TakeEstimates()) {
       ++stats.estimates;
       stats.stale += e.stale ? 1 : 0;
       if (on_estimate) on_estimate(e);
@@ -62,23 +62,23 @@ OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core
     switch (it->second) {
       case Kind::kPose: {
         dds::Owned<rockex_RockPose> s;
-        if ((ok = Decode(m.data, s))) core.OnRockPose(FromDds(*s), now);
+        if ((ok = Decode(m.data, s))) core.OnRockPose(dds::FromDds(*s), now);
         break;
       }
       case Kind::kBucket: {
         dds::Owned<rockex_BucketState> s;
-        if ((ok = Decode(m.data, s))) core.OnBucketState(FromDds(*s), now);
+        if ((ok = Decode(m.data, s))) core.OnBucketState(dds::FromDds(*s), now);
         break;
       }
       case Kind::kCommand: {
         dds::Owned<rockex_BucketCommand> s;
-        if ((ok = Decode(m.data, s))) core.OnCommand(FromDds(*s), now);
+        if ((ok = Decode(m.data, s))) core.OnCommand(dds::FromDds(*s), now);
         break;
       }
       case Kind::kEpisode: {
         dds::Owned<rockex_EpisodeEvent> s;
         if ((ok = Decode(m.data, s))) {
-          core.OnEpisodeEvent(FromDds(*s), now);
+          core.OnEpisodeEvent(dds::FromDds(*s), now);
           if (s->kind == rockex_EPISODE_BEGIN &&
               (stats.episodes.empty() || stats.episodes.back().episode != s->episode)) {
             stats.episodes.push_back({s->episode, s->rock_id, s->rock_length_m, s->scenario});

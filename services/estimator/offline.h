@@ -35,6 +35,6 @@ struct OfflineStats {
 // Throws recording::McapError when the file cannot be read and
 // std::runtime_error when a rig channel is not CDR.
 OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core,
-                               const std::function<void(const Estimate&)>& on_estimate);
+                               const std::function<void(const rig::RockEstimate&)>& on_estimate);
 
 }  // namespace rockex::estimator

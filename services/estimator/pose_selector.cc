@@ -13,9 +13,9 @@ PoseBuffer::PoseBuffer(int64_t window_ns) : window_ns_(window_ns) {
   if (window_ns <= 0) throw std::invalid_argument("PoseBuffer: window must be > 0");
 }
 
-void PoseBuffer::Add(const RockPoseSample& pose) {
+void PoseBuffer::Add(const rig::RockPose& pose) {
   auto it = std::upper_bound(poses_.begin(), poses_.end(), pose.stamp_ns,
-                             [](int64_t t, const RockPoseSample& p) { return t < p.stamp_ns; });
+                             [](int64_t t, const rig::RockPose& p) { return t < p.stamp_ns; });
   poses_.insert(it, pose);
   const int64_t oldest = poses_.back().stamp_ns - window_ns_;
   while (!poses_.empty() && poses_.front().stamp_ns < oldest) poses_.pop_front();
@@ -32,8 +32,8 @@ PoseSelection SelectStepEndPose(const PoseBuffer& buffer, int64_t t_ns, int64_t 
   PoseSelection out;
   const auto& poses = buffer.poses();
   const auto sel = rig::SelectStepPose(
-      poses.begin(), poses.end(), t_ns, tolerance_ns, [](const RockPoseSample& p) { return p.stamp_ns; },
-      [](const RockPoseSample& p) { return p.tracking_valid; });
+      poses.begin(), poses.end(), t_ns, tolerance_ns, [](const rig::RockPose& p) { return p.stamp_ns; },
+      [](const rig::RockPose& p) { return p.tracking_valid; });
   if (sel.kind == rig::StepPoseKind::kFound) {
     out.pose = *sel.pose;
     out.kind = PoseSelection::Kind::kFound;

@@ -13,7 +13,7 @@
 #include <optional>
 #include <string>
 
-#include "estimator/estimator_types.h"
+#include "rig/messages.h"
 
 namespace rockex::estimator {
 
@@ -23,17 +23,17 @@ class PoseBuffer {
   // window_ns > 0: poses older than (newest stamp - window_ns) are dropped.
   // Throws std::invalid_argument otherwise.
   explicit PoseBuffer(int64_t window_ns);
-  void Add(const RockPoseSample& pose);  // any arrival order
+  void Add(const rig::RockPose& pose);  // any arrival order
   void Clear() { poses_.clear(); }
   // Drops the poses stamped before t_ns (keeps those at or after it).
   void DropBefore(int64_t t_ns);
-  const std::deque<RockPoseSample>& poses() const { return poses_; }
+  const std::deque<rig::RockPose>& poses() const { return poses_; }
   // A pose stamped at or after t_ns has arrived.
   bool HasAtOrAfter(int64_t t_ns) const;
 
  private:
   int64_t window_ns_;
-  std::deque<RockPoseSample> poses_;
+  std::deque<rig::RockPose> poses_;
 };
 
 struct PoseSelection {
@@ -43,7 +43,7 @@ struct PoseSelection {
     kNoPose,        // no frame within the tolerance of the step end
   };
   Kind kind = Kind::kNoPose;
-  std::optional<RockPoseSample> pose;
+  std::optional<rig::RockPose> pose;
   std::string reason;  // for kTrackingLost / kNoPose
 };
 

@@ -3,7 +3,7 @@
 # flag lost tracking, count errors), unit-tested in tests/unit/natnet.
 rockex_library(NAME rockex_mocap_core
   SOURCES bridge_core.cc
-  DEPS rockex_natnet)
+  DEPS rockex_natnet rockex_rig)
 
 # The service: UdpReceiver -> BridgeCore -> RockPose writer.
 rockex_executable(NAME rockex-mocap_bridge SOURCES main.cc

@@ -1,4 +1,4 @@
-// Mocap bridge core: datagram -> RockPoseSample.
+// Mocap bridge core: datagram -> rig::RockPose.
 #include "services/mocap_bridge/bridge_core.h"
 
 #include <cmath>
@@ -36,7 +36,7 @@ BridgeCore::BridgeCore(BridgeConfig config) : config_(std::move(config)) {
   last_good_.x_m = last_good_.z_m = last_good_.theta_rad = last_good_.mean_error_m = kNaN;
 }
 
-std::optional<RockPoseSample> BridgeCore::ProcessDatagram(std::span<const uint8_t> bytes, std::size_t wire_bytes) {
+std::optional<rig::RockPose> BridgeCore::ProcessDatagram(std::span<const uint8_t> bytes, std::size_t wire_bytes) {
   ++counters_.datagrams;
   if (wire_bytes > bytes.size()) {
     last_error_ = natnet::ParseStatus{natnet::ParseError::kOversized, "datagram", 0,
@@ -62,7 +62,7 @@ std::optional<RockPoseSample> BridgeCore::ProcessDatagram(std::span<const uint8_
   have_frame_ = true;
   last_frame_number_ = frame_.frame_number;
 
-  RockPoseSample sample = last_good_;
+  rig::RockPose sample = last_good_;
   sample.body_id = config_.body_id;
   sample.frame_number = frame_.frame_number;
   sample.stamp_ns = std::isfinite(frame_.timestamp_s) && std::abs(frame_.timestamp_s) < 9.2e9

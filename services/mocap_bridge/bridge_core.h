@@ -14,6 +14,7 @@
 #include "natnet/frame.h"
 #include "natnet/frame_parser.h"
 #include "natnet/version.h"
+#include "rig/messages.h"
 
 namespace rockex::mocap_bridge {
 
@@ -24,20 +25,6 @@ struct BridgeConfig {
   // A tracked body whose quaternion norm is off 1 by more than this (or with
   // a non-finite value) is treated as lost: 0 < tolerance.
   double quaternion_norm_tolerance = 1e-2;
-};
-
-// Mirrors idl/rig.idl RockPose, field for field.
-struct RockPoseSample {
-  int32_t body_id = 0;
-  int64_t stamp_ns = 0;        // llround(frame timestamp_s * 1e9): exact for frames < ~23 days
-  uint64_t frame_number = 0;
-  double x_m = 0.0;            // world x
-  double z_m = 0.0;            // world z
-  double theta_rad = 0.0;      // about world y, (-pi, pi], positive turns +x toward +z
-  double mean_error_m = 0.0;
-  // false: body absent, not tracked, or its pose invalid in this frame; the
-  // pose fields then hold the last good pose (NaN before the first one).
-  bool tracking_valid = false;
 };
 
 struct BridgeCounters {
@@ -61,11 +48,12 @@ class BridgeCore {
 
   // One datagram as received. `wire_bytes` is its size on the wire (the
   // receiver's ReceivedDatagram::wire_bytes); when larger than bytes.size()
-  // it was cut short and is counted oversized. Returns the pose for every
+  // it was cut short and is counted oversized. Returns the pose (stamp_ns =
+  // llround(frame timestamp_s * 1e9): exact for frames < ~23 days) for every
   // parsed frame (tracking_valid false when the body is lost), nullopt when
   // the datagram was rejected (see counters() and last_error()). Never throws.
-  std::optional<RockPoseSample> ProcessDatagram(std::span<const uint8_t> bytes, std::size_t wire_bytes);
-  std::optional<RockPoseSample> ProcessDatagram(std::span<const uint8_t> bytes) {
+  std::optional<rig::RockPose> ProcessDatagram(std::span<const uint8_t> bytes, std::size_t wire_bytes);
+  std::optional<rig::RockPose> ProcessDatagram(std::span<const uint8_t> bytes) {
     return ProcessDatagram(bytes, bytes.size());
   }
 
@@ -79,7 +67,7 @@ class BridgeCore {
   BridgeCounters counters_;
   natnet::ParseStatus last_error_;
   natnet::Frame frame_;        // reused: no allocation per datagram in steady state
-  RockPoseSample last_good_;
+  rig::RockPose last_good_;
   bool have_frame_ = false;
   uint32_t last_frame_number_ = 0;
 };

@@ -15,6 +15,7 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/endpoint.h"
+#include "dds/rig_convert.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
 #include "natnet/calibration.h"
@@ -130,14 +131,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
       const auto sample = core->ProcessDatagram(d->bytes, d->wire_bytes);
       if (sample) {
         rockex_RockPose rp{};
-        rp.body_id = sample->body_id;
-        rp.stamp_ns = sample->stamp_ns;
-        rp.frame_number = sample->frame_number;
-        rp.x_m = sample->x_m;
-        rp.z_m = sample->z_m;
-        rp.theta_rad = sample->theta_rad;
-        rp.mean_error_m = sample->mean_error_m;
-        rp.tracking_valid = sample->tracking_valid;
+        dds::ToDds(*sample, rp);
         try {
           writer.Write(rp);
           ++published;

@@ -13,7 +13,7 @@
 
 #include "dds/endpoint.h"
 #include "dds/error.h"
-#include "dds/rpc.h"
+#include "dds/rpc_server.h"
 #include "dds/waitset.h"
 #include "model_server/predict_service.h"
 #include "util/cli.h"
@@ -59,7 +59,7 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
       [&](const rockex_PredictRequest& rq, rockex_PredictReply& rp) {
         model_server::HandlePredict(holder, limits, rq, rp);
         ++served_requests;
-        if (rp.status != 0) {
+        if (rp.status != rockex_RPC_OK) {
           // One line per refusal is fine: a refusal means a client bug.
           ++refused;
           spdlog::warn("refused request {} from client {:016x}: {}", rq.seq, rq.client_id, rp.error);
@@ -86,7 +86,7 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
       [&](const rockex_ModelReloadRequest& rq, rockex_ModelReloadReply& rp) {
         auto [ok, why] = reload(rq.model_path);
         const auto s = holder.Current();
-        rp.status = ok ? 0 : 1;
+        rp.status = ok ? rockex_RPC_OK : rockex_MODEL_RELOAD_FAILED;
         dds::CopyString(rp.error, why);
         dds::CopyString(rp.model_id, s.model->file_hash);
         rp.model_version = s.version;

@@ -43,17 +43,17 @@ void HandlePredict(const ModelHolder& holder, const PredictLimits& limits, const
                    rockex_PredictReply& reply) {
   const ServedModel served = holder.Current();
   reply.n_points = request.n_points;
-  if (!served.model) return Fail(reply, 1, "no model loaded");
+  if (!served.model) return Fail(reply, rockex_PREDICT_NO_MODEL, "no model loaded");
   dds::CopyString(reply.model_id, served.model->file_hash);
   reply.model_version = served.version;
   const uint32_t n = request.n_points;
-  if (n == 0) return Fail(reply, 2, "n_points is 0");
+  if (n == 0) return Fail(reply, rockex_PREDICT_EMPTY_BATCH, "n_points is 0");
   if (n > limits.max_batch) {
-    return Fail(reply, 3, "batch of " + std::to_string(n) + " points exceeds the limit of " +
+    return Fail(reply, rockex_PREDICT_BATCH_TOO_LARGE, "batch of " + std::to_string(n) + " points exceeds the limit of " +
                               std::to_string(limits.max_batch));
   }
   if (request.inputs._length != static_cast<uint64_t>(n) * gp::kInputDim || request.inputs._buffer == nullptr) {
-    return Fail(reply, 4, "inputs has " + std::to_string(request.inputs._length) + " values, expected 8 x " +
+    return Fail(reply, rockex_PREDICT_BAD_INPUT_LENGTH, "inputs has " + std::to_string(request.inputs._length) + " values, expected 8 x " +
                               std::to_string(n));
   }
   Eigen::MatrixXd x(n, gp::kInputDim);
@@ -61,21 +61,21 @@ void HandlePredict(const ModelHolder& holder, const PredictLimits& limits, const
     for (int c = 0; c < gp::kInputDim; ++c) {
       const double v = request.inputs._buffer[static_cast<std::size_t>(r) * gp::kInputDim + static_cast<std::size_t>(c)];
       if (!std::isfinite(v)) {
-        return Fail(reply, 5, "input " + std::to_string(c) + " of point " + std::to_string(r) + " is not finite");
+        return Fail(reply, rockex_PREDICT_NON_FINITE_INPUT, "input " + std::to_string(c) + " of point " + std::to_string(r) + " is not finite");
       }
       x(r, c) = v;
     }
   }
   gp::BatchPrediction p;
   const gp::PredictStatus st = served.model->model->PredictBatch(x, request.want_gradient, p);
-  if (!st.ok) return Fail(reply, 6, "prediction failed: " + st.error);
+  if (!st.ok) return Fail(reply, rockex_PREDICT_FAILED, "prediction failed: " + st.error);
   Assign(reply.mean, p.mean);
   Assign(reply.variance, p.variance);
   if (request.want_gradient) {
     Assign(reply.mean_gradient, p.mean_gradient);
     Assign(reply.variance_gradient, p.variance_gradient);
   }
-  reply.status = 0;
+  reply.status = rockex_RPC_OK;
 }
 
 }  // namespace rockex::model_server

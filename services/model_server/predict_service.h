@@ -36,9 +36,10 @@ struct PredictLimits {
   uint32_t max_batch = 4096;  // points per request
 };
 
-// Fills `reply` (mean, variance, gradients when asked, model id/version) or
-// sets reply.status != 0 with the reason: no model, n_points = 0 or above
-// the limit, inputs length != 8 * n_points, non-finite input.
+// Fills `reply` (mean, variance, gradients when asked, model id/version;
+// status RPC_OK) or sets reply.status to the PREDICT_* code (idl/model.idl)
+// with the reason: no model, n_points = 0 or above the limit, inputs length
+// != 8 * n_points, non-finite input, the model's numerical failure.
 void HandlePredict(const ModelHolder& holder, const PredictLimits& limits, const rockex_PredictRequest& request,
                    rockex_PredictReply& reply);
 

@@ -14,9 +14,9 @@
 #include "control/scripted_baseline.h"
 #include "dds/endpoint.h"
 #include "dds/error.h"
+#include "dds/rig_convert.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
-#include "estimator/dds_convert.h"
 #include "model_client/model_status.h"
 #include "model_client/remote_predictor.h"
 #include "optimizer/optimizer_core.h"
@@ -73,17 +73,6 @@ class ModelDomainFeed {
 int64_t MonotonicNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch())
       .count();
-}
-
-rockex_CommandKind ToDdsKind(estimator::CommandKind k) { return static_cast<rockex_CommandKind>(k); }
-const char* KindName(estimator::CommandKind k) {
-  switch (k) {
-    case estimator::CommandKind::kRelative: return "RELATIVE";
-    case estimator::CommandKind::kAbsolute: return "ABSOLUTE";
-    case estimator::CommandKind::kStop: return "STOP";
-    case estimator::CommandKind::kClearFault: return "CLEAR_FAULT";
-  }
-  return "?";
 }
 
 void ToDds(const optimizer::ControllerReport& r, rockex_ControllerState& m) {
@@ -166,31 +155,25 @@ int Run(Options& o, const util::CommonOptions& common) {
     ws.Wait(20ms);
     const int64_t now = MonotonicNs();
     for (auto& e : episodes.TakeValid()) {
-      const auto ev = estimator::FromDds(*e);
-      if (ev.begin) spdlog::info("EpisodeEvent BEGIN episode {}", ev.episode);
+      const auto ev = dds::FromDds(*e);
+      if (ev.begin()) spdlog::info("EpisodeEvent BEGIN episode {}", ev.episode);
       core.OnEpisodeEvent(ev, now);
     }
-    for (auto& b : buckets.TakeValid()) core.OnBucketState(estimator::FromDds(*b), now);
+    for (auto& b : buckets.TakeValid()) core.OnBucketState(dds::FromDds(*b), now);
     // --start: once an arm driver listens (a command to nobody is lost).
     if (pending_start && commands.MatchedReaders() > 0) {
       pending_start = false;
       core.StartEpisode(o.episode, now);
     }
     if (domain) domain->Update(model.last_server());
-    for (auto& e : estimates.TakeValid()) core.OnEstimate(estimator::FromDds(*e), MonotonicNs());
+    for (auto& e : estimates.TakeValid()) core.OnEstimate(dds::FromDds(*e), MonotonicNs());
     core.Poll(MonotonicNs());
-    for (const auto& c : core.TakeCommands()) {
+    for (auto& c : core.TakeCommands()) {
+      c.source = "optimizer";
       dds::Owned<rockex_BucketCommand> m;
-      m->command_id = c.command_id;
-      m->kind = ToDdsKind(c.kind);
-      m->dx_m = c.dx_m;
-      m->dz_m = c.dz_m;
-      m->dtheta_rad = c.dtheta_rad;
-      m->duration_s = c.duration_s;
-      m->issued_ns = c.issued_ns;
-      dds::CopyString(m->source, "optimizer");
+      dds::ToDds(c, *m);
       commands.Write(*m);
-      spdlog::debug("command {} {} ({:.4f}, {:.4f}, {:.4f}) over {} s", c.command_id, KindName(c.kind), c.dx_m,
+      spdlog::debug("command {} {} ({:.4f}, {:.4f}, {:.4f}) over {} s", c.command_id, rig::ToString(c.kind), c.dx_m,
                     c.dz_m, c.dtheta_rad, c.duration_s);
     }
     for (const auto& r : core.TakeReports()) {

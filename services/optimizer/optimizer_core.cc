@@ -10,8 +10,8 @@
 namespace rockex::optimizer {
 namespace {
 
-using estimator::BucketMode;
-using estimator::CommandKind;
+using rig::BucketMode;
+using rig::CommandKind;
 
 std::string Fmt(const char* fmt, double a, double b) {
   char buf[160];
@@ -51,8 +51,8 @@ void OptimizerCore::StartEpisode(uint32_t episode, int64_t /*now_ns*/, int64_t b
   if (BucketOfThisScene()) IssueSync();
 }
 
-void OptimizerCore::OnEpisodeEvent(const estimator::EpisodeEventSample& event, int64_t now_ns) {
-  if (event.begin) {
+void OptimizerCore::OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns) {
+  if (event.begin()) {
     if (ended_early_.count(event.episode) != 0) return;  // ended before it began here
     if (!started_any_ || event.episode != episode_) StartEpisode(event.episode, now_ns, event.stamp_ns);
     return;
@@ -90,7 +90,7 @@ void OptimizerCore::IssueSync() {
   reports_.push_back(r);
 }
 
-void OptimizerCore::OnBucketState(const estimator::BucketStateSample& state, int64_t now_ns) {
+void OptimizerCore::OnBucketState(const rig::BucketState& state, int64_t now_ns) {
   bucket_ = state;
   bucket_rx_ns_ = now_ns;
   if (in_flight_ != 0 && !completed_rx_ns_ && state.last_completed_command_id >= in_flight_) completed_rx_ns_ = now_ns;
@@ -111,7 +111,7 @@ void OptimizerCore::OnBucketState(const estimator::BucketStateSample& state, int
   TryDecide(now_ns);
 }
 
-void OptimizerCore::OnEstimate(const estimator::Estimate& estimate, int64_t now_ns) {
+void OptimizerCore::OnEstimate(const rig::RockEstimate& estimate, int64_t now_ns) {
   if (!active_ || in_flight_ == 0 || estimate.command_id != in_flight_) return;
   estimate_ = estimate;
   TryDecide(now_ns);
@@ -235,7 +235,7 @@ void OptimizerCore::Fail(const std::string& reason) {
 }
 
 uint64_t OptimizerCore::Issue(CommandKind kind, const control::BucketMove& move) {
-  estimator::BucketCommandSample c;
+  rig::BucketCommand c;
   c.command_id = next_id_++;
   c.kind = kind;
   c.dx_m = move.dx_m;
@@ -250,8 +250,8 @@ uint64_t OptimizerCore::Issue(CommandKind kind, const control::BucketMove& move)
   return c.command_id;
 }
 
-std::vector<estimator::BucketCommandSample> OptimizerCore::TakeCommands() {
-  std::vector<estimator::BucketCommandSample> out;
+std::vector<rig::BucketCommand> OptimizerCore::TakeCommands() {
+  std::vector<rig::BucketCommand> out;
   out.swap(commands_);
   return out;
 }

@@ -43,7 +43,7 @@
 #include <vector>
 
 #include "control/controller_types.h"
-#include "estimator/estimator_types.h"
+#include "rig/messages.h"
 
 namespace rockex::optimizer {
 
@@ -82,13 +82,13 @@ class OptimizerCore {
   // now_ns: the caller's monotonic clock.
   // begin_stamp_ns: the BEGIN's rig stamp (0: --start, no reset behind it).
   void StartEpisode(uint32_t episode, int64_t now_ns, int64_t begin_stamp_ns = 0);
-  void OnEpisodeEvent(const estimator::EpisodeEventSample& event, int64_t now_ns);
-  void OnBucketState(const estimator::BucketStateSample& state, int64_t now_ns);
-  void OnEstimate(const estimator::Estimate& estimate, int64_t now_ns);
+  void OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns);
+  void OnBucketState(const rig::BucketState& state, int64_t now_ns);
+  void OnEstimate(const rig::RockEstimate& estimate, int64_t now_ns);
   void Poll(int64_t now_ns);
 
   // Produced since the last call, in issue order.
-  std::vector<estimator::BucketCommandSample> TakeCommands();
+  std::vector<rig::BucketCommand> TakeCommands();
   std::vector<ControllerReport> TakeReports();
 
   bool active() const { return active_; }
@@ -100,7 +100,7 @@ class OptimizerCore {
   void TryDecide(int64_t now_ns);
   void Decide(int64_t now_ns, const std::string& why_no_estimate);
   void Fail(const std::string& reason);
-  uint64_t Issue(estimator::CommandKind kind, const control::BucketMove& move);
+  uint64_t Issue(rig::CommandKind kind, const control::BucketMove& move);
   void IssueSync();
   // The bucket state is of the current scene (see StartEpisode).
   bool BucketOfThisScene() const { return bucket_ && bucket_->stamp_ns >= begin_stamp_ns_; }
@@ -120,10 +120,10 @@ class OptimizerCore {
   uint64_t next_id_;
   uint64_t in_flight_ = 0;
   std::optional<int64_t> completed_rx_ns_;  // caller's clock when command in_flight_ was seen completed
-  std::optional<estimator::BucketStateSample> bucket_;
+  std::optional<rig::BucketState> bucket_;
   int64_t bucket_rx_ns_ = 0;
-  std::optional<estimator::Estimate> estimate_;  // for in_flight_
-  std::vector<estimator::BucketCommandSample> commands_;
+  std::optional<rig::RockEstimate> estimate_;  // for in_flight_
+  std::vector<rig::BucketCommand> commands_;
   std::vector<ControllerReport> reports_;
 };
 

@@ -19,7 +19,8 @@
 #include <spdlog/spdlog.h>
 
 #include "dds/endpoint.h"
-#include "dds/rpc.h"
+#include "dds/rig_convert.h"
+#include "dds/rpc_server.h"
 #include "dds/sample.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
@@ -178,13 +179,7 @@ class Rig {
                 r.soil_from_cache ? "cached" : "settled", r.soil_settle_wall_s, r.rock_settle_sim_s, r.total_wall_s,
                 r.grain_count, out.status == kResetOk ? "" : " -- NOT SETTLED");
     dds::Owned<rockex_EpisodeEvent> ev;
-    ev->episode = out.begin.episode;
-    ev->kind = rockex_EPISODE_BEGIN;
-    ev->stamp_ns = out.begin.stamp_ns;
-    dds::CopyString(ev->scenario, out.begin.scenario);
-    dds::CopyString(ev->rock_id, out.begin.rock_id);
-    ev->rock_length_m = out.begin.rock_length_m;
-    ev->seed = out.begin.seed;
+    dds::ToDds(out.begin, *ev);
     Write(events_, *ev, "EpisodeEvent");
     PublishTruth(out.truth);
     PublishFeedback(out.pose_report);

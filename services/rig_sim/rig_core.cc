@@ -68,8 +68,8 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
   steps_since_truth_ = 0;
   rock_path_.clear();
   bucket_path_.clear();
-  begin_ = EpisodeBegin{episode_, clock_ns_, sim::ToString(scenario.soil), out.result.rock.id,
-                        out.result.rock.length_m, scenario.seed};
+  begin_ = rig::EpisodeEvent{episode_, rig::EpisodeEventKind::kBegin, clock_ns_, sim::ToString(scenario.soil),
+                             out.result.rock.id, out.result.rock.length_m, scenario.seed, ""};
   out.begin = begin_;
   out.truth = Truth();
   out.pose_report = PoseReport();

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "natnet/frame.h"
+#include "rig/messages.h"
 #include "services/rig_sim/mocap_stream.h"
 #include "sim/config.h"
 #include "sim/pose2.h"
@@ -114,21 +115,11 @@ inline constexpr int32_t kResetOk = 0;
 inline constexpr int32_t kResetBadRequest = 1;   // invalid scenario: nothing changed
 inline constexpr int32_t kResetNotSettled = 2;   // built and begun, but did not settle in settle_max_s
 
-// EpisodeEvent BEGIN.
-struct EpisodeBegin {
-  uint32_t episode = 0;
-  int64_t stamp_ns = 0;
-  std::string scenario;  // "flat" / "disturbed"
-  std::string rock_id;
-  double rock_length_m = 0.0;
-  uint64_t seed = 0;
-};
-
 struct ResetOutcome {
   int32_t status = kResetOk;
   std::string error;
   sim::ResetResult result;        // valid unless kResetBadRequest
-  EpisodeBegin begin;             // publish these (unless kResetBadRequest)
+  rig::EpisodeEvent begin;        // BEGIN; publish these (unless kResetBadRequest)
   TruthOut truth;
   FeedbackOut pose_report;        // seq 0: the bucket's new pose
   std::optional<natnet::Frame> mocap;  // always set unless kResetBadRequest
@@ -184,7 +175,7 @@ class RigCore {
   bool has_scene() const { return has_scene_; }
   int64_t clock_ns() const { return clock_ns_; }
   uint32_t episode() const { return episode_; }
-  const EpisodeBegin& current_episode() const { return begin_; }
+  const rig::EpisodeEvent& current_episode() const { return begin_; }
   const sim::World& world() const { return world_; }
   const RigConfig& config() const { return config_; }
   const RigCounters& counters() const { return counters_; }
@@ -209,7 +200,7 @@ class RigCore {
   std::optional<sim::Pose2> pre_reset_pose_;  // the bucket before the last reset, until a setpoint is accepted
   int64_t clock_ns_ = 0;
   uint32_t episode_ = 0;
-  EpisodeBegin begin_;
+  rig::EpisodeEvent begin_;
   int steps_since_truth_ = 0;
   RigCounters counters_;
   std::vector<sim::Point2> rock_path_, bucket_path_;

@@ -87,39 +87,39 @@ void BM_EstimatorStep(benchmark::State& state) {
     return;
   }
   estimator::EstimatorCore core(Model(n, remote), config);
-  using estimator::CommandKind;
+  using rig::CommandKind;
   int64_t t = 0;
   uint64_t id = 1;
   double bx = 0.0;
   const double rx = 0.12;
-  auto step = [&](CommandKind kind, double dx) {
-    estimator::BucketCommandSample c;
+  auto step = [&](rig::CommandKind kind, double dx) {
+    rig::BucketCommand c;
     c.command_id = id++;
     c.kind = kind;
     c.dx_m = dx;
     c.duration_s = 1;
     core.OnCommand(c, 0);
-    bx += kind == CommandKind::kRelative ? dx : 0.0;
+    bx += kind == rig::CommandKind::kRelative ? dx : 0.0;
     t += 1'000'000'000;
-    estimator::BucketStateSample b;
+    rig::BucketState b;
     b.stamp_ns = t;
     b.x_m = bx;
     b.last_completed_command_id = c.command_id;
     core.OnBucketState(b, 0);
-    estimator::RockPoseSample p;
+    rig::RockPose p;
     p.stamp_ns = t;
     p.x_m = rx;
     core.OnRockPose(p, 0);
     return core.TakeEstimates();
   };
-  estimator::BucketStateSample b0;
+  rig::BucketState b0;
   core.OnBucketState(b0, 0);
-  step(CommandKind::kStop, 0);  // initialise
+  step(rig::CommandKind::kStop, 0);  // initialise
   std::vector<double> us;
   for (auto _ : state) {
     const auto t0 = Clock::now();
     // Alternate forward/back so the state stays in the training box.
-    auto e = step(CommandKind::kRelative, (id % 2) ? 0.01 : -0.01);
+    auto e = step(rig::CommandKind::kRelative, (id % 2) ? 0.01 : -0.01);
     us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
     if (e.size() != 1 || e[0].stale) state.SkipWithError("estimator step failed");
   }
@@ -135,7 +135,7 @@ void BM_ControlStep(benchmark::State& state) {
   optimizer::OptimizerCore core(control::MakeModelController(opt, sc), {});
   int64_t t = 1'000'000'000;
   double bx = 0.0;
-  estimator::BucketStateSample b;
+  rig::BucketState b;
   b.stamp_ns = t;
   core.StartEpisode(1, 0);
   core.OnBucketState(b, 0);
@@ -147,7 +147,7 @@ void BM_ControlStep(benchmark::State& state) {
     b.x_m = bx;
     b.last_completed_command_id = id;
     core.OnBucketState(b, 0);
-    estimator::Estimate e;
+    rig::RockEstimate e;
     e.command_id = id;
     e.stamp_ns = t;
     e.mean << 0.08, 0.0, 0.0, 0.0, 0.15;  // always 8 cm behind: ENGAGE forever
@@ -167,7 +167,7 @@ void BM_ControlStep(benchmark::State& state) {
   }
   for (auto _ : state) {
     auto [cs, dt] = complete_and_estimate(in_flight);
-    if (cs.empty() || cs[0].kind != estimator::CommandKind::kRelative) {
+    if (cs.empty() || cs[0].kind != rig::CommandKind::kRelative) {
       state.SkipWithError("no ENGAGE move");
       break;
     }

@@ -14,7 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "dds/rpc.h"
+#include "dds/rpc_client.h"
 #include "dds/waitset.h"
 #include "model_client/remote_predictor.h"
 #include "rig/dataset.h"

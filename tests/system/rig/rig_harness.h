@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "dds/endpoint.h"
-#include "dds/rpc.h"
+#include "dds/rpc_client.h"
 #include "dds/types.h"
 #include "process.h"
 

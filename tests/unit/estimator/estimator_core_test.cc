@@ -28,8 +28,8 @@ class EstimatorCoreTest : public ::testing::Test {
     return c;
   }
 
-  BucketStateSample Bucket(int64_t t_ns, uint64_t completed) const {
-    BucketStateSample b;
+  rig::BucketState Bucket(int64_t t_ns, uint64_t completed) const {
+    rig::BucketState b;
     b.stamp_ns = t_ns;
     b.x_m = bx_;
     b.z_m = bz_;
@@ -38,7 +38,7 @@ class EstimatorCoreTest : public ::testing::Test {
     return b;
   }
   void Pose(int64_t t_ns, bool valid = true) {
-    RockPoseSample p;
+    rig::RockPose p;
     p.stamp_ns = t_ns;
     p.x_m = rx_;
     p.z_m = rz_;
@@ -46,8 +46,8 @@ class EstimatorCoreTest : public ::testing::Test {
     p.tracking_valid = valid;
     core_.OnRockPose(p, now_);
   }
-  BucketCommandSample Command(CommandKind kind, double a, double b, double c) {
-    BucketCommandSample k;
+  rig::BucketCommand Command(rig::CommandKind kind, double a, double b, double c) {
+    rig::BucketCommand k;
     k.command_id = next_id_++;
     k.kind = kind;
     k.dx_m = a;
@@ -57,25 +57,25 @@ class EstimatorCoreTest : public ::testing::Test {
     return k;
   }
   // Issues a command, moves the bucket as it says and reports the completion at t_ns.
-  uint64_t Step(CommandKind kind, double a, double b, double c, int64_t t_ns) {
-    const BucketCommandSample k = Command(kind, a, b, c);
+  uint64_t Step(rig::CommandKind kind, double a, double b, double c, int64_t t_ns) {
+    const rig::BucketCommand k = Command(kind, a, b, c);
     core_.OnCommand(k, now_);
-    if (kind == CommandKind::kRelative) {
+    if (kind == rig::CommandKind::kRelative) {
       bx_ += a, bz_ += b, bt_ += c;
-    } else if (kind == CommandKind::kAbsolute) {
+    } else if (kind == rig::CommandKind::kAbsolute) {
       bx_ = a, bz_ = b, bt_ = c;
     }
     core_.OnBucketState(Bucket(t_ns, k.command_id), now_);
     return k.command_id;
   }
   // First bucket state, a STOP step at 1 s and the pose: the initial estimate.
-  Estimate Initialise() {
+  rig::RockEstimate Initialise() {
     core_.OnBucketState(Bucket(0, 0), now_);
-    Step(CommandKind::kStop, 0, 0, 0, 1000 * kMs);
+    Step(rig::CommandKind::kStop, 0, 0, 0, 1000 * kMs);
     Pose(1000 * kMs);
     auto e = core_.TakeEstimates();
     EXPECT_EQ(e.size(), 1u);
-    return e.empty() ? Estimate{} : e[0];
+    return e.empty() ? rig::RockEstimate{} : e[0];
   }
 
   StillRock model_;
@@ -87,7 +87,7 @@ class EstimatorCoreTest : public ::testing::Test {
 };
 
 TEST_F(EstimatorCoreTest, FirstStepInitialisesFromTheMeasurementWithThePriorLength) {
-  const Estimate e = Initialise();
+  const rig::RockEstimate e = Initialise();
   EXPECT_EQ(e.step, 0u);
   EXPECT_EQ(e.command_id, 1u);
   EXPECT_TRUE(e.updated);
@@ -108,7 +108,7 @@ TEST_F(EstimatorCoreTest, WaitsForTheDelayedStepEndPoseAndIgnoresOlderFrames) {
   const double rock_before = rx_;
   Pose(1990 * kMs);  // the frame just before the step end, with the rock where it was
   rx_ = rock_before + 0.01;  // the rock moved during the step (the model says it stays)
-  const uint64_t k = Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  const uint64_t k = Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
   now_ += 100 * kMs;
   core_.Poll(now_);
   EXPECT_TRUE(core_.step_pending());
@@ -116,7 +116,7 @@ TEST_F(EstimatorCoreTest, WaitsForTheDelayedStepEndPoseAndIgnoresOlderFrames) {
   Pose(2000 * kMs);  // the delayed mocap frame arrives
   const auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
-  const Estimate& e = es[0];
+  const rig::RockEstimate& e = es[0];
   EXPECT_EQ(e.command_id, k);
   EXPECT_EQ(e.step, 1u);
   EXPECT_EQ(e.stamp_ns, 2000 * kMs);
@@ -132,11 +132,11 @@ TEST_F(EstimatorCoreTest, WaitsForTheDelayedStepEndPoseAndIgnoresOlderFrames) {
 TEST_F(EstimatorCoreTest, AStepTheModelCannotExplainIsGatedAndKeepsTheLength) {
   Initialise();
   rx_ += 0.10;  // the rock jumps 10 cm while the model says it stays
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
   Pose(2000 * kMs);
   const auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
-  const Estimate& e = es[0];
+  const rig::RockEstimate& e = es[0];
   EXPECT_NE(e.reason.find("innovation gated"), std::string::npos) << e.reason;
   EXPECT_GT(e.nis, core_.config().nis_gate);
   EXPECT_NEAR(e.innovation(0), 0.10, 1e-9);   // predicted 0.18, measured 0.28
@@ -151,7 +151,7 @@ TEST_F(EstimatorCoreTest, UsesTheClosestFrameWithinToleranceNotTheFirstAfter) {
   Pose(1996 * kMs);   // 4 ms early: the closest
   rx_ += 0.05;
   Pose(2006 * kMs);   // 6 ms late
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
   const auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
   EXPECT_EQ(es[0].stamp_ns, 1996 * kMs);
@@ -159,8 +159,8 @@ TEST_F(EstimatorCoreTest, UsesTheClosestFrameWithinToleranceNotTheFirstAfter) {
 }
 
 TEST_F(EstimatorCoreTest, LostTrackingPredictsOnlyAndRecovers) {
-  const Estimate e0 = Initialise();
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  const rig::RockEstimate e0 = Initialise();
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
   Pose(2000 * kMs, false);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -171,7 +171,7 @@ TEST_F(EstimatorCoreTest, LostTrackingPredictsOnlyAndRecovers) {
   EXPECT_GT(es[0].covariance(0, 0), e0.covariance(0, 0) + 0.9e-6);  // grew by Q (1e-6)
 
   // No frame at all: the bounded wait times out and the step predicts only.
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
   now_ += 400 * kMs;
   core_.Poll(now_);
   EXPECT_TRUE(core_.TakeEstimates().empty());
@@ -183,7 +183,7 @@ TEST_F(EstimatorCoreTest, LostTrackingPredictsOnlyAndRecovers) {
   EXPECT_NE(es[0].reason.find("no rock pose"), std::string::npos) << es[0].reason;
   const double grown = es[0].covariance(0, 0);
 
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 4000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 4000 * kMs);
   Pose(4000 * kMs);
   es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -196,7 +196,7 @@ TEST_F(EstimatorCoreTest, LostTrackingPredictsOnlyAndRecovers) {
 TEST_F(EstimatorCoreTest, ModelFailureIsPublishedStaleNeverFresh) {
   Initialise();
   model_.fail = true;
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
   Pose(2000 * kMs);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -206,7 +206,7 @@ TEST_F(EstimatorCoreTest, ModelFailureIsPublishedStaleNeverFresh) {
   EXPECT_NE(es[0].reason.find("unreachable"), std::string::npos) << es[0].reason;
   // Re-anchored on the measurement: the next good step starts from the rock.
   model_.fail = false;
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
   Pose(3000 * kMs);
   es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -219,7 +219,7 @@ TEST_F(EstimatorCoreTest, ModelFailureIsPublishedStaleNeverFresh) {
 TEST_F(EstimatorCoreTest, AbsoluteAndStopStepsUseTheMeasuredBucketMotion) {
   Initialise();
   // Absolute move by +1 cm in x (within the model's domain): u from the state delta.
-  Step(CommandKind::kAbsolute, 0.31, 0.0, 0.02, 2000 * kMs);
+  Step(rig::CommandKind::kAbsolute, 0.31, 0.0, 0.02, 2000 * kMs);
   Pose(2000 * kMs);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -228,7 +228,7 @@ TEST_F(EstimatorCoreTest, AbsoluteAndStopStepsUseTheMeasuredBucketMotion) {
   EXPECT_NEAR(es[0].mean(3), 0.02, 1e-5);       // theta_b from the bucket
   // A large approach move bypasses the GP.
   const int calls = model_.calls;
-  Step(CommandKind::kAbsolute, 0.40, 0.0, 0.0, 6000 * kMs);
+  Step(rig::CommandKind::kAbsolute, 0.40, 0.0, 0.0, 6000 * kMs);
   Pose(6000 * kMs);
   es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -241,7 +241,7 @@ TEST_F(EstimatorCoreTest, AbsoluteAndStopStepsUseTheMeasuredBucketMotion) {
 TEST_F(EstimatorCoreTest, ThetaBFollowsTheBucketAngle) {
   Initialise();
   bt_ = 0.0;
-  Step(CommandKind::kRelative, 0.0, 0.0, 0.04, 2000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.0, 0.0, 0.04, 2000 * kMs);
   Pose(2000 * kMs);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -256,7 +256,7 @@ TEST_F(EstimatorCoreTest, ThetaBFollowsTheBucketAngle) {
 TEST_F(EstimatorCoreTest, TheBucketAngleIsAKalmanUpdateOfTheFilter) {
   Initialise();
   bt_ = -0.01;  // the arm reports a slightly smaller rotation than commanded: ends at 0.03
-  Step(CommandKind::kRelative, 0.0, 0.0, 0.04, 2000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.0, 0.0, 0.04, 2000 * kMs);
   Pose(2000 * kMs);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -273,7 +273,7 @@ TEST_F(EstimatorCoreTest, TheBucketAngleIsAKalmanUpdateOfTheFilter) {
 TEST_F(EstimatorCoreTest, NonFiniteNetworkInputIsIgnoredAndCounted) {
   Initialise();
   const double nan = std::nan("");
-  const BucketCommandSample k = Command(CommandKind::kRelative, 0.01, 0.0, 0.04);
+  const rig::BucketCommand k = Command(rig::CommandKind::kRelative, 0.01, 0.0, 0.04);
   core_.OnCommand(k, now_);
   bx_ += 0.01;
   bt_ = nan;
@@ -285,14 +285,14 @@ TEST_F(EstimatorCoreTest, NonFiniteNetworkInputIsIgnoredAndCounted) {
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
   EXPECT_EQ(es[0].command_id, k.command_id);
-  EXPECT_EQ(es[0].note, EstimateNote::kUpdated) << es[0].reason;
+  EXPECT_EQ(es[0].note, rig::EstimateNote::kUpdated) << es[0].reason;
   EXPECT_NEAR(es[0].mean(3), 0.04 + 2.0 / 3.0 * (0.03 - 0.04), 1e-12) << "fused with the finite angle";
   EXPECT_EQ(core_.rejected_samples(), 1u);
 
   rx_ = nan;
   Pose(2500 * kMs);
   rx_ = 0.5;
-  BucketCommandSample bad = Command(CommandKind::kRelative, nan, 0.0, 0.0);
+  rig::BucketCommand bad = Command(rig::CommandKind::kRelative, nan, 0.0, 0.0);
   core_.OnCommand(bad, now_);
   bx_ += 0.01;
   core_.OnBucketState(Bucket(3000 * kMs, bad.command_id), now_);
@@ -307,7 +307,7 @@ TEST_F(EstimatorCoreTest, NonFiniteNetworkInputIsIgnoredAndCounted) {
 
 TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
   Initialise();
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
   Pose(2000 * kMs);
   ASSERT_EQ(core_.TakeEstimates().size(), 1u);
   core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
@@ -315,7 +315,7 @@ TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
   EXPECT_EQ(core_.episode(), 2u);
   core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);  // a repeat does nothing more
   bx_ = 0.1, rx_ = 0.7, rz_ = 0.0, rt_ = -0.2;  // the rig was reset
-  Step(CommandKind::kStop, 0, 0, 0, 3000 * kMs);
+  Step(rig::CommandKind::kStop, 0, 0, 0, 3000 * kMs);
   Pose(3000 * kMs);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -337,7 +337,7 @@ TEST_F(EstimatorCoreTest, AFrameOfTheNewEpisodeThatCameBeforeItsBeginIsKept) {
   bx_ = 0.1, rx_ = 0.7, rt_ = -0.2;  // the rig was reset at 2.5 s
   Pose(2500 * kMs);                 // its first frame, before the BEGIN
   core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
-  Step(CommandKind::kStop, 0, 0, 0, 2500 * kMs);  // the sync step ends at once
+  Step(rig::CommandKind::kStop, 0, 0, 0, 2500 * kMs);  // the sync step ends at once
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
   EXPECT_FALSE(es[0].stale) << es[0].reason;
@@ -357,14 +357,14 @@ TEST_F(EstimatorCoreTest, ABucketStateOlderThanTheBeginDoesNotInitialise) {
   rx_ = 0.7, rt_ = -0.2;   // the reset at 2.5 s: a new rock
   Pose(2500 * kMs);
   core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
-  Step(CommandKind::kStop, 0, 0, 0, 2499 * kMs);  // completed on the old state's stamp
+  Step(rig::CommandKind::kStop, 0, 0, 0, 2499 * kMs);  // completed on the old state's stamp
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
   EXPECT_TRUE(es[0].stale);
   EXPECT_NE(es[0].reason.find("predates the episode's BEGIN"), std::string::npos) << es[0].reason;
   EXPECT_FALSE(core_.initialized());
   bx_ = 0.1, bz_ = 0.0;  // the reset pose, now reported
-  Step(CommandKind::kStop, 0, 0, 0, 2500 * kMs);
+  Step(rig::CommandKind::kStop, 0, 0, 0, 2500 * kMs);
   es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
   EXPECT_FALSE(es[0].stale) << es[0].reason;
@@ -375,7 +375,7 @@ TEST_F(EstimatorCoreTest, ABucketStateOlderThanTheBeginDoesNotInitialise) {
 
 TEST_F(EstimatorCoreTest, WithoutAnyPoseTheFirstStepIsStaleNotInitialised) {
   core_.OnBucketState(Bucket(0, 0), now_);
-  Step(CommandKind::kStop, 0, 0, 0, 1000 * kMs);
+  Step(rig::CommandKind::kStop, 0, 0, 0, 1000 * kMs);
   core_.Flush();
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -465,15 +465,15 @@ TEST(EstimatorModelDomain, NoEstimateBeforeTheDomainThenThePriorClampedIntoIt) {
   c.initial_length_m = 0.15;
   EstimatorCore core(m, c);
   EXPECT_FALSE(core.domain());
-  BucketStateSample b;
+  rig::BucketState b;
   b.x_m = 0.3;
   core.OnBucketState(b, 0);
-  RockPoseSample p;
+  rig::RockPose p;
   p.x_m = 0.5;
   p.stamp_ns = 1000 * kMs;
-  BucketCommandSample k;
+  rig::BucketCommand k;
   k.command_id = 1;
-  k.kind = CommandKind::kStop;
+  k.kind = rig::CommandKind::kStop;
   core.OnCommand(k, 0);
   b.stamp_ns = 1000 * kMs;
   b.last_completed_command_id = 1;
@@ -482,7 +482,7 @@ TEST(EstimatorModelDomain, NoEstimateBeforeTheDomainThenThePriorClampedIntoIt) {
   auto es = core.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
   EXPECT_TRUE(es[0].stale);
-  EXPECT_EQ(es[0].note, EstimateNote::kNotInitialised);
+  EXPECT_EQ(es[0].note, rig::EstimateNote::kNotInitialised);
   EXPECT_NE(es[0].reason.find("no model domain"), std::string::npos) << es[0].reason;
   EXPECT_FALSE(core.initialized());
 
@@ -497,7 +497,7 @@ TEST(EstimatorModelDomain, NoEstimateBeforeTheDomainThenThePriorClampedIntoIt) {
   es = core.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
   EXPECT_FALSE(es[0].stale) << es[0].reason;
-  EXPECT_EQ(es[0].note, EstimateNote::kInitialised);
+  EXPECT_EQ(es[0].note, rig::EstimateNote::kInitialised);
   EXPECT_DOUBLE_EQ(es[0].mean(4), 0.16) << "the 0.15 m prior, clamped into the model's range";
 }
 
@@ -509,19 +509,19 @@ TEST_F(EstimatorCoreTest, AHotSwappedDomainAppliesFromTheNextStep) {
   Initialise();
   std::string error;
   ASSERT_TRUE(core_.SetModelDomain({0.05, 0.12, 0.01}, error)) << error;  // steps up to 0.015 m through the model
-  Step(CommandKind::kRelative, 0.01, 0.0, 0.0, 2000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.01, 0.0, 0.0, 2000 * kMs);
   Pose(2000 * kMs);
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
-  EXPECT_EQ(es[0].note, EstimateNote::kUpdated) << es[0].reason;
+  EXPECT_EQ(es[0].note, rig::EstimateNote::kUpdated) << es[0].reason;
   EXPECT_LE(es[0].mean(4), 0.12) << "lambda_r projected into the new range";
   const int calls = model_.calls;
   // The rock stays; a 0.02 m step is now longer than the model's steps.
-  Step(CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 3000 * kMs);
   Pose(3000 * kMs);
   es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
-  EXPECT_EQ(es[0].note, EstimateNote::kOutsideDomain) << es[0].reason;
+  EXPECT_EQ(es[0].note, rig::EstimateNote::kOutsideDomain) << es[0].reason;
   EXPECT_EQ(model_.calls, calls);
 
   EstimatorConfig c = testing::StillRockConfig();

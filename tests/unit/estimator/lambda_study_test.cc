@@ -10,8 +10,8 @@
 namespace rockex::estimator {
 namespace {
 
-Estimate Make(uint64_t step, double length_m, double variance, double nis, bool updated = true, bool stale = false) {
-  Estimate e;
+rig::RockEstimate Make(uint64_t step, double length_m, double variance, double nis, bool updated = true, bool stale = false) {
+  rig::RockEstimate e;
   e.step = step;
   e.mean(ukf::kLambdaR) = length_m;
   e.covariance(ukf::kLambdaR, ukf::kLambdaR) = variance;
@@ -22,7 +22,7 @@ Estimate Make(uint64_t step, double length_m, double variance, double nis, bool 
 }
 
 TEST(TrialFromEstimates, StartsAtTheInitialisationAndHoldsSkippedOrStaleSteps) {
-  const std::vector<Estimate> es{
+  const std::vector<rig::RockEstimate> es{
       Make(0, 0.0, 0.0, 0.0, false, true),  // "not initialised" (stale): dropped
       Make(0, 0.15, 4e-3, 0.0),             // prior
       Make(1, 0.12, 2e-3, 1.5),

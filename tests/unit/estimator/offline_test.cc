@@ -71,8 +71,8 @@ TEST(EstimateRecording, ReplaysARecordedEpisode) {
   }
   testing::StillRock model;
   EstimatorCore core(model, testing::StillRockConfig());
-  std::vector<Estimate> got;
-  const OfflineStats stats = EstimateRecording(path, core, [&](const Estimate& e) { got.push_back(e); });
+  std::vector<rig::RockEstimate> got;
+  const OfflineStats stats = EstimateRecording(path, core, [&](const rig::RockEstimate& e) { got.push_back(e); });
   std::filesystem::remove(path);
   EXPECT_EQ(stats.messages, 8u);
   EXPECT_EQ(stats.undecodable, 0u);

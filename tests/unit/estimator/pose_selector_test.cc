@@ -6,8 +6,8 @@
 namespace rockex::estimator {
 namespace {
 
-RockPoseSample P(int64_t t_ns, double x, bool valid = true) {
-  RockPoseSample p;
+rig::RockPose P(int64_t t_ns, double x, bool valid = true) {
+  rig::RockPose p;
   p.stamp_ns = t_ns;
   p.x_m = x;
   p.tracking_valid = valid;

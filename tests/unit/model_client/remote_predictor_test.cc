@@ -9,7 +9,7 @@
 #include <atomic>
 #include <thread>
 
-#include "dds/rpc.h"
+#include "dds/rpc_server.h"
 #include "model_client/remote_predictor.h"
 
 namespace rockex::model_client {
@@ -114,7 +114,7 @@ TEST(RemotePredictorFailover, ABusyReplicaIsFailedOverAtOnce) {
 TEST(RemotePredictorFailover, ARefusalIsNotRetriedAndAPinnedServerIsNotLeft) {
   dds::Participant p(Domain());
   Replicas rs(p, {}, [](const auto&, auto& rp) {
-    rp.status = 3;
+    rp.status = rockex_PREDICT_NON_FINITE_INPUT;
     dds::CopyString(rp.error, "inputs must be finite");
   });
   RemotePredictor pinned(p, {std::chrono::milliseconds(500), "bad", true, 0.5});

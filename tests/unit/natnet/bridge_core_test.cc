@@ -45,7 +45,7 @@ struct Loopback {
     return o;
   }
   // Sends and feeds what arrives to `core`.
-  std::optional<RockPoseSample> RoundTrip(BridgeCore& core, const std::vector<uint8_t>& datagram) {
+  std::optional<rig::RockPose> RoundTrip(BridgeCore& core, const std::vector<uint8_t>& datagram) {
     sender.Send(datagram);
     const auto got = receiver.Receive(milliseconds(2000));
     EXPECT_TRUE(got.has_value());

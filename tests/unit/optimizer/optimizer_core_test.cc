@@ -15,7 +15,7 @@ namespace rockex::optimizer {
 namespace {
 
 using control::Stage;
-using estimator::CommandKind;
+using rig::CommandKind;
 constexpr int64_t kS = 1'000'000'000;
 
 class OptimizerCoreTest : public ::testing::Test {
@@ -31,8 +31,8 @@ class OptimizerCoreTest : public ::testing::Test {
     return e;
   }
 
-  estimator::BucketStateSample Bucket(uint64_t completed) const {
-    estimator::BucketStateSample b;
+  rig::BucketState Bucket(uint64_t completed) const {
+    rig::BucketState b;
     b.stamp_ns = rig_ns_;
     b.x_m = bx_;
     b.z_m = bz_;
@@ -40,8 +40,8 @@ class OptimizerCoreTest : public ::testing::Test {
     b.last_completed_command_id = completed;
     return b;
   }
-  estimator::Estimate TrueEstimate(uint64_t command_id) const {
-    estimator::Estimate e;
+  rig::RockEstimate TrueEstimate(uint64_t command_id) const {
+    rig::RockEstimate e;
     e.command_id = command_id;
     e.stamp_ns = rig_ns_;
     e.mean << rx_ - bx_, rz_ - bz_, 0.0, bt_, 0.15;
@@ -49,10 +49,10 @@ class OptimizerCoreTest : public ::testing::Test {
     return e;
   }
   // The arm executes `c` and reports its completion.
-  void Execute(const estimator::BucketCommandSample& c) {
-    if (c.kind == CommandKind::kRelative) {
+  void Execute(const rig::BucketCommand& c) {
+    if (c.kind == rig::CommandKind::kRelative) {
       bx_ += c.dx_m, bz_ += c.dz_m, bt_ += c.dtheta_rad;
-    } else if (c.kind == CommandKind::kAbsolute) {
+    } else if (c.kind == rig::CommandKind::kAbsolute) {
       bx_ = c.dx_m, bz_ = c.dz_m, bt_ = c.dtheta_rad;
     }
     rig_ns_ += static_cast<int64_t>(c.duration_s * 1e9) + 8'000'000;
@@ -60,13 +60,13 @@ class OptimizerCoreTest : public ::testing::Test {
     core_.OnBucketState(Bucket(c.command_id), now_);
   }
   // Starts an episode: returns the sync STOP.
-  estimator::BucketCommandSample Start() {
+  rig::BucketCommand Start() {
     core_.StartEpisode(1, now_);
     EXPECT_TRUE(core_.TakeCommands().empty()) << "no command before the bucket pose is known";
     core_.OnBucketState(Bucket(0), now_);
     auto cs = core_.TakeCommands();
     EXPECT_EQ(cs.size(), 1u);
-    return cs.empty() ? estimator::BucketCommandSample{} : cs[0];
+    return cs.empty() ? rig::BucketCommand{} : cs[0];
   }
 
   control::testing::StillRockPredictor model_;
@@ -79,12 +79,12 @@ class OptimizerCoreTest : public ::testing::Test {
 
 TEST_F(OptimizerCoreTest, RunsAnEpisodeToDoneWithOneCommandInFlightAndOrderedReports) {
   const auto sync = Start();
-  EXPECT_EQ(sync.kind, CommandKind::kStop);
+  EXPECT_EQ(sync.kind, rig::CommandKind::kStop);
   EXPECT_EQ(sync.command_id, 1u);
   EXPECT_EQ(sync.issued_ns, rig_ns_);
-  std::vector<estimator::BucketCommandSample> issued{sync};
+  std::vector<rig::BucketCommand> issued{sync};
   std::vector<ControllerReport> reports = core_.TakeReports();
-  estimator::BucketCommandSample in_flight = sync;
+  rig::BucketCommand in_flight = sync;
   for (int i = 0; i < 40 && core_.active(); ++i) {
     Execute(in_flight);
     EXPECT_TRUE(core_.TakeCommands().empty()) << "must wait for the estimate of command " << in_flight.command_id;
@@ -112,7 +112,7 @@ TEST_F(OptimizerCoreTest, RunsAnEpisodeToDoneWithOneCommandInFlightAndOrderedRep
   EXPECT_EQ(seen, (std::vector<Stage>{Stage::kIdle, Stage::kApproach, Stage::kEngage, Stage::kScoop, Stage::kDone}));
   // The approach is absolute to 8 cm behind the rock; each ENGAGE step is a
   // 2 cm push straight at it (still rock: phi = 0, dL = dL_max).
-  EXPECT_EQ(issued[1].kind, CommandKind::kAbsolute);
+  EXPECT_EQ(issued[1].kind, rig::CommandKind::kAbsolute);
   EXPECT_NEAR(issued[1].dx_m, 0.42, 1e-12);
   int engage = 0;
   for (const auto& r : reports) {
@@ -125,7 +125,7 @@ TEST_F(OptimizerCoreTest, RunsAnEpisodeToDoneWithOneCommandInFlightAndOrderedRep
   }
   EXPECT_EQ(engage, 3);
   for (size_t i = 0; i < issued.size(); ++i) {
-    if (issued[i].kind == CommandKind::kRelative && reports[i].stage == Stage::kEngage) {
+    if (issued[i].kind == rig::CommandKind::kRelative && reports[i].stage == Stage::kEngage) {
       EXPECT_NEAR(issued[i].dx_m, 0.02, 1e-4);
       EXPECT_NEAR(issued[i].dz_m, 0.0, 1e-4);
     }
@@ -143,7 +143,7 @@ class OptimizerCoreLookaheadTest : public OptimizerCoreTest {
 // with H = 1 (the look-ahead keeps u*), each decision says what the
 // look-ahead chose, and its round trips include the look-ahead's one.
 TEST_F(OptimizerCoreLookaheadTest, LooksAheadInEngageOnlyAndSaysSo) {
-  estimator::BucketCommandSample in_flight = Start();
+  rig::BucketCommand in_flight = Start();
   std::vector<ControllerReport> reports = core_.TakeReports();
   for (int i = 0; i < 40 && core_.active(); ++i) {
     Execute(in_flight);
@@ -193,7 +193,7 @@ TEST_F(OptimizerCoreTest, StaleEstimatesOnlyEverGiveStopsThenFail) {
   core_.TakeReports();
   for (int i = 0; i < 4; ++i) {
     Execute(c);
-    estimator::Estimate e = TrueEstimate(c.command_id);
+    rig::RockEstimate e = TrueEstimate(c.command_id);
     e.stale = true;
     e.reason = "prediction failed: timeout";
     core_.OnEstimate(e, now_);
@@ -201,7 +201,7 @@ TEST_F(OptimizerCoreTest, StaleEstimatesOnlyEverGiveStopsThenFail) {
     auto rs = core_.TakeReports();
     ASSERT_EQ(cs.size(), 1u);
     ASSERT_EQ(rs.size(), 1u);
-    EXPECT_EQ(cs[0].kind, CommandKind::kStop) << "never a move from a missing prediction";
+    EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop) << "never a move from a missing prediction";
     EXPECT_NE(rs[0].reason.find("estimate stale"), std::string::npos) << rs[0].reason;
     EXPECT_NE(rs[0].reason.find("prediction failed"), std::string::npos) << rs[0].reason;
     if (i < 3) {
@@ -221,24 +221,24 @@ TEST_F(OptimizerCoreTest, StaleEstimatesOnlyEverGiveStopsThenFail) {
 TEST_F(OptimizerCoreTest, AnEstimateOldOnTheRigClockIsStale) {
   const auto sync = Start();
   Execute(sync);
-  estimator::Estimate e = TrueEstimate(sync.command_id);
+  rig::RockEstimate e = TrueEstimate(sync.command_id);
   e.stamp_ns = rig_ns_ - kS;  // 1 s older than the completion (max 0.5 s)
   core_.OnEstimate(e, now_);
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   EXPECT_NE(core_.TakeReports().back().reason.find("old on the rig clock"), std::string::npos);
 }
 
 TEST_F(OptimizerCoreTest, ArmFaultOrRefusalFailsTheEpisodeWithAStop) {
   auto c = Start();
-  estimator::BucketStateSample b = Bucket(0);
-  b.mode = estimator::BucketMode::kHolding;
+  rig::BucketState b = Bucket(0);
+  b.mode = rig::BucketMode::kHolding;
   b.reason = "tracking error";
   core_.OnBucketState(b, now_);
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   auto rs = core_.TakeReports();
   EXPECT_EQ(rs.back().stage, Stage::kFailed);
   EXPECT_NE(rs.back().reason.find("bucket fault"), std::string::npos) << rs.back().reason;
@@ -247,13 +247,13 @@ TEST_F(OptimizerCoreTest, ArmFaultOrRefusalFailsTheEpisodeWithAStop) {
   // A new episode; the arm refuses its sync command.
   core_.OnEpisodeEvent({2, true, rig_ns_}, now_);
   c = core_.TakeCommands().at(0);
-  estimator::BucketStateSample r = Bucket(0);
+  rig::BucketState r = Bucket(0);
   r.last_rejected_command_id = c.command_id;
   r.reason = "stale: issued 0.9 s ago";
   core_.OnBucketState(r, now_);
   cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   rs = core_.TakeReports();
   EXPECT_EQ(rs.back().stage, Stage::kFailed);
   EXPECT_EQ(rs.back().episode, 2u);
@@ -269,7 +269,7 @@ TEST_F(OptimizerCoreTest, NoEstimateWithinTheStepTimeoutGivesAStop) {
   core_.Poll(now_ + 16 * kS);
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   EXPECT_NE(core_.TakeReports().back().reason.find("no estimate"), std::string::npos);
 }
 
@@ -296,7 +296,7 @@ TEST_F(OptimizerCoreTest, TheStepTimeoutRunsFromTheCompletionAndASilentArmStops)
   core_.Poll(now_ + 16 * kS);
   cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   EXPECT_NE(core_.TakeReports().back().reason.find("of its completion"), std::string::npos);
 
   // The STOP is in flight, the arm reports once (not its completion) and
@@ -308,7 +308,7 @@ TEST_F(OptimizerCoreTest, TheStepTimeoutRunsFromTheCompletionAndASilentArmStops)
   core_.Poll(t1 + 4 * kS);
   cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   EXPECT_EQ(core_.TakeReports().back().note, DecisionNote::kBucketSilent);
 }
 
@@ -324,7 +324,7 @@ TEST_F(OptimizerCoreTest, EpisodeEndStopsIssuingAndABeginRestartsWithASync) {
   core_.OnEpisodeEvent({3, true, rig_ns_}, now_);
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   EXPECT_GT(cs[0].command_id, sync.command_id);
   EXPECT_EQ(core_.episode(), 3u);
 }
@@ -344,7 +344,7 @@ TEST_F(OptimizerCoreTest, TheSyncWaitsForABucketStateOfTheNewScene) {
   core_.OnBucketState(Bucket(0), now_);  // the arm adopted the new pose
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   EXPECT_EQ(cs[0].issued_ns, begin_ns);
 }
 
@@ -362,7 +362,7 @@ TEST_F(OptimizerCoreTest, ABeginAfterItsEpisodesEndDoesNotStartIt) {
   EXPECT_TRUE(core_.active());
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
-  EXPECT_EQ(cs[0].kind, CommandKind::kStop);
+  EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
   core_.OnEpisodeEvent({1, false, rig_ns_}, now_);
   core_.OnEpisodeEvent({0, true, rig_ns_}, now_);  // a later campaign's episode 0
   EXPECT_TRUE(core_.active());

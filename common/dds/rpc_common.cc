@@ -1,4 +1,4 @@
-#include "dds/rpc.h"
+#include "dds/rpc_common.h"
 
 #include <cinttypes>
 #include <cstdio>
