@@ -14,7 +14,7 @@
 namespace rockex::estimator {
 namespace {
 
-EstimateNote NoPoseNote(const PoseSelection& sel) {
+rig::EstimateNote NoPoseNote(const PoseSelection& sel) {
   return sel.kind == PoseSelection::Kind::kTrackingLost ? rig::EstimateNote::kTrackingLost : rig::EstimateNote::kNoPose;
 }
 
@@ -367,7 +367,7 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
   Emit(step, rig::EstimateNote::kUpdated, stamp, true, false, r.innovation, r.nis, angle);
 }
 
-void EstimatorCore::Emit(const PendingStep& step, EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
+void EstimatorCore::Emit(const PendingStep& step, rig::EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
                          const Eigen::Vector3d& innovation, double nis, std::string reason) {
   rig::RockEstimate e;
   e.stamp_ns = stamp_ns;

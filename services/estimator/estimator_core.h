@@ -205,7 +205,7 @@ class EstimatorCore {
 
   void TryResolve(int64_t now_ns, bool force);
   void Resolve(const PendingStep& step, const PoseSelection& selection);
-  void Emit(const PendingStep& step, EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
+  void Emit(const PendingStep& step, rig::EstimateNote note, int64_t stamp_ns, bool updated, bool stale,
             const Eigen::Vector3d& innovation, double nis, std::string reason);
   void Anchor(const ukf::RockMeasurement& z, double theta_b_rad, double length_m, double length_variance);
   // The bucket-angle update; "" when fused, else why not (for the reason).

@@ -13,6 +13,10 @@
 namespace rockex::estimator {
 namespace {
 
+rig::EpisodeEvent Begin(uint32_t episode, int64_t stamp_ns) {
+  return {episode, rig::EpisodeEventKind::kBegin, stamp_ns, "", "", 0.0, 0, ""};
+}
+
 constexpr int64_t kMs = 1'000'000;
 
 using testing::StillRock;
@@ -310,10 +314,10 @@ TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
   Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
   Pose(2000 * kMs);
   ASSERT_EQ(core_.TakeEstimates().size(), 1u);
-  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
+  core_.OnEpisodeEvent(Begin(2, 2500 * kMs), now_);
   EXPECT_FALSE(core_.initialized());
   EXPECT_EQ(core_.episode(), 2u);
-  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);  // a repeat does nothing more
+  core_.OnEpisodeEvent(Begin(2, 2500 * kMs), now_);  // a repeat does nothing more
   bx_ = 0.1, rx_ = 0.7, rz_ = 0.0, rt_ = -0.2;  // the rig was reset
   Step(rig::CommandKind::kStop, 0, 0, 0, 3000 * kMs);
   Pose(3000 * kMs);
@@ -336,7 +340,7 @@ TEST_F(EstimatorCoreTest, AFrameOfTheNewEpisodeThatCameBeforeItsBeginIsKept) {
   Pose(2400 * kMs);                 // the old episode's last frame
   bx_ = 0.1, rx_ = 0.7, rt_ = -0.2;  // the rig was reset at 2.5 s
   Pose(2500 * kMs);                 // its first frame, before the BEGIN
-  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
+  core_.OnEpisodeEvent(Begin(2, 2500 * kMs), now_);
   Step(rig::CommandKind::kStop, 0, 0, 0, 2500 * kMs);  // the sync step ends at once
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);
@@ -356,7 +360,7 @@ TEST_F(EstimatorCoreTest, ABucketStateOlderThanTheBeginDoesNotInitialise) {
   core_.OnBucketState(Bucket(2499 * kMs, 1), now_);
   rx_ = 0.7, rt_ = -0.2;   // the reset at 2.5 s: a new rock
   Pose(2500 * kMs);
-  core_.OnEpisodeEvent({2, true, 2500 * kMs}, now_);
+  core_.OnEpisodeEvent(Begin(2, 2500 * kMs), now_);
   Step(rig::CommandKind::kStop, 0, 0, 0, 2499 * kMs);  // completed on the old state's stamp
   auto es = core_.TakeEstimates();
   ASSERT_EQ(es.size(), 1u);

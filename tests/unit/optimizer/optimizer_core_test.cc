@@ -14,6 +14,13 @@
 namespace rockex::optimizer {
 namespace {
 
+rig::EpisodeEvent Begin(uint32_t episode, int64_t stamp_ns) {
+  return {episode, rig::EpisodeEventKind::kBegin, stamp_ns, "", "", 0.0, 0, ""};
+}
+rig::EpisodeEvent End(uint32_t episode, int64_t stamp_ns) {
+  return {episode, rig::EpisodeEventKind::kEnd, stamp_ns, "", "", 0.0, 0, ""};
+}
+
 using control::Stage;
 using rig::CommandKind;
 constexpr int64_t kS = 1'000'000'000;
@@ -245,7 +252,7 @@ TEST_F(OptimizerCoreTest, ArmFaultOrRefusalFailsTheEpisodeWithAStop) {
   EXPECT_FALSE(core_.active());
 
   // A new episode; the arm refuses its sync command.
-  core_.OnEpisodeEvent({2, true, rig_ns_}, now_);
+  core_.OnEpisodeEvent(Begin(2, rig_ns_), now_);
   c = core_.TakeCommands().at(0);
   rig::BucketState r = Bucket(0);
   r.last_rejected_command_id = c.command_id;
@@ -314,14 +321,14 @@ TEST_F(OptimizerCoreTest, TheStepTimeoutRunsFromTheCompletionAndASilentArmStops)
 
 TEST_F(OptimizerCoreTest, EpisodeEndStopsIssuingAndABeginRestartsWithASync) {
   const auto sync = Start();
-  core_.OnEpisodeEvent({1, false, rig_ns_}, now_);
+  core_.OnEpisodeEvent(End(1, rig_ns_), now_);
   EXPECT_FALSE(core_.active());
   Execute(sync);
   core_.OnEstimate(TrueEstimate(sync.command_id), now_);
   EXPECT_TRUE(core_.TakeCommands().empty());
-  core_.OnEpisodeEvent({1, true, rig_ns_}, now_);  // a repeat of the ended episode's BEGIN
+  core_.OnEpisodeEvent(Begin(1, rig_ns_), now_);  // a repeat of the ended episode's BEGIN
   EXPECT_TRUE(core_.TakeCommands().empty());
-  core_.OnEpisodeEvent({3, true, rig_ns_}, now_);
+  core_.OnEpisodeEvent(Begin(3, rig_ns_), now_);
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
   EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
@@ -336,7 +343,7 @@ TEST_F(OptimizerCoreTest, EpisodeEndStopsIssuingAndABeginRestartsWithASync) {
 TEST_F(OptimizerCoreTest, TheSyncWaitsForABucketStateOfTheNewScene) {
   core_.OnBucketState(Bucket(0), now_);  // the old scene's bucket
   const int64_t begin_ns = rig_ns_ + 1'000'000;
-  core_.OnEpisodeEvent({4, true, begin_ns}, now_);
+  core_.OnEpisodeEvent(Begin(4, begin_ns), now_);
   EXPECT_TRUE(core_.TakeCommands().empty()) << "sync sent on a bucket state older than the BEGIN";
   core_.OnBucketState(Bucket(0), now_);  // a heartbeat of the old scene
   EXPECT_TRUE(core_.TakeCommands().empty());
@@ -354,17 +361,17 @@ TEST_F(OptimizerCoreTest, TheSyncWaitsForABucketStateOfTheNewScene) {
 // episode number may be used again after that.
 TEST_F(OptimizerCoreTest, ABeginAfterItsEpisodesEndDoesNotStartIt) {
   core_.OnBucketState(Bucket(0), now_);
-  core_.OnEpisodeEvent({0, false, rig_ns_}, now_);  // END 0 first
-  core_.OnEpisodeEvent({0, true, rig_ns_}, now_);   // then the late BEGIN 0
+  core_.OnEpisodeEvent(End(0, rig_ns_), now_);  // END 0 first
+  core_.OnEpisodeEvent(Begin(0, rig_ns_), now_);   // then the late BEGIN 0
   EXPECT_FALSE(core_.active());
   EXPECT_TRUE(core_.TakeCommands().empty());
-  core_.OnEpisodeEvent({1, true, rig_ns_}, now_);
+  core_.OnEpisodeEvent(Begin(1, rig_ns_), now_);
   EXPECT_TRUE(core_.active());
   auto cs = core_.TakeCommands();
   ASSERT_EQ(cs.size(), 1u);
   EXPECT_EQ(cs[0].kind, rig::CommandKind::kStop);
-  core_.OnEpisodeEvent({1, false, rig_ns_}, now_);
-  core_.OnEpisodeEvent({0, true, rig_ns_}, now_);  // a later campaign's episode 0
+  core_.OnEpisodeEvent(End(1, rig_ns_), now_);
+  core_.OnEpisodeEvent(Begin(0, rig_ns_), now_);  // a later campaign's episode 0
   EXPECT_TRUE(core_.active());
   EXPECT_EQ(core_.episode(), 0u);
 }
