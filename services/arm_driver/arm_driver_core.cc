@@ -112,7 +112,9 @@ SubmitResult ArmDriverCore::Submit(const Command& c) {
       !std::isfinite(c.duration_s)) {
     return Reject(c, "non-finite value in command");
   }
-  if (state_.mode == rig::BucketMode::kHolding) return Reject(c, "holding after fault (" + state_.reason + "): send CLEAR_FAULT");
+  if (state_.mode == rig::BucketMode::kHolding) {
+    return Reject(c, "holding after fault (" + state_.reason + "): send CLEAR_FAULT");
+  }
   if (busy()) return Reject(c, "busy: command " + std::to_string(state_.active_command_id) + " is executing");
   if (!(c.duration_s > 0.0)) return Reject(c, Fmt("duration %.4f s must be > 0", c.duration_s));
   if (c.duration_s > config_.max_duration_s) {

@@ -131,7 +131,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
       const Command c = FromDds(*r, r.info.publication_handle);
       const SubmitResult res = core.Submit(c);
       if (res.outcome == SubmitOutcome::kRejected) {
-        spdlog::warn("rejected command {} ({} from '{}'): {}", c.command_id, rig::ToString(c.kind), c.source, res.reason);
+        spdlog::warn("rejected command {} ({} from '{}'): {}", c.command_id, rig::ToString(c.kind), c.source,
+                     res.reason);
       } else if (res.outcome == SubmitOutcome::kIgnored) {
         spdlog::debug("ignored command {}: {}", c.command_id, res.reason);
       } else {

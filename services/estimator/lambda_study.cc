@@ -9,7 +9,8 @@
 
 namespace rockex::estimator {
 
-LambdaTrial TrialFromEstimates(const std::vector<rig::RockEstimate>& estimates, std::string rock_id, double true_length_m) {
+LambdaTrial TrialFromEstimates(const std::vector<rig::RockEstimate>& estimates, std::string rock_id,
+                               double true_length_m) {
   LambdaTrial t;
   t.rock_id = std::move(rock_id);
   t.true_length_m = true_length_m;

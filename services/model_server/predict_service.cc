@@ -49,19 +49,20 @@ void HandlePredict(const ModelHolder& holder, const PredictLimits& limits, const
   const uint32_t n = request.n_points;
   if (n == 0) return Fail(reply, rockex_PREDICT_EMPTY_BATCH, "n_points is 0");
   if (n > limits.max_batch) {
-    return Fail(reply, rockex_PREDICT_BATCH_TOO_LARGE, "batch of " + std::to_string(n) + " points exceeds the limit of " +
-                              std::to_string(limits.max_batch));
+    return Fail(reply, rockex_PREDICT_BATCH_TOO_LARGE,
+                "batch of " + std::to_string(n) + " points exceeds the limit of " + std::to_string(limits.max_batch));
   }
   if (request.inputs._length != static_cast<uint64_t>(n) * gp::kInputDim || request.inputs._buffer == nullptr) {
-    return Fail(reply, rockex_PREDICT_BAD_INPUT_LENGTH, "inputs has " + std::to_string(request.inputs._length) + " values, expected 8 x " +
-                              std::to_string(n));
+    return Fail(reply, rockex_PREDICT_BAD_INPUT_LENGTH,
+                "inputs has " + std::to_string(request.inputs._length) + " values, expected 8 x " + std::to_string(n));
   }
   Eigen::MatrixXd x(n, gp::kInputDim);
   for (uint32_t r = 0; r < n; ++r) {
     for (int c = 0; c < gp::kInputDim; ++c) {
       const double v = request.inputs._buffer[static_cast<std::size_t>(r) * gp::kInputDim + static_cast<std::size_t>(c)];
       if (!std::isfinite(v)) {
-        return Fail(reply, rockex_PREDICT_NON_FINITE_INPUT, "input " + std::to_string(c) + " of point " + std::to_string(r) + " is not finite");
+        return Fail(reply, rockex_PREDICT_NON_FINITE_INPUT,
+                    "input " + std::to_string(c) + " of point " + std::to_string(r) + " is not finite");
       }
       x(r, c) = v;
     }
