@@ -22,12 +22,13 @@
 #include "model_client/remote_predictor.h"
 #include "optimizer/optimizer_core.h"
 #include "process.h"
+#include "process.h"
 
 namespace {
 using namespace rockex;
 using Clock = std::chrono::steady_clock;
 
-int Domain() { return 201 + static_cast<int>(getpid() % 30); }
+int Domain() { return test::TestDomain(); }  // tests/integration/support: locked, never shared
 
 // One model file and one server per N, kept for the whole run.
 struct Served {

@@ -17,8 +17,18 @@ using util::Process;
 std::string BinPath(const std::string& name);
 // Path of a test helper binary next to the running test.
 std::string TestBinPath(const std::string& name);
-// A DDS domain id private to this test process (tests run in parallel).
+// A DDS domain id private to this test process: the first call takes a free
+// id of kFirstTestDomain..kLastTestDomain by an exclusive lock (flock) on
+// /tmp/rockex-test-domain-<id>.lock, held until the process and every child
+// it started (they inherit the lock) have exited. Two test runs on one
+// machine, from any checkout, therefore never share a domain. Throws
+// std::runtime_error when every id is taken.
 int TestDomain();
+// The n-th domain private to this process (n = 0 is TestDomain()), for a
+// test that needs a second, separate DDS world.
+int TestDomain(int n);
+inline constexpr int kFirstTestDomain = 1;
+inline constexpr int kLastTestDomain = 230;  // Cyclone's default port mapping ends at 232
 
 // Runs argv to its end (at most `timeout`, then 30 s to exit); its stdout
 // lines, and its exit code in `rc` (-1 when it did not exit).

@@ -1,6 +1,13 @@
 #include "process.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <algorithm>
+#include <mutex>
+#include <stdexcept>
 
 #include <cstdlib>
 #include <filesystem>
@@ -38,9 +45,48 @@ std::string JoinLines(const std::vector<std::string>& lines) {
   return all;
 }
 
-int TestDomain() {
-  // Domains 1..200, from the pid: parallel ctest runs do not hear each other.
-  return 1 + static_cast<int>(getpid() % 200);
+namespace {
+
+// Takes domain `id` for this process: true when its lock file was free. The
+// descriptor stays open on purpose (the lock lives as long as it does) and
+// is inherited by children, so services a killed test left behind keep
+// their domain until they exit.
+bool Lease(int id) {
+  const std::string path = "/tmp/rockex-test-domain-" + std::to_string(id) + ".lock";
+  const int fd = open(path.c_str(), O_RDWR | O_CREAT, 0666);
+  if (fd < 0) return false;
+  fchmod(fd, 0666);  // another user's run must be able to lock it too (umask)
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    close(fd);
+    return false;
+  }
+  return true;
 }
+
+}  // namespace
+
+int TestDomain(int n) {
+  static std::mutex mu;
+  static std::vector<int> leased;
+  std::lock_guard lock(mu);
+  const int pool = kLastTestDomain - kFirstTestDomain + 1;
+  // Start where the pid points, so parallel runs rarely try the same ids.
+  int next = static_cast<int>(getpid() % pool);
+  while (static_cast<int>(leased.size()) <= n) {
+    bool found = false;
+    for (int tried = 0; tried < pool && !found; ++tried, next = (next + 1) % pool) {
+      const int id = kFirstTestDomain + next;
+      if (std::find(leased.begin(), leased.end(), id) != leased.end()) continue;
+      if (Lease(id)) {
+        leased.push_back(id);
+        found = true;
+      }
+    }
+    if (!found) throw std::runtime_error("TestDomain: every DDS domain id is taken by another test run");
+  }
+  return leased[static_cast<std::size_t>(n)];
+}
+
+int TestDomain() { return TestDomain(0); }
 
 }  // namespace rockex::test

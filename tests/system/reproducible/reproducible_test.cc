@@ -302,7 +302,7 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
   ASSERT_EQ(files.size(), 2u) << "the start-up episode and the trial in " << live;
 
   // A second rig stack of just the estimator, on another domain.
-  const std::string domain = std::to_string(test::TestDomain() + 1);
+  const std::string domain = std::to_string(test::TestDomain(1));
   auto service = [&](const std::string& name, std::vector<std::string> args) {
     std::vector<std::string> argv = {test::BinPath("rockex-" + name), "--domain", domain, "--rig", rig, "--log-level",
                                      "warn"};

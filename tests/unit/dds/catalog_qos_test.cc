@@ -10,12 +10,13 @@
 #include "dds/catalog.h"
 #include "dds/endpoint.h"
 #include "dds/json.h"
+#include "process.h"
 
 namespace rockex::dds {
 namespace {
 using namespace std::chrono_literals;
 
-int Domain() { return 141 + static_cast<int>(getpid() % 30); }
+int Domain() { return test::TestDomain(); }  // tests/integration/support: locked, never shared
 std::string Partition() { return "rig/catalog" + std::to_string(getpid()); }
 
 // The QoS each topic's writers are created with (services' mains, rpc.h);

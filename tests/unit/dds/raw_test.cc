@@ -9,12 +9,13 @@
 #include "dds/endpoint.h"
 #include "dds/json.h"
 #include "dds/raw.h"
+#include "process.h"
 
 namespace rockex::dds {
 namespace {
 using namespace std::chrono_literals;
 
-int Domain() { return 201 + static_cast<int>(getpid() % 30); }
+int Domain() { return test::TestDomain(); }  // tests/integration/support: locked, never shared
 
 TEST(RawCdr, TakenBytesDecodeAndRepublishFieldForField) {
   Participant p(Domain());

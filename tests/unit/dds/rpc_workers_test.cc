@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "dds/rpc.h"
+#include "process.h"
 
 namespace rockex::dds {
 namespace {
@@ -17,7 +18,7 @@ using namespace std::chrono_literals;
 using EchoClient = RpcClient<rockex_EchoRequest, rockex_EchoReply>;
 using EchoServer = RpcServer<rockex_EchoRequest, rockex_EchoReply>;
 
-int Domain() { return 171 + static_cast<int>(getpid() % 30); }
+int Domain() { return test::TestDomain(); }  // tests/integration/support: locked, never shared
 
 // Counts handlers running at once; each holds for `hold`.
 struct Concurrency {

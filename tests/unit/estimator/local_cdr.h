@@ -15,13 +15,14 @@
 #include <vector>
 
 #include "dds/types.h"
+#include "process.h"
 
 namespace rockex::estimator::testing {
 
 class LocalCdr {
  public:
   LocalCdr()
-      : participant_(dds_create_participant(static_cast<dds_domainid_t>(201 + getpid() % 20), nullptr, nullptr)) {}
+      : participant_(dds_create_participant(static_cast<dds_domainid_t>(test::TestDomain()), nullptr, nullptr)) {}
   ~LocalCdr() { dds_delete(participant_); }
   LocalCdr(const LocalCdr&) = delete;
   LocalCdr& operator=(const LocalCdr&) = delete;

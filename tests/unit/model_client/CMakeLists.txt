@@ -1,2 +1,2 @@
-rockex_test(NAME model_client_failover_test SOURCES remote_predictor_test.cc DEPS rockex_model_client)
+rockex_test(NAME model_client_failover_test SOURCES remote_predictor_test.cc DEPS rockex_model_client rockex_test_support)
 rockex_test(NAME model_client_model_domain_test SOURCES model_domain_test.cc DEPS rockex_model_domain)

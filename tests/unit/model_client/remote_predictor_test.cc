@@ -11,13 +11,14 @@
 
 #include "dds/rpc.h"
 #include "model_client/remote_predictor.h"
+#include "process.h"
 
 namespace rockex::model_client {
 namespace {
 using namespace std::chrono_literals;
 using Server = dds::RpcServer<rockex_PredictRequest, rockex_PredictReply>;
 
-int Domain() { return 141 + static_cast<int>(getpid() % 30); }
+int Domain() { return test::TestDomain(); }  // tests/integration/support: locked, never shared
 
 void Fill(dds_sequence_double& seq, std::size_t n, double v) {
   seq._buffer = static_cast<double*>(dds_alloc(sizeof(double) * (n == 0 ? 1 : n)));
