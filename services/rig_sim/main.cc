@@ -65,7 +65,6 @@ struct Options {
   std::string render_dir;
   int render_width_px = 1200;
   std::string server_id;
-  double bench_sim_s = 0.0;
   RigConfig rig;
 };
 
@@ -287,31 +286,6 @@ ResetRequest StartupRequest(const Options& o) {
   return q;
 }
 
-// In-process physics rate, no DDS: the bucket pushes forward at 20 mm/s
-// through the soil behind the rock for `sim_s` simulated seconds.
-int Bench(const Options& o) {
-  RigCore core(o.rig);
-  const ResetOutcome r = core.Reset(StartupRequest(o));
-  if (r.status == kResetBadRequest) throw UsageError(r.error);
-  const double dt = 1.0 / 125.0;
-  sim::Pose2 target = r.result.bucket_start;
-  const int n = static_cast<int>(std::lround(o.bench_sim_s / dt));
-  const auto w0 = Clock::now();
-  const double c0 = CpuSeconds();
-  for (int k = 1; k <= n; ++k) {
-    target.x_m += 0.020 * dt;
-    core.OnSetpoint(SetpointIn{static_cast<uint64_t>(k), target, dt});
-  }
-  const double wall = std::chrono::duration<double>(Clock::now() - w0).count();
-  const double cpu = CpuSeconds() - c0;
-  const double sim_s = n * dt;
-  std::printf("bench: reset %.3f s wall (soil %s), %d setpoints, %.2f s sim, %.3f s wall, %.3f s cpu: "
-              "rtf_wall %.2f rtf_cpu %.2f setpoints_per_s %.0f\n",
-              r.result.total_wall_s, r.result.soil_from_cache ? "cached" : "settled", n, sim_s, wall, cpu,
-              sim_s / wall, sim_s / cpu, n / wall);
-  return 0;
-}
-
 int Run(Options& o, const util::CommonOptions& common) {
   if (o.small) o.rig.world = sim::SmallTestConfig();
   if (o.grains > 0) o.rig.world.soil.grain_count = o.grains;
@@ -338,7 +312,6 @@ int Run(Options& o, const util::CommonOptions& common) {
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  if (o.bench_sim_s > 0.0) return Bench(o);
 
   dds::Participant p(common.domain, common.dds_config);
   Rig rig(o, common, p);
@@ -490,10 +463,6 @@ int main(int argc, char** argv) {
   app.add_option("--render-dir", o.render_dir, "write epNNNNN_begin.png / _end.png of the scene at each reset / episode end");
   app.add_option("--render-width", o.render_width_px, "render width (px)")->check(CLI::Range(100, 8000))->capture_default_str();
   app.add_option("--server-id", o.server_id, "reset rpc server id (default rig_sim/<rig>)");
-  app.add_option("--bench", o.bench_sim_s,
-                 "no DDS: reset the start-up scenario, push the bucket 20 mm/s for this many simulated s in process, "
-                 "print the real-time factor, exit")
-      ->check(util::NonNegative());
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("rig_sim", common.rig, common.log_level);
   try {
