@@ -3,9 +3,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <numeric>
 #include <random>
 #include <stdexcept>
+
+#include "util/percentile.h"
 
 namespace rockex::ukf {
 
@@ -138,6 +142,32 @@ NisBootstrap BootstrapAverageNis(const std::vector<std::vector<double>>& runs, i
   const double m = static_cast<double>(measurement_dim);
   r.contains_dim = r.lower <= m && m <= r.upper;
   return r;
+}
+
+}  // namespace rockex::ukf
+
+namespace rockex::ukf {
+
+NisShape ShapeOfNis(std::span<const double> nis, int measurement_dim) {
+  if (measurement_dim < 1) throw std::invalid_argument("ShapeOfNis: measurement_dim < 1");
+  std::vector<double> v;
+  for (double x : nis) {
+    if (std::isfinite(x) && x >= 0.0) v.push_back(x);
+  }
+  NisShape s;
+  s.samples = static_cast<long>(v.size());
+  s.chi2_median = ChiSquareQuantile(0.5, measurement_dim);
+  if (v.empty()) return s;
+  const double n = static_cast<double>(v.size());
+  s.median = util::Percentile(v, 0.5);
+  const double q95 = ChiSquareQuantile(0.95, measurement_dim), q9999 = ChiSquareQuantile(0.9999, measurement_dim);
+  s.above_95 = static_cast<double>(std::count_if(v.begin(), v.end(), [&](double x) { return x > q95; })) / n;
+  s.above_9999 = static_cast<double>(std::count_if(v.begin(), v.end(), [&](double x) { return x > q9999; })) / n;
+  std::sort(v.begin(), v.end(), std::greater<>());
+  const std::size_t top = std::max<std::size_t>(1, v.size() / 100);
+  const double total = std::accumulate(v.begin(), v.end(), 0.0);
+  if (total > 0.0) s.top_percent_share = std::accumulate(v.begin(), v.begin() + static_cast<long>(top), 0.0) / total;
+  return s;
 }
 
 }  // namespace rockex::ukf

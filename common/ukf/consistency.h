@@ -72,3 +72,26 @@ NisBootstrap BootstrapAverageNis(const std::vector<std::vector<double>>& runs, i
                                  double confidence = 0.95, int resamples = 4000, uint64_t seed = 1);
 
 }  // namespace rockex::ukf
+
+namespace rockex::ukf {
+
+// The shape of a NIS sample beside its average: a filter conservative in
+// the bulk with a heavy tail (rare huge innovations, a rock tumbling) can
+// average m and still be wrong. For chi2(m) the median is
+// ChiSquareQuantile(0.5, m), 5 % of the values lie above the 0.95 quantile,
+// 0.01 % above the 0.9999 quantile, and the largest 1 % of the values carry
+// about 4.5 % of the sum (m = 3).
+struct NisShape {
+  long samples = 0;                  // finite, non-negative NIS values used
+  double median = 0.0;               // nearest-rank median (0 without samples)
+  double chi2_median = 0.0;          // ChiSquareQuantile(0.5, m)
+  double above_95 = 0.0;             // fraction above the chi2(m) 0.95 quantile
+  double above_9999 = 0.0;           // fraction above the chi2(m) 0.9999 quantile
+  double top_percent_share = 0.0;    // share of the sum carried by the largest 1 % (at least one value)
+};
+
+// Non-finite or negative entries are skipped. Throws std::invalid_argument
+// when measurement_dim < 1.
+NisShape ShapeOfNis(std::span<const double> nis, int measurement_dim);
+
+}  // namespace rockex::ukf

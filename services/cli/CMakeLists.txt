@@ -1,4 +1,13 @@
 # The rockex CLI: main.cc plus every cmd_*.cc (each registers a subcommand).
+#
+# rockex_cli_core: the CLI's logic without a network, unit-tested in
+# tests/unit/cli: what `collect` commands, datasets from recordings (it
+# decodes CDR but opens no participant), the Fig. 6 statistics.
+if(TARGET rockex_recording AND TARGET rockex_dds AND TARGET rockex_rig AND TARGET rockex_estimator_core)
+  rockex_library(NAME rockex_cli_core SOURCES collect_plan.cc dataset_extract.cc lambda_study.cc
+    DEPS rockex_recording rockex_dds rockex_rig rockex_idl_text rockex_idl rockex_estimator_core)
+  target_include_directories(rockex_cli_core PUBLIC ${CMAKE_SOURCE_DIR}/services)
+endif()
 # A command file may declare the libraries it needs with a line
 #   // rockex-cli-requires: rockex_sim rockex_gp
 # and is left out when one of them is not part of this build (ROCKEX_PACKAGES).
@@ -23,7 +32,7 @@ endforeach()
 set(_libs rockex_util)
 foreach(_lib rockex_dds rockex_gp rockex_rig rockex_ukf rockex_control rockex_natnet
              rockex_recording rockex_sim rockex_proto rockex_model_client rockex_idl_text rockex_campaign
-             rockex_pipeline rockex_estimator_offline rockex_estimator_options)
+             rockex_pipeline rockex_cli_core rockex_estimator_offline rockex_estimator_options)
   if(TARGET ${_lib})
     list(APPEND _libs ${_lib})
   endif()

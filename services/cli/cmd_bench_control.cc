@@ -18,7 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/bench_stats.h"
+#include "util/percentile.h"
 #include "cli/command.h"
 #include "control/lookahead.h"
 #include "gp/model_file.h"
@@ -36,7 +36,7 @@ struct Options {
   bool json = false;
 };
 
-using cli::Percentile;
+using util::Percentile;
 
 struct Side {
   std::vector<double> ms;

@@ -36,7 +36,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/bench_stats.h"
+#include "util/percentile.h"
 #include "cli/command.h"
 #include "gp/model_file.h"
 #include "gp/rock_motion_model.h"
@@ -69,7 +69,7 @@ struct Options {
   bool keep_going = false;
 };
 
-using cli::Percentile;
+using util::Percentile;
 
 // utime + stime of a process, in seconds (0 when unreadable).
 double CpuSeconds(pid_t pid) {

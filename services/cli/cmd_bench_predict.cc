@@ -11,7 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/bench_stats.h"
+#include "util/percentile.h"
 #include "cli/command.h"
 #include "gp/model_file.h"
 #include "model_client/remote_predictor.h"
@@ -29,7 +29,7 @@ struct Options {
   bool json = false;
 };
 
-using cli::Percentile;
+using util::Percentile;
 
 int Run(const Options& o, const util::CommonOptions& common) {
   const gp::LoadedModel loaded = gp::LoadModelFile(o.model);

@@ -16,7 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/bench_stats.h"
+#include "util/percentile.h"
 #include "cli/command.h"
 #include "dds/rpc.h"
 #include "dds/waitset.h"
@@ -38,7 +38,7 @@ struct BenchOptions {
   bool json = false;
 };
 
-using cli::Percentile;
+using util::Percentile;
 
 int Serve(const util::CommonOptions& common) {
   dds::Shutdown::Install();

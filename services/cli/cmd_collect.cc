@@ -1,10 +1,10 @@
-// rockex-cli-requires: rockex_pipeline rockex_recording rockex_rig rockex_dds
+// rockex-cli-requires: rockex_cli_core rockex_dds
 // `rockex collect`: training data as in the paper (Sec. V.B). Per episode:
 // reset the rig (SimReset rpc to rig_sim, or an operator with
 // --manual-reset), wait until the arm driver reports the reset pose, move
 // the bucket (ABSOLUTE) to just behind the rock with a random x offset, then
 // --steps RELATIVE increments of 1 s with every component of u_b uniform
-// within --limits (services/recorder/collect_plan.h), then EpisodeEvent END.
+// within --limits (services/cli/collect_plan.h), then EpisodeEvent END.
 //
 // EpisodeEvent protocol: rig_sim publishes BEGIN on every reset (episode,
 // scenario, rock id, rock length, seed), so collect does not (a second
@@ -37,7 +37,7 @@
 #include "dds/rpc.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
-#include "services/recorder/collect_plan.h"
+#include "cli/collect_plan.h"
 #include "util/process.h"
 
 namespace {

@@ -1,13 +1,13 @@
-// rockex-cli-requires: rockex_pipeline rockex_recording rockex_rig rockex_dds
+// rockex-cli-requires: rockex_cli_core
 // `rockex dataset --in DIR --out D.csv`: the training dataset (one row per
 // completed RELATIVE step, ARCHITECTURE.md "Dataset columns") from the MCAP
-// recordings of `rockex collect` (services/recorder/dataset_extract.h).
+// recordings of `rockex collect` (services/cli/dataset_extract.h).
 #include <iostream>
 
 #include "cli/command.h"
 #include "rig/step_sampler.h"
 #include "rig/dataset.h"
-#include "services/recorder/dataset_extract.h"
+#include "cli/dataset_extract.h"
 
 namespace {
 using namespace rockex;
@@ -25,7 +25,7 @@ int RunDataset(const DatasetOptions& o) {
   std::vector<std::string> files;
   for (const auto& in : o.inputs) {
     if (std::filesystem::is_directory(in)) {
-      for (auto& f : recorder::RecordingFiles(in)) files.push_back(f);
+      for (auto& f : cli::RecordingFiles(in)) files.push_back(f);
     } else if (std::filesystem::is_regular_file(in)) {
       files.push_back(in);
     } else {
@@ -37,11 +37,11 @@ int RunDataset(const DatasetOptions& o) {
     std::cerr << "rockex dataset: error: no .mcap files in the inputs\n";
     return util::kUsageError;
   }
-  recorder::ExtractOptions xo;
+  cli::ExtractOptions xo;
   xo.max_pose_gap_s = o.max_pose_gap_s;
   xo.command_source = o.source;
   xo.stage = o.stage;
-  const recorder::ExtractResult r = recorder::ExtractDataset(files, xo);
+  const cli::ExtractResult r = cli::ExtractDataset(files, xo);
   const auto& c = r.counts;
   std::cout << "files " << c.files << ", messages " << c.messages << ", relative commands " << c.relative_commands
             << ", completed " << c.completed << ", refused " << c.refused << ", incomplete " << c.incomplete << "\n"

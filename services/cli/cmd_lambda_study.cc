@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_estimator_offline rockex_estimator_options rockex_gp
+// rockex-cli-requires: rockex_cli_core rockex_estimator_offline rockex_estimator_options rockex_gp
 // `rockex lambda-study`: the paper's Fig. 6 (Sec. VI.B) on the simulator.
 // For each rock (default: the two training rocks), --trials episodes of
 // random forward motion as in the data collection (`rockex collect
@@ -38,12 +38,12 @@
 #include <optional>
 #include <sstream>
 
-#include "cli/bench_stats.h"
+#include "util/percentile.h"
 #include "cli/command.h"
 #include "cli/plot_script.h"
 #include "estimator/estimator_core.h"
 #include "estimator/filter_options.h"
-#include "estimator/lambda_study.h"
+#include "cli/lambda_study.h"
 #include "estimator/offline.h"
 #include "gp/model_file.h"
 #include "ukf/consistency.h"
@@ -82,7 +82,7 @@ NisShape ShapeOf(std::vector<double> nis, int dof) {
   s.chi2_median = ukf::ChiSquareQuantile(0.5, dof);
   if (nis.empty()) return s;
   const double n = static_cast<double>(nis.size());
-  s.median = cli::Percentile(nis, 0.5);
+  s.median = util::Percentile(nis, 0.5);
   const double q95 = ukf::ChiSquareQuantile(0.95, dof), q9999 = ukf::ChiSquareQuantile(0.9999, dof);
   s.above_95 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q95; })) / n;
   s.above_9999 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q9999; })) / n;
@@ -129,8 +129,8 @@ void Collect(const StudyOptions& o, const util::CommonOptions& common, const fs:
 struct RockSummary {
   std::string rock_id;
   double true_length_m = 0.0;
-  std::vector<estimator::LambdaTrial> trials;
-  std::vector<estimator::LambdaStepStats> stats;
+  std::vector<cli::LambdaTrial> trials;
+  std::vector<cli::LambdaStepStats> stats;
 };
 
 std::string Num(double v) {
@@ -153,7 +153,7 @@ struct StudyTrial {
   std::string rock_id;
   double rock_length_m = 0.0;
   bool undecodable = false;  // its recording had undecodable samples (skipped)
-  estimator::LambdaTrial t;
+  cli::LambdaTrial t;
 };
 
 // The estimator service's core over every recording (EstimateRecording, as
@@ -171,7 +171,7 @@ std::vector<StudyTrial> RunTrials(const std::vector<fs::path>& files, gp::BatchP
       for (const auto& e : estimates) {
         if (e.episode == ep.episode) mine.push_back(e);
       }
-      estimator::LambdaTrial t = estimator::TrialFromEstimates(mine, ep.rock_id, ep.rock_length_m);
+      cli::LambdaTrial t = cli::TrialFromEstimates(mine, ep.rock_id, ep.rock_length_m);
       if (t.length_m.size() < 2 || ep.rock_length_m <= 0.0) continue;  // never initialised or no truth
       out.push_back({ep.episode, ep.rock_id, ep.rock_length_m, stats.undecodable > 0, std::move(t)});
     }
@@ -327,7 +327,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
   int trial = 0;
   const std::vector<double> all_nis = FiniteNis(study);
   for (StudyTrial& tr : study) {
-    estimator::LambdaTrial& t = tr.t;
+    cli::LambdaTrial& t = tr.t;
     ++trial;
     std::vector<double>& this_trial = trial_nis.emplace_back();
     for (std::size_t k = 0; k < t.length_m.size(); ++k) {
@@ -368,7 +368,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
        << (o.tune_noise_scale ? "true" : "false") << ",\n  \"rocks\": [";
   bool first_rock = true;
   for (auto& [id, r] : rocks) {
-    r.stats = estimator::LambdaStatsPerStep(r.trials);
+    r.stats = cli::LambdaStatsPerStep(r.trials);
     for (const auto& s : r.stats) {
       steps_csv << id << ',' << CsvNum(r.true_length_m) << ',' << s.step << ',' << s.trials << ',' << CsvNum(s.mean_m)
                 << ',' << CsvNum(s.sd_m) << ',' << CsvNum(s.mean_filter_sd_m) << '\n';
@@ -412,8 +412,8 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
     f << "step,updates,mean,median,p95,max\n";
     for (auto& [k, v] : step_nis) {
       const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-      f << k << ',' << v.size() << ',' << CsvNum(mean) << ',' << CsvNum(cli::Percentile(v, 0.5)) << ','
-        << CsvNum(cli::Percentile(v, 0.95)) << ',' << CsvNum(*std::max_element(v.begin(), v.end())) << '\n';
+      f << k << ',' << v.size() << ',' << CsvNum(mean) << ',' << CsvNum(util::Percentile(v, 0.5)) << ','
+        << CsvNum(util::Percentile(v, 0.95)) << ',' << CsvNum(*std::max_element(v.begin(), v.end())) << '\n';
     }
   }
   json << "\n  ],\n  \"nis\": {\"samples\": " << nis.samples << ", \"average\": " << Num(nis.average_nis)

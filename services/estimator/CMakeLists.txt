@@ -2,7 +2,7 @@
 # rockex_estimator_core is the DDS-free logic (unit-tested in tests/unit/estimator,
 # also run offline by `rockex estimate`); rockex_estimator_dds maps DDS samples
 # to it; rockex_estimator_offline feeds it recorded CDR bytes (dds::DecodeCdr).
-rockex_library(NAME rockex_estimator_core SOURCES pose_selector.cc estimator_core.cc lambda_study.cc
+rockex_library(NAME rockex_estimator_core SOURCES pose_selector.cc estimator_core.cc
   DEPS rockex_ukf rockex_rig Eigen3::Eigen)
 target_include_directories(rockex_estimator_core PUBLIC ${CMAKE_SOURCE_DIR}/services)
 

@@ -10,6 +10,6 @@ rockex_test(NAME pipeline_recorder_crash_test SOURCES recorder_crash_test.cc
 add_dependencies(pipeline_recorder_crash_test pipeline_pose_publisher rockex-recorder)
 
 rockex_test(NAME pipeline_collect_system_test SOURCES collect_system_test.cc
-  DEPS rockex_test_support rockex_pipeline rockex_recording rockex_dds rockex_idl nlohmann_json::nlohmann_json
+  DEPS rockex_test_support rockex_cli_core rockex_recording rockex_dds rockex_idl nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 900)
 target_compile_definitions(pipeline_collect_system_test PRIVATE ROCKEX_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

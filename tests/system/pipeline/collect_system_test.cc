@@ -24,7 +24,7 @@
 #include "recording/mcap_validate.h"
 #include "rig/dataset.h"
 #include "rig/features.h"
-#include "services/recorder/dataset_extract.h"
+#include "cli/dataset_extract.h"
 
 namespace rockex {
 namespace {
@@ -82,7 +82,7 @@ TEST(CollectSystem, ThreeEpisodesGiveSixtyRowsMatchingGroundTruth) {
   EXPECT_TRUE(summary_ok) << "no recorder summary";
 
   // Files: one per episode (+ the rig's start-up episode 0), each complete.
-  const auto files = recorder::RecordingFiles(dir.string());
+  const auto files = cli::RecordingFiles(dir.string());
   ASSERT_GE(files.size(), 3u);
   int episode_files = 0;
   for (const auto& f : files) {
@@ -122,7 +122,7 @@ TEST(CollectSystem, ThreeEpisodesGiveSixtyRowsMatchingGroundTruth) {
 
   // Against ground truth: rig_sim publishes GroundTruth every servo step, so
   // there is one stamped exactly at every step's start and end.
-  const recorder::ExtractResult x = recorder::ExtractDataset(files);
+  const cli::ExtractResult x = cli::ExtractDataset(files);
   ASSERT_EQ(x.counts.rows, 60u);
   // A reset keeps the rig clock, so stamps repeat across episodes: key by both.
   std::map<std::pair<int64_t, int64_t>, rockex_GroundTruth> truth;

@@ -1,6 +1,5 @@
 rockex_test(NAME estimator_core_test SOURCES estimator_core_test.cc DEPS rockex_estimator_core)
 rockex_test(NAME estimator_pose_selector_test SOURCES pose_selector_test.cc DEPS rockex_estimator_core)
-rockex_test(NAME estimator_lambda_study_test SOURCES lambda_study_test.cc DEPS rockex_estimator_core)
 if(TARGET rockex_estimator_offline)
   rockex_test(NAME estimator_offline_test SOURCES offline_test.cc DEPS rockex_estimator_offline rockex_dds rockex_test_support)
 endif()

@@ -194,5 +194,39 @@ TEST(BootstrapAverageNis, IsDeterministicSkipsUnusableValuesAndRejectsBadArgumen
   EXPECT_THROW(BootstrapAverageNis({}, 3), std::invalid_argument);
 }
 
+// The shape of a chi2(3) stream matches the chi-square figures the header
+// states; a heavy tail shows in the top-1 % share and the 0.9999 fraction.
+TEST(ShapeOfNis, MatchesChiSquareAndSeesAHeavyTail) {
+  std::mt19937_64 rng(3);
+  std::chi_squared_distribution<double> chi2(3.0);
+  std::vector<double> nis(200000);
+  for (double& v : nis) v = chi2(rng);
+  const NisShape s = ShapeOfNis(nis, 3);
+  EXPECT_EQ(s.samples, 200000);
+  EXPECT_NEAR(s.chi2_median, 2.365974, 1e-6);
+  EXPECT_NEAR(s.median, s.chi2_median, 0.03);
+  EXPECT_NEAR(s.above_95, 0.05, 0.003);
+  EXPECT_NEAR(s.above_9999, 1e-4, 1e-4);
+  EXPECT_NEAR(s.top_percent_share, 0.045, 0.003);
+  for (std::size_t i = 0; i < nis.size(); i += 500) nis[i] = 400.0;  // 0.2 % huge values
+  const NisShape tail = ShapeOfNis(nis, 3);
+  EXPECT_GT(tail.above_9999, 0.0019);
+  EXPECT_GT(tail.top_percent_share, 0.2);
+}
+
+TEST(ShapeOfNis, SkipsUnusableValuesAndWorkedExample) {
+  const std::vector<double> nis{1.0, 2.0, 3.0, 100.0, std::numeric_limits<double>::quiet_NaN(), -1.0};
+  const NisShape s = ShapeOfNis(nis, 3);
+  EXPECT_EQ(s.samples, 4);
+  EXPECT_DOUBLE_EQ(s.median, 3.0);  // nearest rank of 4 values at 0.5: index 2
+  EXPECT_DOUBLE_EQ(s.above_95, 0.25);
+  EXPECT_DOUBLE_EQ(s.above_9999, 0.25);  // 100 > 21.1
+  EXPECT_DOUBLE_EQ(s.top_percent_share, 100.0 / 106.0);  // one value is the top 1 %
+  const NisShape none = ShapeOfNis({}, 3);
+  EXPECT_EQ(none.samples, 0);
+  EXPECT_EQ(none.median, 0.0);
+  EXPECT_THROW(ShapeOfNis(nis, 0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace rockex::ukf

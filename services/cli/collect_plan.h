@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace rockex::recorder {
+namespace rockex::cli {
 
 // Per-step limits: dx_b in [dx_min_m, dx_max_m], dz_b in [-dz_max_m,
 // dz_max_m], dtheta_b in [-dtheta_max_rad, dtheta_max_rad]. Defaults keep
@@ -72,4 +72,4 @@ class CollectPlan {
 // number or a count other than `count`.
 std::vector<double> ParseNumberList(const std::string& text, std::size_t count, const std::string& what);
 
-}  // namespace rockex::recorder
+}  // namespace rockex::cli

@@ -1,11 +1,11 @@
-#include "services/recorder/collect_plan.h"
+#include "cli/collect_plan.h"
 
 #include <algorithm>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
 
-namespace rockex::recorder {
+namespace rockex::cli {
 namespace {
 bool FiniteNonNegative(double v) { return std::isfinite(v) && v >= 0.0; }
 
@@ -74,4 +74,4 @@ std::vector<double> ParseNumberList(const std::string& text, std::size_t count, 
   return out;
 }
 
-}  // namespace rockex::recorder
+}  // namespace rockex::cli

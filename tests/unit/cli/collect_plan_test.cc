@@ -1,12 +1,12 @@
 // CollectPlan: increments uniform within limits, kept in the capture box;
 // approach target geometry; reproducible for a seed; number lists.
-#include "services/recorder/collect_plan.h"
+#include "cli/collect_plan.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-namespace rockex::recorder {
+namespace rockex::cli {
 namespace {
 
 TEST(CollectPlan, IncrementsStayWithinLimitsAndCoverThem) {
@@ -90,4 +90,4 @@ TEST(CollectPlan, BadInput) {
 }
 
 }  // namespace
-}  // namespace rockex::recorder
+}  // namespace rockex::cli

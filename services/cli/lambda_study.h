@@ -11,7 +11,7 @@
 
 #include "estimator/estimator_types.h"
 
-namespace rockex::estimator {
+namespace rockex::cli {
 
 // One trial: the estimates of one episode, indexed by step (0 = the prior).
 struct LambdaTrial {
@@ -27,7 +27,7 @@ struct LambdaTrial {
 // (a later estimate of the same step replaces the earlier; a skipped step
 // repeats the previous value with NaN NIS). Stale estimates keep the last
 // value. Empty length_m when the episode never initialised.
-LambdaTrial TrialFromEstimates(const std::vector<Estimate>& estimates, std::string rock_id, double true_length_m);
+LambdaTrial TrialFromEstimates(const std::vector<estimator::Estimate>& estimates, std::string rock_id, double true_length_m);
 
 struct LambdaStepStats {
   int step = 0;
@@ -41,4 +41,4 @@ struct LambdaStepStats {
 // Throws std::invalid_argument when a trial's vectors differ in length.
 std::vector<LambdaStepStats> LambdaStatsPerStep(const std::vector<LambdaTrial>& trials);
 
-}  // namespace rockex::estimator
+}  // namespace rockex::cli

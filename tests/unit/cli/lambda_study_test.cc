@@ -1,17 +1,17 @@
 // Tests for the Fig. 6 statistics: trials from estimate streams (prior at
 // step 0, skipped, repeated and stale steps) and per-step mean / sample sd.
-#include "estimator/lambda_study.h"
+#include "cli/lambda_study.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-namespace rockex::estimator {
+namespace rockex::cli {
 namespace {
 
-Estimate Make(uint64_t step, double length_m, double variance, double nis, bool updated = true, bool stale = false) {
-  Estimate e;
+estimator::Estimate Make(uint64_t step, double length_m, double variance, double nis, bool updated = true, bool stale = false) {
+  estimator::Estimate e;
   e.step = step;
   e.mean(ukf::kLambdaR) = length_m;
   e.covariance(ukf::kLambdaR, ukf::kLambdaR) = variance;
@@ -22,7 +22,7 @@ Estimate Make(uint64_t step, double length_m, double variance, double nis, bool 
 }
 
 TEST(TrialFromEstimates, StartsAtTheInitialisationAndHoldsSkippedOrStaleSteps) {
-  const std::vector<Estimate> es{
+  const std::vector<estimator::Estimate> es{
       Make(0, 0.0, 0.0, 0.0, false, true),  // "not initialised" (stale): dropped
       Make(0, 0.15, 4e-3, 0.0),             // prior
       Make(1, 0.12, 2e-3, 1.5),
@@ -67,4 +67,4 @@ TEST(LambdaStatsPerStep, MeanAndSampleSdAcrossTrialsOfUnequalLength) {
 }
 
 }  // namespace
-}  // namespace rockex::estimator
+}  // namespace rockex::cli

@@ -47,7 +47,7 @@
 #include "rig/dataset.h"
 #include "rig/step_sampler.h"
 
-namespace rockex::recorder {
+namespace rockex::cli {
 
 struct ExtractOptions {
   double max_pose_gap_s = rig::kStepPoseToleranceS;  // boundary pose tolerance (rig clock), > 0
@@ -128,4 +128,4 @@ std::vector<std::string> RecordingFiles(const std::string& dir);
 // recording::McapError for a file that is not MCAP.
 ExtractResult ExtractDataset(const std::vector<std::string>& files, const ExtractOptions& options = {});
 
-}  // namespace rockex::recorder
+}  // namespace rockex::cli

@@ -1,19 +1,19 @@
 // Fig. 6 statistics of the rock-length estimate.
-#include "estimator/lambda_study.h"
+#include "cli/lambda_study.h"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-namespace rockex::estimator {
+namespace rockex::cli {
 
-LambdaTrial TrialFromEstimates(const std::vector<Estimate>& estimates, std::string rock_id, double true_length_m) {
+LambdaTrial TrialFromEstimates(const std::vector<estimator::Estimate>& estimates, std::string rock_id, double true_length_m) {
   LambdaTrial t;
   t.rock_id = std::move(rock_id);
   t.true_length_m = true_length_m;
   const double nan = std::numeric_limits<double>::quiet_NaN();
   bool started = false;
-  for (const Estimate& e : estimates) {
+  for (const estimator::Estimate& e : estimates) {
     if (!started) {
       if (e.step != 0 || e.stale) continue;
       started = true;
@@ -75,4 +75,4 @@ std::vector<LambdaStepStats> LambdaStatsPerStep(const std::vector<LambdaTrial>& 
   return out;
 }
 
-}  // namespace rockex::estimator
+}  // namespace rockex::cli

@@ -1,4 +1,4 @@
-#include "services/recorder/dataset_extract.h"
+#include "cli/dataset_extract.h"
 
 #include <algorithm>
 #include <array>
@@ -18,7 +18,7 @@
 #include "rig/features.h"
 #include "rig/step_sampler.h"
 
-namespace rockex::recorder {
+namespace rockex::cli {
 namespace {
 
 // "engage" for STAGE_ENGAGE: the IDL's name, lower case, without the prefix.
@@ -234,4 +234,4 @@ ExtractResult ExtractDataset(const std::vector<std::string>& files, const Extrac
   return r;
 }
 
-}  // namespace rockex::recorder
+}  // namespace rockex::cli

@@ -2,7 +2,7 @@
 // (xi at the step start, y = change of the rock's position relative to the
 // bucket); lost tracking, missing poses, refused, incomplete and ABSOLUTE
 // commands give no row and are counted.
-#include "services/recorder/dataset_extract.h"
+#include "cli/dataset_extract.h"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -15,7 +15,7 @@
 #include "recording/mcap_writer.h"
 #include "unit/recorder/test_cdr.h"
 
-namespace rockex::recorder {
+namespace rockex::cli {
 namespace {
 
 namespace fs = std::filesystem;
@@ -296,9 +296,9 @@ TEST(DatasetExtract, UndecodableBytesAreCountedNotFatal) {
 }
 
 }  // namespace
-}  // namespace rockex::recorder
+}  // namespace rockex::cli
 
-namespace rockex::recorder {
+namespace rockex::cli {
 namespace {
 
 // The boundary pose follows the estimator's rule (rig/step_sampler.h): a
@@ -335,4 +335,4 @@ TEST(DatasetExtract, StepBoundaryPosesFollowTheEstimatorsRule) {
 }
 
 }  // namespace
-}  // namespace rockex::recorder
+}  // namespace rockex::cli
