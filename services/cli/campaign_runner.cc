@@ -9,6 +9,7 @@
 #include <optional>
 #include <thread>
 
+#include "cli/rig_session.h"
 #include "cli/rig_stack.h"
 #include "dds/endpoint.h"
 #include "dds/json.h"
@@ -20,93 +21,29 @@ namespace {
 using namespace std::chrono_literals;
 namespace fs = std::filesystem;
 
-// Before a reset the rig must be at rest: the controller's episode ended
-// (EpisodeEvent END, which the optimizer obeys) and the arm idle (STOP, then
-// CLEAR_FAULT if it holds after a fault) — a reset while the bucket moves is
-// a fault for the arm driver. Commands carry the rig clock from BucketState.
-bool QuiesceRig(uint32_t episode, dds::Writer<rockex_EpisodeEvent>& events, dds::Writer<rockex_BucketCommand>& commands,
-                dds::Reader<rockex_BucketState>& bucket, uint64_t& next_command_id, std::string& why) {
-  dds::Owned<rockex_EpisodeEvent> end;
-  end->episode = episode;
-  end->kind = rockex_EPISODE_END;
-  dds::CopyString(end->outcome, "aborted");
-  events.Write(*end);
-  const auto deadline = std::chrono::steady_clock::now() + 20s;
-  rockex_BucketMode mode = rockex_BUCKET_MOVING;
-  int64_t clock_ns = 0;
-  bool have_state = false;
-  auto refresh = [&] {
-    for (auto& b : bucket.TakeValid(256)) {
-      mode = b->mode;
-      clock_ns = b->stamp_ns;
-      have_state = true;
-    }
-  };
-  auto send = [&](rockex_CommandKind kind) {
-    dds::Owned<rockex_BucketCommand> c;
-    c->command_id = next_command_id++;
-    c->kind = kind;
-    c->issued_ns = clock_ns;
-    dds::CopyString(c->source, "campaign");
-    commands.Write(*c);
-  };
-  std::this_thread::sleep_for(100ms);  // let the optimizer see END before the arm is stopped
-  // At rest means idle for a settle window: a move the optimizer decided
-  // before END reached it can still land after our STOP (under load, or at
-  // start-up while discovery settles); it is stopped again.
-  constexpr auto kSettle = 300ms;
-  bool stop_sent = false, clear_sent = false;
-  bool idle = false;
-  auto idle_since = std::chrono::steady_clock::now();
-  while (std::chrono::steady_clock::now() < deadline) {
-    bucket.WaitForData(50ms);
-    refresh();
-    if (!have_state) continue;
-    const auto now = std::chrono::steady_clock::now();
-    if (mode == rockex_BUCKET_IDLE && stop_sent) {
-      if (!idle) idle_since = now;
-      idle = true;
-      if (now - idle_since >= kSettle) return true;
-      continue;
-    }
-    if (idle) {  // moving again after it was stopped
-      idle = false;
-      stop_sent = clear_sent = false;
-    }
-    if (!stop_sent) {
-      send(rockex_COMMAND_STOP);
-      stop_sent = true;
-    } else if (mode == rockex_BUCKET_HOLDING && !clear_sent) {
-      send(rockex_COMMAND_CLEAR_FAULT);
-      clear_sent = true;
-    }
-  }
-  why = have_state ? std::string("arm did not come to rest (mode ") + dds::ToString(mode) + ")" : "no BucketState from the arm";
-  return false;
-}
-
 // The campaign's view of the rig: readers deep enough that a campaign
 // process stalled by a busy machine loses nothing of a trial (a sample
 // pushed out of a keep-last history would change its record).
+// The rig itself (resets, episodes, quiescing) through a RigSession.
 struct RigLink {
-  explicit RigLink(dds::Participant& p, const std::string& part)
-      : reset(p, part),
-        controller(p, part, dds::profile::Status(4096)),
-        truth(p, part, dds::profile::Sensor(8192)),
-        estimate(p, part, dds::profile::Status(4096)),
-        events(p, part, dds::profile::Status(4)),
-        commands(p, part, dds::profile::Command()),
-        bucket(p, part, dds::profile::Sensor(256)) {}
-  dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply> reset;
+  explicit RigLink(dds::Participant& p, const std::string& rig)
+      : session(p, rig, SessionOptions()),
+        controller(p, dds::RigPartition(rig), dds::profile::Status(4096)),
+        truth(p, dds::RigPartition(rig), dds::profile::Sensor(8192)),
+        estimate(p, dds::RigPartition(rig), dds::profile::Status(4096)) {}
+  static RigSessionOptions SessionOptions() {
+    RigSessionOptions o;
+    o.source = "campaign";
+    // The campaign's own commands (quiesce STOPs) in a range of their own,
+    // so that their ids never collide with the optimizer's in the estimator.
+    o.first_command_id = uint64_t{1} << 40;
+    o.event_history = 4;
+    return o;
+  }
+  RigSession session;
   dds::Reader<rockex_ControllerState> controller;
   dds::Reader<rockex_GroundTruth> truth;
   dds::Reader<rockex_RockEstimate> estimate;
-  dds::Writer<rockex_EpisodeEvent> events;
-  dds::Writer<rockex_BucketCommand> commands;
-  dds::Reader<rockex_BucketState> bucket;
-  // The campaign's own commands (quiesce STOPs) in a range of their own, so
-  // that their ids never collide with the optimizer's in the estimator.
-  uint64_t next_command_id = uint64_t{1} << 40;
 };
 
 // TrialResult::aborted of a trial cut short by SIGINT/SIGTERM.
@@ -127,14 +64,7 @@ TrialResult RunTrial(const campaign::TrialScenario& sc, uint32_t episode, double
   rig.truth.Take(8192);
   rig.estimate.Take(4096);
 
-  dds::Owned<rockex_SimResetRequest> rq;
-  rq->episode = episode;
-  rq->soil = sc.soil == "disturbed" ? rockex_SOIL_DISTURBED : rockex_SOIL_FLAT;
-  dds::CopyString(rq->rock_id, sc.rock_id);
-  rq->seed = sc.seed;
-  rq->rock_x_m = sc.rock_x_m;
-  rq->bucket_x_m = rq->bucket_z_m = rq->bucket_theta_rad = std::numeric_limits<double>::quiet_NaN();
-  auto rep = rig.reset.Call(*rq, 120s);
+  auto rep = rig.session.Reset({episode, sc.soil, sc.rock_id, sc.seed, sc.rock_x_m}, 120s);
   if (!rep.ok()) {
     r.aborted = dead();
     r.reason = "reset failed: " + rep.error;
@@ -198,15 +128,8 @@ TrialResult RunTrial(const campaign::TrialScenario& sc, uint32_t episode, double
     r.verdict = campaign::Judge(false, false, 0.0);
   }
 
-  dds::Owned<rockex_EpisodeEvent> end;
-  end->episode = episode;
-  end->kind = rockex_EPISODE_END;
-  dds::CopyString(end->scenario, sc.soil);
-  dds::CopyString(end->rock_id, sc.rock_id);
-  end->rock_length_m = r.rock_length_m;
-  end->seed = sc.seed;
-  dds::CopyString(end->outcome, !r.aborted.empty() ? "aborted" : (r.verdict.success ? "success" : "failure"));
-  rig.events.Write(*end);
+  rig.session.EndEpisode({episode, 0, sc.soil, sc.rock_id, r.rock_length_m, sc.seed},
+                         !r.aborted.empty() ? "aborted" : (r.verdict.success ? "success" : "failure"));
   r.wall_s = elapsed_s();
   return r;
 }
@@ -324,8 +247,8 @@ CampaignRunner::CampaignRunner(CampaignConfig config, const util::CommonOptions&
     }
   }
   for (auto& rig : impl_->rigs) {
-    rig.link = std::make_unique<RigLink>(*impl_->participant, dds::RigPartition(rig.name));
-    if (!rig.link->reset.WaitForServer(60s)) {
+    rig.link = std::make_unique<RigLink>(*impl_->participant, rig.name);
+    if (!rig.link->session.WaitForResetServer(60s)) {
       throw std::runtime_error("no rig_sim answers resets on " + dds::RigPartition(rig.name));
     }
   }
@@ -433,8 +356,7 @@ RunSummary CampaignRunner::Run(campaign::Condition condition, int trials, uint64
       if (const std::string who = dead(rig); !who.empty() && !recover(rig, who, previous)) return fail();
       std::string why;
       // The rig's last episode ends before this trial begins.
-      if (!QuiesceRig(rig.last_episode, rig.link->events, rig.link->commands, rig.link->bucket,
-                      rig.link->next_command_id, why)) {
+      if (!rig.link->session.Quiesce(rig.last_episode, why)) {
         std::fprintf(stderr, "rockex campaign: error: %s before trial %d: %s\n", rig.name.c_str(), k + 1, why.c_str());
         return fail();
       }

@@ -20,6 +20,7 @@
 
 #include "util/percentile.h"
 #include "cli/command.h"
+#include "cli/self_path.h"
 #include "control/lookahead.h"
 #include "gp/model_file.h"
 #include "model_client/remote_predictor.h"
@@ -97,7 +98,7 @@ std::optional<nlohmann::json> BenchModel(const std::string& model, const Options
   Measure(in_process, states, local);
 
   const std::string server_bin =
-      (std::filesystem::canonical("/proc/self/exe").parent_path() / "rockex-model_server").string();
+      cli::ServiceBinary("model_server").string();
   util::Process server({server_bin, "--model", model, "--server-id", "bench-control", "--domain",
                         std::to_string(common.domain), "--log-level", "warn"});
   dds::Participant p(common.domain, common.dds_config);

@@ -38,6 +38,7 @@
 
 #include "util/percentile.h"
 #include "cli/command.h"
+#include "cli/self_path.h"
 #include "gp/model_file.h"
 #include "gp/rock_motion_model.h"
 #include "model_client/remote_predictor.h"
@@ -224,7 +225,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
   std::vector<std::unique_ptr<util::Process>> servers;
   if (o.server_id.empty()) {
     const std::string server_bin =
-        (std::filesystem::canonical("/proc/self/exe").parent_path() / "rockex-model_server").string();
+        cli::ServiceBinary("model_server").string();
     for (int k = 0; k < o.replicas; ++k) {
       std::vector<std::string> argv{server_bin, "--model", o.model, "--server-id", "bench-load-" + std::to_string(k),
                                     "--domain", std::to_string(common.domain), "--log-level", "warn", "--dispatch",

@@ -13,6 +13,7 @@
 
 #include "util/percentile.h"
 #include "cli/command.h"
+#include "cli/self_path.h"
 #include "gp/model_file.h"
 #include "model_client/remote_predictor.h"
 #include "util/process.h"
@@ -49,7 +50,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
     loaded.model->PredictBatch(x, o.gradient, out);
     local_us.push_back(std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - a).count());
   }
-  const std::string server_bin = (std::filesystem::canonical("/proc/self/exe").parent_path() / "rockex-model_server").string();
+  const std::string server_bin = cli::ServiceBinary("model_server").string();
   util::Process server({server_bin, "--model", o.model, "--server-id", "bench", "--domain",
                         std::to_string(common.domain), "--log-level", "warn"});
   dds::Participant p(common.domain, common.dds_config);

@@ -18,6 +18,7 @@
 
 #include "util/percentile.h"
 #include "cli/command.h"
+#include "cli/self_path.h"
 #include "dds/rpc.h"
 #include "dds/waitset.h"
 #include "util/process.h"
@@ -92,7 +93,7 @@ std::pair<double, double> DdsPerf(int domain, double seconds) {
 
 int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
   if (o.serve) return Serve(common);
-  const std::string self = std::filesystem::canonical("/proc/self/exe").string();
+  const std::string self = cli::SelfPath().string();
   const int domain = common.domain;
   // ddsperf before and after our run, so a change in machine load between the
   // two measurements shows up in both (these machines are noisy).

@@ -15,30 +15,25 @@
 // --spawn-rig starts the recorder and then the simulated rig (cli::RigStack:
 // mocap_bridge, rig_sim, arm_driver, sharing the mocap calibration; logs in
 // OUT/logs/) as child processes, --spawn-recorder only the recorder; they
-// are stopped at the end, the recorder last (its summary is printed).
-#include <unistd.h>
-
+// are stopped at the end, the recorder last (its summary is printed). The
+// rig is driven through cli::RigSession (rig_session.h).
 #include <chrono>
 #include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <limits>
-#include <map>
 #include <memory>
 #include <optional>
-#include <sstream>
-#include <thread>
+#include <stdexcept>
 
+#include "cli/collect_plan.h"
 #include "cli/command.h"
+#include "cli/rig_session.h"
 #include "cli/rig_stack.h"
-#include "dds/endpoint.h"
 #include "dds/rpc.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
-#include "cli/collect_plan.h"
-#include "util/process.h"
 
 namespace {
 using namespace rockex;
@@ -77,350 +72,261 @@ struct CollectOptions {
   int first_episode = 1;
 };
 
-std::string SelfDir() {
-  std::error_code ec;
-  auto p = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string(".") : p.parent_path().string();
-}
-
-// The newest BucketState and RockPose, read on demand.
-class RigView {
- public:
-  RigView(const dds::Participant& p, const std::string& partition)
-      : states_(p, partition, dds::profile::Sensor(256)),
-        poses_(p, partition, dds::profile::Sensor(256)),
-        episodes_(p, partition, dds::profile::Status(16)) {}
-
-  // Takes what arrived; true when a BucketState came.
-  bool Poll(std::chrono::milliseconds wait) {
-    states_.WaitForData(wait);
-    bool got = false;
-    for (auto& s : states_.TakeValid(256)) {
-      last_ = std::move(s);
-      got = true;
-    }
-    for (auto& r : poses_.TakeValid(256)) {
-      // The first valid frame at or after the scene's start (a reset's frame
-      // and its repeats share one stamp and pose): the rock where the episode
-      // begins, whatever arrives after it.
-      if (r->tracking_valid && r->stamp_ns >= scene_ns_ && (!rock_ || (*rock_)->stamp_ns < scene_ns_)) {
-        rock_ = std::move(r);
-      }
-    }
-    for (auto& e : episodes_.TakeValid(16)) {
-      if (e->kind == rockex_EPISODE_BEGIN) begin_ns_[e->episode] = e->stamp_ns;
-    }
-    return got;
-  }
-  // Waits until the rig's BEGIN of `episode` has come and both the arm
-  // driver's state and a rock pose are of that scene (stamped at or after
-  // the BEGIN), so the approach is planned from the new scene however the
-  // three streams interleave. False on timeout.
-  bool AwaitScene(uint32_t episode, std::chrono::milliseconds timeout) {
-    const auto until = Clock::now() + timeout;
-    while (Clock::now() < until && !dds::Shutdown::Requested()) {
-      Poll(50ms);
-      auto it = begin_ns_.find(episode);
-      if (it == begin_ns_.end()) continue;
-      scene_ns_ = it->second;
-      if (rock_ && (*rock_)->stamp_ns < scene_ns_) rock_.reset();
-      if (last_ && (*last_)->stamp_ns >= scene_ns_ && rock_) return true;
-    }
-    return false;
-  }
-  // A scene that began at rig time t_ns without a BEGIN of rig_sim's (an
-  // operator's reset): rock poses from t_ns on.
-  void StartScene(int64_t t_ns) {
-    scene_ns_ = t_ns;
-    if (rock_ && (*rock_)->stamp_ns < scene_ns_) rock_.reset();
-  }
-  const std::optional<dds::Owned<rockex_BucketState>>& state() const { return last_; }
-  const std::optional<dds::Owned<rockex_RockPose>>& rock() const { return rock_; }
-  dds::Reader<rockex_BucketState>& reader() { return states_; }
-
- private:
-  dds::Reader<rockex_BucketState> states_;
-  dds::Reader<rockex_RockPose> poses_;
-  dds::Reader<rockex_EpisodeEvent> episodes_;
-  std::optional<dds::Owned<rockex_BucketState>> last_;
-  std::optional<dds::Owned<rockex_RockPose>> rock_;
-  std::map<uint32_t, int64_t> begin_ns_;  // rig_sim's BEGIN stamps
-  int64_t scene_ns_ = std::numeric_limits<int64_t>::min();
+// --limits and --offset-x, checked by building a plan from them.
+struct PlanInputs {
+  cli::StepLimits limits;
+  double offset_min_m = 0.0, offset_max_m = 0.0;
 };
 
-enum class CommandResult { kCompleted, kRefused, kTimeout, kInterrupted };
-
-struct Stack {
-  std::unique_ptr<cli::RigStack> rig;         // stopped first
-  std::unique_ptr<util::Process> recorder;   // then this, after its summary
+// What the rig says about an episode's scene once it is reset.
+struct Scene {
+  double rock_x_m = std::nan("");    // the measured rock when there is one, else rig_sim's placement
+  double rock_length_m = 0.0;
+  double surface_z_m = std::nan("");
 };
 
-std::unique_ptr<util::Process> Spawn(const std::string& bin, std::vector<std::string> args, const std::string& log) {
-  args.insert(args.begin(), bin);
-  if (!std::filesystem::exists(bin)) throw std::runtime_error("cannot find " + bin + " (use --bin-dir)");
-  return std::make_unique<util::Process>(args, std::vector<std::string>{}, log);
+struct EpisodeCounts {
+  int done = 0, refusals = 0;
+  bool aborted = false;
+};
+
+// Step 0: the options. Throws std::invalid_argument with the message for
+// the user.
+PlanInputs CheckOptions(const CollectOptions& o) {
+  auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
+  if (o.rocks.empty()) fail("--rocks is empty");
+  if (o.manual_reset && o.spawn_rig) fail("--manual-reset and --spawn-rig exclude each other");
+  if ((o.spawn_rig || o.spawn_recorder) && o.out.empty()) fail("--out is required with --spawn-rig/--spawn-recorder");
+  if (o.soil != "flat" && o.soil != "disturbed") fail("--soil must be flat or disturbed");
+  PlanInputs in;
+  const auto l = cli::ParseNumberList(o.limits, 3, "--limits");
+  in.limits.dx_max_m = l[0];
+  in.limits.dz_max_m = l[1];
+  in.limits.dtheta_max_rad = l[2];
+  const auto off = cli::ParseNumberList(o.offset_x, 2, "--offset-x");
+  in.offset_min_m = off[0];
+  in.offset_max_m = off[1];
+  cli::CollectPlan probe(in.limits, {}, in.offset_min_m, in.offset_max_m, o.seed);
+  return in;
 }
 
-void StopStack(Stack& s) {
-  if (s.rig) {
-    s.rig->Stop();
-    s.rig.reset();
-  }
-  if (s.recorder) {
-    std::this_thread::sleep_for(300ms);  // let the last samples reach it
-    s.recorder->Signal(SIGTERM);
-    std::optional<std::string> summary;
-    while (auto line = s.recorder->ReadLine(15s)) {
-      if (line->rfind("summary", 0) == 0) summary = line;
-    }
-    const auto rc = s.recorder->Wait(15s);
-    std::cout << "recorder " << (summary ? *summary : std::string("(no summary)")) << ", exit "
-              << (rc ? std::to_string(*rc) : std::string("?")) << "\n";
-  }
+// The recorder (it must hear the rig's first samples), then the rig, as one
+// RigStack (logs in OUT/logs/); none without --spawn-rig/--spawn-recorder.
+std::unique_ptr<cli::RigStack> StartStack(const CollectOptions& o, const util::CommonOptions& common) {
+  if (!o.spawn_rig && !o.spawn_recorder) return nullptr;
+  cli::RigStackOptions ro;
+  ro.bin_dir = o.bin_dir;
+  ro.domain = common.domain;
+  ro.rig = common.rig;
+  ro.log_dir = o.out + "/logs";
+  ro.log_level = common.log_level;
+  ro.dds_config = common.dds_config;
+  ro.spawn_model_server = false;
+  ro.rig_services = o.spawn_rig;
+  ro.estimator = false;
+  ro.optimizer = false;
+  ro.recorder = true;
+  ro.record_dir = o.out;
+  ro.recorder_args = o.recorder_args;
+  ro.small_pit = o.sim_small;
+  ro.rig_sim_args = {"--truth-every-steps", std::to_string(o.truth_every_steps), "--rock", o.rocks.front(),
+                     "--seed", std::to_string(o.seed), "--soil", o.soil};
+  ro.rig_sim_args.insert(ro.rig_sim_args.end(), o.sim_args.begin(), o.sim_args.end());
+  auto stack = std::make_unique<cli::RigStack>(ro);
+  stack->Start();
+  return stack;
 }
 
-int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
-  auto usage = [](const std::string& m) {
-    std::cerr << "rockex collect: error: " << m << "\n";
-    return util::kUsageError;
-  };
-  if (o.rocks.empty()) return usage("--rocks is empty");
-  if (o.manual_reset && o.spawn_rig) return usage("--manual-reset and --spawn-rig exclude each other");
-  if ((o.spawn_rig || o.spawn_recorder) && o.out.empty()) return usage("--out is required with --spawn-rig/--spawn-recorder");
-  if (o.soil != "flat" && o.soil != "disturbed") return usage("--soil must be flat or disturbed");
-  recorder::StepLimits limits;
-  double off_min = 0, off_max = 0;
-  try {
-    const auto l = recorder::ParseNumberList(o.limits, 3, "--limits");
-    limits.dx_max_m = l[0];
-    limits.dz_max_m = l[1];
-    limits.dtheta_max_rad = l[2];
-    const auto off = recorder::ParseNumberList(o.offset_x, 2, "--offset-x");
-    off_min = off[0];
-    off_max = off[1];
-    recorder::CollectPlan probe(limits, {}, off_min, off_max, o.seed);
-  } catch (const std::invalid_argument& e) {
-    return usage(e.what());
+// Stops the stack, the recorder last, and prints its summary.
+void StopStack(std::unique_ptr<cli::RigStack>& stack) {
+  if (!stack) return;
+  stack->Stop();
+  if (const auto& end = stack->recorder_end()) {
+    std::cout << "recorder " << (end->summary.empty() ? std::string("(no summary)") : end->summary) << ", exit "
+              << (end->exit_code >= 0 ? std::to_string(end->exit_code) : std::string("?")) << "\n";
   }
-  if (!o.out.empty()) std::filesystem::create_directories(o.out);
-  const std::string bin_dir = o.bin_dir.empty() ? SelfDir() : o.bin_dir;
-  const std::string partition = dds::RigPartition(common.rig);
-  const std::vector<std::string> common_args{"--domain", std::to_string(common.domain), "--rig", common.rig,
-                                             "--log-level", common.log_level};
-  auto with_common = [&](std::vector<std::string> a) {
-    a.insert(a.end(), common_args.begin(), common_args.end());
-    if (!common.dds_config.empty()) {
-      a.push_back("--dds-config");
-      a.push_back(common.dds_config);
+  stack.reset();
+}
+
+// Step 1: the arm driver (and the recorder) read commands, rig_sim answers
+// resets, the arm has said where the bucket is. Throws std::runtime_error.
+void Connect(cli::RigSession& rig, const CollectOptions& o, bool recorder) {
+  if (!rig.WaitForCommandReaders(recorder ? 2 : 1, 30s)) {
+    throw std::runtime_error("no arm driver (BucketCommand reader) matched");
+  }
+  if (recorder && !rig.WaitForEventReaders(1, 10s)) throw std::runtime_error("recorder did not match EpisodeEvent");
+  if (!o.manual_reset && !rig.WaitForResetServer(std::chrono::seconds(static_cast<int>(o.reset_timeout_s)))) {
+    throw std::runtime_error("no rig_sim answers SimReset (or use --manual-reset)");
+  }
+  if (!rig.WaitForState(30s)) throw std::runtime_error("no BucketState from the arm driver");
+}
+
+// Step 2a: rig_sim resets the scene; the arm driver adopts the reset pose
+// from rig_sim's pose report and publishes it at once, the bridge forwards
+// the reset's frame.
+Scene ResetBySimulator(cli::RigSession& rig, const CollectOptions& o, const cli::ResetSpec& spec) {
+  auto r = rig.Reset(spec, std::chrono::seconds(static_cast<int>(o.reset_timeout_s)));
+  if (!r.ok() && r.status != dds::RpcStatus::kServerError) {
+    throw std::runtime_error(std::string("reset failed: ") + dds::ToString(r.status) + " " + r.error);
+  }
+  if (r.reply->status == rockex_SIM_RESET_BAD_REQUEST) {
+    throw std::runtime_error(std::string("reset refused: ") + r.reply->error);
+  }
+  if (r.reply->status != rockex_SIM_RESET_OK) {
+    std::cerr << "collect: episode " << spec.episode << ": " << r.reply->error << " (continuing)\n";
+  }
+  Scene scene;
+  scene.rock_x_m = r.reply->rock_x_m;
+  scene.rock_length_m = r.reply->rock_length_m;
+  scene.surface_z_m = r.reply->soil_surface_z_m;
+  if (!rig.AwaitScene(spec.episode, 30s)) {
+    throw std::runtime_error("episode " + std::to_string(spec.episode) +
+                             ": no BEGIN, bucket state and rock pose of the new scene within 30 s");
+  }
+  return scene;
+}
+
+// Step 2b: an operator resets a real rig; collect publishes the BEGIN.
+// nullopt when the operator ends the collection (end of stdin).
+std::optional<Scene> ResetByOperator(cli::RigSession& rig, const CollectOptions& o, const cli::ResetSpec& spec,
+                                     int e) {
+  std::cout << "episode " << spec.episode << ": reset the rig with rock '" << spec.rock_id
+            << "' and press Enter (Ctrl-D to stop)" << std::endl;
+  std::string line;
+  if (!std::getline(std::cin, line)) return std::nullopt;
+  Scene scene;
+  scene.rock_length_m = e < static_cast<int>(o.rock_lengths.size())
+                            ? o.rock_lengths[static_cast<std::size_t>(e) % o.rock_lengths.size()]
+                            : 0.0;
+  rig.Poll(500ms);
+  rig.StartScene((*rig.state())->stamp_ns);
+  for (int i = 0; i < 10 && !rig.rock(); ++i) rig.Poll(100ms);
+  rig.BeginEpisode({spec.episode, (*rig.state())->stamp_ns, o.soil, spec.rock_id, scene.rock_length_m, spec.seed});
+  return scene;
+}
+
+// Steps 3-4: the approach (ABSOLUTE, to just behind the rock) and the
+// random increments, each awaited.
+EpisodeCounts Move(cli::RigSession& rig, cli::CollectPlan& plan, const Scene& scene, const CollectOptions& o,
+                   uint32_t episode) {
+  EpisodeCounts c;
+  const auto command_timeout = std::chrono::duration<double>(o.command_timeout_s);
+  const auto timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(command_timeout);
+  std::string why;
+  const auto& s0 = *rig.state();
+  if (!std::isnan(scene.rock_x_m)) {
+    const cli::BucketPose target = plan.ApproachTarget(scene.rock_x_m, scene.rock_length_m, s0->z_m);
+    const double dist = std::hypot(target.x_m - s0->x_m, target.z_m - s0->z_m);
+    const double duration = std::max(1.0, std::ceil(dist / o.approach_speed_mps));
+    const uint64_t id = rig.Send(rockex_COMMAND_ABSOLUTE, target.x_m, target.z_m, target.theta_rad, duration);
+    const auto res = rig.Await(id, timeout, &why);
+    if (res == cli::CommandResult::kRefused) {
+      ++c.refusals;
+      std::cerr << "collect: episode " << episode << ": approach refused: " << why << "\n";
+    } else if (res != cli::CommandResult::kCompleted) {
+      c.aborted = true;
     }
-    return a;
-  };
-
-  dds::Shutdown::Install();
-  Stack stack;
-  struct StopGuard {
-    Stack& s;
-    ~StopGuard() { StopStack(s); }
-  } stop_guard{stack};
-  const std::string log_dir = o.out.empty() ? std::string() : o.out + "/logs";
-  if (!log_dir.empty() && (o.spawn_rig || o.spawn_recorder)) std::filesystem::create_directories(log_dir);
-  auto log_of = [&](const std::string& n) { return log_dir.empty() ? std::string() : log_dir + "/" + n + ".log"; };
-
-  // The recorder first (it must hear the rig's first samples), then the rig.
-  if (o.spawn_rig || o.spawn_recorder) {
-    std::vector<std::string> a = with_common({"--out", o.out});
-    a.insert(a.end(), o.recorder_args.begin(), o.recorder_args.end());
-    stack.recorder = Spawn(bin_dir + "/rockex-recorder", a, log_of("recorder"));
-    if (!stack.recorder->WaitFor("recording", 20s)) throw std::runtime_error("recorder did not start");
   }
-  if (o.spawn_rig) {
-    cli::RigStackOptions ro;
-    ro.bin_dir = bin_dir;
-    ro.domain = common.domain;
-    ro.rig = common.rig;
-    ro.log_dir = log_dir;
-    ro.log_level = common.log_level;
-    ro.dds_config = common.dds_config;
-    ro.spawn_model_server = false;
-    ro.estimator = false;
-    ro.optimizer = false;
-    ro.recorder = false;  // ours, above: started first, stopped last
-    ro.small_pit = o.sim_small;
-    ro.rig_sim_args = {"--truth-every-steps", std::to_string(o.truth_every_steps), "--rock", o.rocks.front(),
-                       "--seed", std::to_string(o.seed), "--soil", o.soil};
-    ro.rig_sim_args.insert(ro.rig_sim_args.end(), o.sim_args.begin(), o.sim_args.end());
-    stack.rig = std::make_unique<cli::RigStack>(ro);
-    stack.rig->Start();
-  }
-
-  dds::Participant p(common.domain, common.dds_config);
-  dds::Writer<rockex_BucketCommand> commands(p, partition, dds::profile::Command());
-  dds::Writer<rockex_EpisodeEvent> events(p, partition, dds::profile::Status(8));
-  RigView rig(p, partition);
-  std::optional<dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply>> resets;
-  if (!o.manual_reset) resets.emplace(p, partition);
-
-  const uint32_t want_readers = stack.recorder ? 2 : 1;
-  if (!commands.WaitForReaders(want_readers, 30s)) throw std::runtime_error("no arm driver (BucketCommand reader) matched");
-  if (stack.recorder && !events.WaitForReaders(1, 10s)) throw std::runtime_error("recorder did not match EpisodeEvent");
-  if (resets && !resets->WaitForServer(std::chrono::seconds(static_cast<int>(o.reset_timeout_s)))) throw std::runtime_error("no rig_sim answers SimReset (or use --manual-reset)");
-  const auto t_wait = Clock::now();
-  while (!rig.state() && Clock::now() - t_wait < 30s && !dds::Shutdown::Requested()) rig.Poll(200ms);
-  if (!rig.state()) throw std::runtime_error("no BucketState from the arm driver");
-
-  uint64_t next_id = static_cast<uint64_t>(
-      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
-  auto send = [&](rockex_CommandKind kind, double a, double b, double c, double duration_s) {
-    dds::Owned<rockex_BucketCommand> cmd;
-    cmd->command_id = ++next_id;
-    cmd->kind = kind;
-    cmd->dx_m = a;
-    cmd->dz_m = b;
-    cmd->dtheta_rad = c;
-    cmd->duration_s = duration_s;
-    cmd->issued_ns = (*rig.state())->stamp_ns;
-    dds::CopyString(cmd->source, "collect");
-    commands.Write(*cmd);
-    return cmd->command_id;
-  };
-  auto await = [&](uint64_t id, std::string* reason) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(o.command_timeout_s);
-    while (Clock::now() < deadline) {
-      if (dds::Shutdown::Requested()) return CommandResult::kInterrupted;
-      rig.Poll(100ms);
-      const auto& s = *rig.state();
-      if (s->last_completed_command_id == id) return CommandResult::kCompleted;
-      if (s->last_rejected_command_id == id) {
-        if (reason) *reason = s->reason;
-        return CommandResult::kRefused;
-      }
+  for (int k = 0; k < o.steps && !c.aborted; ++k) {
+    const auto& s = *rig.state();
+    const cli::Increment u = plan.NextIncrement({s->x_m, s->z_m, s->theta_rad});
+    const uint64_t id = rig.Send(rockex_COMMAND_RELATIVE, u.dx_m, u.dz_m, u.dtheta_rad, o.step_s);
+    const auto res = rig.Await(id, timeout, &why);
+    if (res == cli::CommandResult::kCompleted) {
+      ++c.done;
+    } else if (res == cli::CommandResult::kRefused) {
+      ++c.refusals;
+      std::cerr << "collect: episode " << episode << " step " << k + 1 << " refused: " << why << "\n";
+    } else {
+      std::cerr << "collect: episode " << episode << " step " << k + 1 << ": " << cli::ToString(res) << "\n";
+      c.aborted = true;
     }
-    return CommandResult::kTimeout;
-  };
+  }
+  if (c.aborted && rig.state() && (*rig.state())->mode == rockex_BUCKET_MOVING) {
+    rig.Send(rockex_COMMAND_STOP, 0, 0, 0, 0);
+  }
+  return c;
+}
 
-  recorder::CaptureBox box;
+// Episodes on a connected rig; the process's exit code.
+int CollectEpisodes(cli::RigSession& rig, const CollectOptions& o, const PlanInputs& in) {
+  cli::CaptureBox box;
   box.theta_min_rad = -o.theta_max_rad;
   box.theta_max_rad = o.theta_max_rad;
-  box.x_max_m = std::isnan(o.x_max_m) ? (o.sim_small ? 0.6 : 1.0) - recorder::kCaptureToEdgeM - 0.04 : o.x_max_m;
-  recorder::CollectPlan plan(limits, box, off_min, off_max, o.seed);
+  box.x_max_m = std::isnan(o.x_max_m) ? (o.sim_small ? 0.6 : 1.0) - cli::kCaptureToEdgeM - 0.04 : o.x_max_m;
   const auto t_all = Clock::now();
   int total_rows = 0, total_refusals = 0, episodes_done = 0;
   bool aborted = false;
   for (int e = 0; e < o.episodes && !aborted; ++e) {
-    const uint32_t episode = static_cast<uint32_t>(o.first_episode + e);
-    const std::string rock = o.rocks[static_cast<std::size_t>(e) % o.rocks.size()];
-    const uint64_t seed = o.seed * 1000003ULL + episode;
+    cli::ResetSpec spec;
+    spec.episode = static_cast<uint32_t>(o.first_episode + e);
+    spec.soil = o.soil;
+    spec.rock_id = o.rocks[static_cast<std::size_t>(e) % o.rocks.size()];
+    spec.seed = o.seed * 1000003ULL + spec.episode;
     const auto t_ep = Clock::now();
-    double rock_x = std::nan(""), rock_length = 0.0, surface_z = std::nan("");
-    if (resets) {
-      dds::Owned<rockex_SimResetRequest> q;
-      q->episode = episode;
-      q->soil = o.soil == "flat" ? rockex_SOIL_FLAT : rockex_SOIL_DISTURBED;
-      dds::CopyString(q->rock_id, rock);
-      q->seed = seed;
-      q->rock_x_m = q->bucket_x_m = q->bucket_z_m = q->bucket_theta_rad = std::nan("");
-      auto r = resets->Call(*q, std::chrono::seconds(static_cast<int>(o.reset_timeout_s)));
-      if (!r.ok() && r.status != dds::RpcStatus::kServerError) {
-        throw std::runtime_error(std::string("reset failed: ") + dds::ToString(r.status) + " " + r.error);
-      }
-      if (r.reply->status == rockex_SIM_RESET_BAD_REQUEST) {
-        throw std::runtime_error(std::string("reset refused: ") + r.reply->error);
-      }
-      if (r.reply->status != rockex_SIM_RESET_OK) std::cerr << "collect: episode " << episode << ": " << r.reply->error << " (continuing)\n";
-      rock_x = r.reply->rock_x_m;
-      rock_length = r.reply->rock_length_m;
-      surface_z = r.reply->soil_surface_z_m;
-      // The arm driver adopts the reset pose from rig_sim's pose report and
-      // publishes it at once; the bridge forwards the reset's frame.
-      if (!rig.AwaitScene(episode, 30s)) {
-        throw std::runtime_error("episode " + std::to_string(episode) +
-                                 ": no BEGIN, bucket state and rock pose of the new scene within 30 s");
-      }
+    std::optional<Scene> scene;
+    if (o.manual_reset) {
+      scene = ResetByOperator(rig, o, spec, e);
+      if (!scene) break;
     } else {
-      std::cout << "episode " << episode << ": reset the rig with rock '" << rock
-                << "' and press Enter (Ctrl-D to stop)" << std::endl;
-      std::string line;
-      if (!std::getline(std::cin, line)) break;
-      rock_length = e < static_cast<int>(o.rock_lengths.size()) ? o.rock_lengths[static_cast<std::size_t>(e) % o.rock_lengths.size()] : 0.0;
-      rig.Poll(500ms);
-      rig.StartScene((*rig.state())->stamp_ns);
-      for (int i = 0; i < 10 && !rig.rock(); ++i) rig.Poll(100ms);
-      dds::Owned<rockex_EpisodeEvent> ev;
-      ev->episode = episode;
-      ev->kind = rockex_EPISODE_BEGIN;
-      ev->stamp_ns = (*rig.state())->stamp_ns;
-      dds::CopyString(ev->scenario, o.soil);
-      dds::CopyString(ev->rock_id, rock);
-      ev->rock_length_m = rock_length;
-      ev->seed = seed;
-      events.Write(*ev);
+      scene = ResetBySimulator(rig, o, spec);
     }
-    if (rig.rock()) rock_x = (*rig.rock())->x_m;  // the measured rock when there is one
+    if (rig.rock()) scene->rock_x_m = (*rig.rock())->x_m;  // the measured rock when there is one
     const auto& s0 = *rig.state();
-    if (std::isnan(surface_z)) surface_z = s0->z_m - 0.02;
-    box.z_min_m = surface_z - o.z_below_m;
-    box.z_max_m = surface_z + o.z_above_m;
-    plan = recorder::CollectPlan(limits, box, off_min, off_max, seed);
-    int refusals = 0, done = 0;
-    std::string why;
-    if (!std::isnan(rock_x)) {
-      const recorder::BucketPose target = plan.ApproachTarget(rock_x, rock_length, s0->z_m);
-      const double dist = std::hypot(target.x_m - s0->x_m, target.z_m - s0->z_m);
-      const double duration = std::max(1.0, std::ceil(dist / o.approach_speed_mps));
-      const uint64_t id = send(rockex_COMMAND_ABSOLUTE, target.x_m, target.z_m, target.theta_rad, duration);
-      const auto res = await(id, &why);
-      if (res == CommandResult::kRefused) {
-        ++refusals;
-        std::cerr << "collect: episode " << episode << ": approach refused: " << why << "\n";
-      } else if (res != CommandResult::kCompleted) {
-        aborted = true;
-      }
-    }
-    for (int k = 0; k < o.steps && !aborted; ++k) {
-      const auto& s = *rig.state();
-      const recorder::Increment u = plan.NextIncrement({s->x_m, s->z_m, s->theta_rad});
-      const uint64_t id = send(rockex_COMMAND_RELATIVE, u.dx_m, u.dz_m, u.dtheta_rad, o.step_s);
-      const auto res = await(id, &why);
-      if (res == CommandResult::kCompleted) {
-        ++done;
-      } else if (res == CommandResult::kRefused) {
-        ++refusals;
-        std::cerr << "collect: episode " << episode << " step " << k + 1 << " refused: " << why << "\n";
-      } else {
-        std::cerr << "collect: episode " << episode << " step " << k + 1
-                  << (res == CommandResult::kTimeout ? ": timed out" : ": interrupted") << "\n";
-        aborted = true;
-      }
-    }
-    if (aborted && rig.state() && (*rig.state())->mode == rockex_BUCKET_MOVING) {
-      send(rockex_COMMAND_STOP, 0, 0, 0, 0);
-    }
-    dds::Owned<rockex_EpisodeEvent> end;
-    end->episode = episode;
-    end->kind = rockex_EPISODE_END;
-    end->stamp_ns = (*rig.state())->stamp_ns;
-    dds::CopyString(end->scenario, o.soil);
-    dds::CopyString(end->rock_id, rock);
-    end->rock_length_m = rock_length;
-    end->seed = seed;
-    dds::CopyString(end->outcome, aborted ? "aborted" : "");
-    events.Write(*end);
-    total_rows += done;
-    total_refusals += refusals;
+    if (std::isnan(scene->surface_z_m)) scene->surface_z_m = s0->z_m - 0.02;
+    box.z_min_m = scene->surface_z_m - o.z_below_m;
+    box.z_max_m = scene->surface_z_m + o.z_above_m;
+    cli::CollectPlan plan(in.limits, box, in.offset_min_m, in.offset_max_m, spec.seed);
+    const EpisodeCounts c = Move(rig, plan, *scene, o, spec.episode);
+    aborted = c.aborted;
+    rig.EndEpisode({spec.episode, (*rig.state())->stamp_ns, o.soil, spec.rock_id, scene->rock_length_m, spec.seed},
+                   aborted ? "aborted" : "");
+    total_rows += c.done;
+    total_refusals += c.refusals;
     if (!aborted) ++episodes_done;
     const double ep_s = std::chrono::duration<double>(Clock::now() - t_ep).count();
     const double all_s = std::chrono::duration<double>(Clock::now() - t_all).count();
     std::printf("episode %d/%d rock %s: %d/%d steps, %d refusals, %.1f s (total %.1f s)%s\n", e + 1, o.episodes,
-                rock.c_str(), done, o.steps, refusals, ep_s, all_s, aborted ? " ABORTED" : "");
+                spec.rock_id.c_str(), c.done, o.steps, c.refusals, ep_s, all_s, aborted ? " ABORTED" : "");
     std::fflush(stdout);
   }
-  dds_wait_for_acks(commands.get(), DDS_SECS(5));
-  dds_wait_for_acks(events.get(), DDS_SECS(5));
+  rig.Flush(5s);
   std::printf("collected %d episodes, %d completed steps, %d refusals in %.1f s%s%s\n", episodes_done, total_rows,
               total_refusals, std::chrono::duration<double>(Clock::now() - t_all).count(),
               o.out.empty() ? "" : "; recordings in ", o.out.c_str());
   std::fflush(stdout);
   return aborted ? 1 : 0;
+}
+
+int RunCollect(const CollectOptions& o, const util::CommonOptions& common) {
+  PlanInputs in;
+  try {
+    in = CheckOptions(o);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "rockex collect: error: " << e.what() << "\n";
+    return util::kUsageError;
+  }
+  if (!o.out.empty()) std::filesystem::create_directories(o.out);
+  dds::Shutdown::Install();
+  std::unique_ptr<cli::RigStack> stack = StartStack(o, common);
+  struct StopGuard {
+    std::unique_ptr<cli::RigStack>& s;
+    ~StopGuard() { StopStack(s); }
+  } stop_guard{stack};
+  // Command ids from the wall clock: a collection's commands never reuse an
+  // earlier collection's on the same rig.
+  cli::RigSessionOptions so;
+  so.source = "collect";
+  so.first_command_id = static_cast<uint64_t>(std::chrono::duration_cast<std::chrono::milliseconds>(
+                                                  std::chrono::system_clock::now().time_since_epoch())
+                                                  .count()) +
+                        1;
+  so.resets = !o.manual_reset;
+  so.watch_scene = true;
+  dds::Participant p(common.domain, common.dds_config);
+  cli::RigSession rig(p, common.rig, so);
+  Connect(rig, o, stack != nullptr);
+  return CollectEpisodes(rig, o, in);
 }
 
 const cli::Registrar kCollect{

@@ -38,16 +38,17 @@
 #include <optional>
 #include <sstream>
 
-#include "util/percentile.h"
 #include "cli/command.h"
+#include "cli/lambda_study.h"
 #include "cli/plot_script.h"
+#include "cli/run_self.h"
 #include "estimator/estimator_core.h"
 #include "estimator/filter_options.h"
-#include "cli/lambda_study.h"
 #include "estimator/offline.h"
 #include "gp/model_file.h"
 #include "ukf/consistency.h"
-#include "util/process.h"
+#include "ukf/noise_scale_tuning.h"
+#include "util/percentile.h"
 
 namespace {
 using namespace rockex;
@@ -70,59 +71,22 @@ struct StudyOptions {
   estimator::EstimatorConfig config;
 };
 
-struct NisShape {
-  double median = 0.0, chi2_median = 0.0;
-  double above_95 = 0.0, above_9999 = 0.0;  // fractions above the chi2 0.95 and 0.9999 quantiles
-  double top_percent_share = 0.0;            // share of the NIS sum carried by the largest 1 % of updates
-};
-
-NisShape ShapeOf(std::vector<double> nis, int dof) {
-  std::erase_if(nis, [](double v) { return !std::isfinite(v) || v < 0.0; });
-  NisShape s;
-  s.chi2_median = ukf::ChiSquareQuantile(0.5, dof);
-  if (nis.empty()) return s;
-  const double n = static_cast<double>(nis.size());
-  s.median = util::Percentile(nis, 0.5);
-  const double q95 = ukf::ChiSquareQuantile(0.95, dof), q9999 = ukf::ChiSquareQuantile(0.9999, dof);
-  s.above_95 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q95; })) / n;
-  s.above_9999 = static_cast<double>(std::count_if(nis.begin(), nis.end(), [&](double v) { return v > q9999; })) / n;
-  // For chi2(3) the largest 1 % carry 4.5 % of the sum; a tail of rare
-  // huge values (rock tumbles) makes the time average a few samples' verdict.
-  std::sort(nis.begin(), nis.end(), std::greater<>());
-  const std::size_t top = std::max<std::size_t>(1, nis.size() / 100);
-  const double total = std::accumulate(nis.begin(), nis.end(), 0.0);
-  if (total > 0.0) s.top_percent_share = std::accumulate(nis.begin(), nis.begin() + static_cast<long>(top), 0.0) / total;
-  return s;
-}
-
-std::string SelfPath() {
-  std::error_code ec;
-  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? std::string("rockex") : p.string();
-}
-
-// Runs `rockex collect` as a child, echoing its per-episode lines.
+// Runs `rockex collect` as a child (cli::RunSelf), echoing its lines.
 void Collect(const StudyOptions& o, const util::CommonOptions& common, const fs::path& rec_dir) {
-  std::vector<std::string> argv{SelfPath(), "--domain", std::to_string(common.domain), "--rig", common.rig,
-                                "--log-level", "warn"};
-  if (!common.dds_config.empty()) {
-    argv.push_back("--dds-config");
-    argv.push_back(common.dds_config);
-  }
+  util::CommonOptions child = common;
+  child.log_level = "warn";
   std::string rocks;
   for (const auto& r : o.rocks) rocks += (rocks.empty() ? "" : ",") + r;
-  const std::vector<std::string> tail{"collect", "--spawn-rig", "--sim-small", "--episodes",
-                                      std::to_string(o.trials * static_cast<int>(o.rocks.size())), "--steps",
-                                      std::to_string(o.steps), "--rocks", rocks, "--soil", o.soil, "--seed",
-                                      std::to_string(o.seed), "--out", rec_dir.string()};
-  argv.insert(argv.end(), tail.begin(), tail.end());
-  argv.insert(argv.end(), o.collect_args.begin(), o.collect_args.end());
-  util::Process child(argv, {}, (rec_dir / "collect.stderr.log").string());
-  while (auto line = child.ReadLine(std::chrono::minutes(10))) std::printf("collect: %s\n", line->c_str()), std::fflush(stdout);
-  const auto rc = child.Wait(60s);
-  if (!rc || *rc != 0) {
-    throw std::runtime_error("rockex collect failed (exit " + (rc ? std::to_string(*rc) : std::string("?")) +
-                             "); see " + (rec_dir / "collect.stderr.log").string());
+  std::vector<std::string> args{"collect", "--spawn-rig", "--sim-small", "--episodes",
+                                std::to_string(o.trials * static_cast<int>(o.rocks.size())), "--steps",
+                                std::to_string(o.steps), "--rocks", rocks, "--soil", o.soil, "--seed",
+                                std::to_string(o.seed), "--out", rec_dir.string()};
+  args.insert(args.end(), o.collect_args.begin(), o.collect_args.end());
+  const fs::path log = rec_dir / "collect.stderr.log";
+  const int rc = cli::RunSelf(args, &child, "collect: ", log);
+  if (rc != 0) {
+    throw std::runtime_error("rockex collect failed (exit " + (rc >= 0 ? std::to_string(rc) : std::string("?")) +
+                             "); see " + log.string());
   }
 }
 
@@ -195,72 +159,39 @@ struct TunedScale {
   std::vector<StudyTrial> trials;  // the filter's run at that scale
 };
 
-// The process-noise scale at which the trials' time-averaged NIS is
-// dim(z). The average falls as the scale grows, close to a power law, so
-// the root of log(ANIS) - log(3) in log(scale) is bracketed in [1/64, 64]
-// (from the configured scale, in factors of 4) and found by regula falsi
-// with the Illinois modification, to 0.2 % of the target. Returns the
-// evaluated scale closest to the target with its trials, so the study is
-// not run once more at it.
+// The process-noise scale at which these recordings' time-averaged NIS is
+// dim(z) (ukf::TuneNoiseScale: from the configured scale, within [1/64,
+// 64], to 0.2 %), with the trials of the run at it, so the study is not run
+// once more.
 TunedScale TuneNoiseScale(const std::vector<fs::path>& files, gp::BatchPredictor& model,
                           estimator::EstimatorConfig config) {
-  const double target = ukf::kMeasurementDim;
-  int evaluations = 0;
-  TunedScale best;
-  double best_abs = std::numeric_limits<double>::infinity();
-  auto f = [&](double log_scale) {  // log(ANIS / target)
-    config.ukf.transition.variance_scale = std::exp(log_scale);
+  std::vector<std::vector<StudyTrial>> runs;
+  auto average_nis = [&](double scale) {
+    config.ukf.transition.variance_scale = scale;
     std::vector<StudyTrial> trials = RunTrials(files, model, config);
     const std::vector<double> nis = FiniteNis(trials);
     if (nis.empty()) throw std::runtime_error("tune: no NIS in the recordings");
     const double a = ukf::AverageNisTest(nis, ukf::kMeasurementDim).average_nis;
-    std::printf("tune %d: process-noise scale %.4f -> time-averaged NIS %.4f (target %.0f)\n", ++evaluations,
-                std::exp(log_scale), a, target);
+    std::printf("tune %zu: process-noise scale %.4f -> time-averaged NIS %.4f (target %d)\n", runs.size() + 1, scale,
+                a, ukf::kMeasurementDim);
     std::fflush(stdout);
     if (!(a > 0.0)) throw std::runtime_error("tune: every NIS in the recordings is 0");
-    const double fx = std::log(a / target);
-    if (std::abs(fx) < best_abs) {
-      best_abs = std::abs(fx);
-      best = {std::exp(log_scale), std::move(trials)};
-    }
-    return fx;
+    runs.push_back(std::move(trials));
+    return a;
   };
-  const double tol = std::log(1.002);
-  double x0 = std::log(config.ukf.transition.variance_scale), f0 = f(x0);
-  if (std::abs(f0) < tol) return best;
-  // Bracket: step from the configured scale by factors of 4 in the direction that lowers |f|.
-  const double step = (f0 > 0.0 ? 1.0 : -1.0) * std::log(4.0);
-  double x1 = x0, f1 = f0;
-  while (f1 * f0 > 0.0) {
-    x0 = x1, f0 = f1;
-    x1 = std::clamp(x1 + step, std::log(1.0 / 64.0), std::log(64.0));
-    if (x1 == x0) {
-      throw std::runtime_error(std::string("tune: the NIS averages ") + (f0 > 0.0 ? "above" : "below") +
-                               " 3 at every process-noise scale in [1/64, 64]");
-    }
-    f1 = f(x1);
-    if (std::abs(f1) < tol) return best;
+  ukf::NoiseScaleSearch search;
+  search.start_scale = config.ukf.transition.variance_scale;
+  search.target_average_nis = ukf::kMeasurementDim;
+  const ukf::NoiseScaleResult r = ukf::TuneNoiseScale(average_nis, search);
+  if (!r.bracketed) {
+    throw std::runtime_error(std::string("tune: the NIS averages ") + (r.above ? "above" : "below") +
+                             " 3 at every process-noise scale in [1/64, 64]");
   }
-  int side = 0;
-  for (int i = 0; i < 30; ++i) {
-    const double x = (x0 * f1 - x1 * f0) / (f1 - f0);
-    const double fx = f(x);
-    if (std::abs(fx) < tol) return best;
-    if (fx * f1 < 0.0) {
-      x0 = x1, f0 = f1;
-      side = 0;
-    } else {
-      if (side == 1) f0 *= 0.5;  // Illinois: the retained end stayed twice, halve its value
-      side = 1;
-    }
-    x1 = x, f1 = fx;
-  }
-  return best;
+  return {r.scale, std::move(runs[static_cast<std::size_t>(r.best_evaluation)])};
 }
 
-int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
-  const fs::path out(o.out);
-  fs::create_directories(out);
+// Step 1: the recordings, collected here unless --recordings names them.
+std::vector<fs::path> RecordingDirs(const StudyOptions& o, const util::CommonOptions& common, const fs::path& out) {
   std::vector<fs::path> rec_dirs;
   for (const std::string& d : o.recordings) {
     const fs::path c = fs::canonical(d);
@@ -275,30 +206,12 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
     Collect(o, common, rec_dir);
     rec_dirs.push_back(rec_dir);
   }
+  return rec_dirs;
+}
 
-  const gp::LoadedModel loaded = gp::LoadModelFile(o.model);
-  estimator::EstimatorConfig config = o.config;
-  config.ukf.transition.noise_mode =
-      o.noise_mode == "mean-point" ? ukf::ProcessNoiseMode::kAtMeanPoint : ukf::ProcessNoiseMode::kWeightedMean;
-  config.ukf.subtract_target_noise = o.target_noise == "subtract";
-  // The GP knows lambda_r only over its training range (outside it the
-  // prediction reverts to the prior mean, which "explains" a still rock):
-  // the filter runs on the model file's domain, narrowed by explicit flags.
-  estimator::SetModelFileDomain(config, loaded);
-  std::string domain_error;
-  const auto domain = estimator::Narrowed(*config.model_domain, config.limits, domain_error);
-  if (!domain) throw CLI::ValidationError("--min-length-m/--max-length-m", domain_error);
-  const double prior_m = std::clamp(config.initial_length_m, domain->min_length_m, domain->max_length_m);
-  std::printf("lambda-study: model %s (lambda_r trained on [%.3f, %.3f] m), filter range [%.3f, %.3f] m, "
-              "longest trained dL_b %.4f m, prior %.3f m (sd %.3f m), process noise %s x %.4g, target "
-              "noise %s\n",
-              loaded.file_hash.c_str(), loaded.input_min(ukf::kLambdaR), loaded.input_max(ukf::kLambdaR),
-              domain->min_length_m, domain->max_length_m, domain->max_dl_m, prior_m,
-              std::sqrt(config.initial_length_variance), o.noise_mode.c_str(), config.ukf.transition.variance_scale,
-              o.target_noise.c_str());
-
-  std::vector<fs::path> files;  // sorted within each directory, directories in the order given
-  std::string rec_names;
+// Every .mcap, sorted within each directory, directories in the order given.
+std::vector<fs::path> RecordingFiles(const std::vector<fs::path>& rec_dirs) {
+  std::vector<fs::path> files;
   for (const fs::path& rec_dir : rec_dirs) {
     std::vector<fs::path> here;
     for (const auto& entry : fs::directory_iterator(rec_dir)) {
@@ -306,37 +219,67 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
     }
     std::sort(here.begin(), here.end());
     files.insert(files.end(), here.begin(), here.end());
-    rec_names += (rec_names.empty() ? "" : ", ") + rec_dir.string();
   }
+  return files;
+}
+
+// Step 2: the filter as the estimator service runs it, on the model file's
+// domain. The GP knows lambda_r only over its training range (outside it
+// the prediction reverts to the prior mean, which "explains" a still rock):
+// the filter runs on that range, narrowed by explicit flags.
+struct StudyFilter {
+  estimator::EstimatorConfig config;
+  estimator::ModelDomain domain;
+  double prior_m = 0.0;
+};
+
+StudyFilter FilterFor(const StudyOptions& o, const gp::LoadedModel& loaded) {
+  StudyFilter f;
+  f.config = o.config;
+  f.config.ukf.transition.noise_mode =
+      o.noise_mode == "mean-point" ? ukf::ProcessNoiseMode::kAtMeanPoint : ukf::ProcessNoiseMode::kWeightedMean;
+  f.config.ukf.subtract_target_noise = o.target_noise == "subtract";
+  estimator::SetModelFileDomain(f.config, loaded);
+  std::string domain_error;
+  const auto domain = estimator::Narrowed(*f.config.model_domain, f.config.limits, domain_error);
+  if (!domain) throw CLI::ValidationError("--min-length-m/--max-length-m", domain_error);
+  f.domain = *domain;
+  f.prior_m = std::clamp(f.config.initial_length_m, domain->min_length_m, domain->max_length_m);
+  std::printf("lambda-study: model %s (lambda_r trained on [%.3f, %.3f] m), filter range [%.3f, %.3f] m, "
+              "longest trained dL_b %.4f m, prior %.3f m (sd %.3f m), process noise %s x %.4g, target "
+              "noise %s\n",
+              loaded.file_hash.c_str(), loaded.input_min(ukf::kLambdaR), loaded.input_max(ukf::kLambdaR),
+              domain->min_length_m, domain->max_length_m, domain->max_dl_m, f.prior_m,
+              std::sqrt(f.config.initial_length_variance), o.noise_mode.c_str(),
+              f.config.ukf.transition.variance_scale, o.target_noise.c_str());
+  return f;
+}
+
+// The trials regrouped for the outputs.
+struct StudyTables {
   std::map<std::string, RockSummary> rocks;
-  std::vector<std::vector<double>> trial_nis;             // per trial, for the bootstrap
+  std::vector<std::vector<double>> trial_nis;           // per trial, for the bootstrap
   std::map<std::size_t, std::vector<double>> step_nis;  // per step, for nis_steps.csv
-  std::vector<StudyTrial> study;
-  if (o.tune_noise_scale) {
-    TunedScale tuned = TuneNoiseScale(files, *loaded.model, config);
-    config.ukf.transition.variance_scale = tuned.scale;
-    study = std::move(tuned.trials);
-    std::printf("tune: process-noise scale %.4f (pass --process-noise-scale %.4f to the estimator; check it on "
-                "recordings not used here)\n",
-                config.ukf.transition.variance_scale, config.ukf.transition.variance_scale);
-  } else {
-    study = RunTrials(files, *loaded.model, config);
-  }
+  int trials = 0;
+};
+
+// Step 4: lambda_trials.csv and one line per trial.
+StudyTables WriteTrials(std::vector<StudyTrial>& study, const fs::path& out) {
+  StudyTables tables;
   std::ofstream trials_csv(out / "lambda_trials.csv", std::ios::trunc);
   trials_csv << "trial,episode,rock_id,true_length_m,step,lambda_r,var_lambda_r,nis\n";
-  int trial = 0;
-  const std::vector<double> all_nis = FiniteNis(study);
+  int& trial = tables.trials;
   for (StudyTrial& tr : study) {
     cli::LambdaTrial& t = tr.t;
     ++trial;
-    std::vector<double>& this_trial = trial_nis.emplace_back();
+    std::vector<double>& this_trial = tables.trial_nis.emplace_back();
     for (std::size_t k = 0; k < t.length_m.size(); ++k) {
       trials_csv << trial << ',' << tr.episode << ',' << tr.rock_id << ',' << CsvNum(tr.rock_length_m) << ',' << k
                  << ',' << CsvNum(t.length_m[k]) << ',' << CsvNum(t.length_variance[k]) << ',' << CsvNum(t.nis[k])
                  << '\n';
       if (std::isfinite(t.nis[k])) {
         this_trial.push_back(t.nis[k]);
-        step_nis[k].push_back(t.nis[k]);
+        tables.step_nis[k].push_back(t.nis[k]);
       }
     }
     const double trial_mean =
@@ -348,24 +291,19 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
                 std::sqrt(t.length_variance[last]), trial_mean, this_trial.size(),
                 tr.undecodable ? " (undecodable samples skipped)" : "");
     std::fflush(stdout);
-    RockSummary& r = rocks[tr.rock_id];
+    RockSummary& r = tables.rocks[tr.rock_id];
     r.rock_id = tr.rock_id;
     r.true_length_m = tr.rock_length_m;
     r.trials.push_back(std::move(t));
   }
-  trials_csv.close();
-  if (rocks.empty()) throw std::runtime_error("no usable episode in " + rec_names);
+  return tables;
+}
 
+// Step 5: lambda_steps.csv, each rock's figures at steps 0, 10, 20 and the
+// last (printed, and summary.json's "rocks" entries into `json`).
+void WriteSteps(std::map<std::string, RockSummary>& rocks, const fs::path& out, std::ostream& json) {
   std::ofstream steps_csv(out / "lambda_steps.csv", std::ios::trunc);
   steps_csv << "rock_id,true_length_m,step,trials,mean_m,sd_m,mean_filter_sd_m\n";
-  std::ostringstream json;
-  json << "{\n  \"model\": \"" << loaded.file_hash << "\",\n  \"prior_length_m\": " << Num(prior_m)
-       << ",\n  \"prior_sd_m\": " << Num(std::sqrt(config.initial_length_variance))
-       << ",\n  \"length_range_m\": [" << Num(domain->min_length_m) << ", " << Num(domain->max_length_m)
-       << "],\n  \"longest_trained_dl_m\": " << Num(domain->max_dl_m) << ",\n  \"process_noise\": \"" << o.noise_mode
-       << "\",\n  \"target_noise\": \"" << o.target_noise << "\",\n  \"process_noise_scale\": "
-       << Num(config.ukf.transition.variance_scale) << ",\n  \"process_noise_scale_tuned\": "
-       << (o.tune_noise_scale ? "true" : "false") << ",\n  \"rocks\": [";
   bool first_rock = true;
   for (auto& [id, r] : rocks) {
     r.stats = cli::LambdaStatsPerStep(r.trials);
@@ -396,21 +334,27 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
     std::printf("\n");
     json << "]}";
   }
-  steps_csv.close();
+}
+
+// Step 6: the filter's consistency: nis_steps.csv, the time-averaged NIS
+// against its chi-square bounds, its shape beside it (a filter conservative
+// in the bulk with a heavy tail can average m and still be wrong) and the
+// trial bootstrap of the same average (ukf/consistency.h); summary.json's
+// "nis" entry into `json`.
+void WriteConsistency(const StudyTables& tables, const std::vector<double>& all_nis, const fs::path& out,
+                      std::ostream& json) {
   const ukf::NisConsistency nis = ukf::AverageNisTest(all_nis, ukf::kMeasurementDim, 0.95);
-  // The shape beside the average: a filter conservative in the bulk with a
-  // heavy tail can average to m and still be wrong.
-  const NisShape shape = ShapeOf(all_nis, ukf::kMeasurementDim);
+  const ukf::NisShape shape = ukf::ShapeOfNis(all_nis, ukf::kMeasurementDim);
   // The chi-square bounds assume independent chi2 draws; the trial bootstrap
   // is the spread of the same average given the data's own tail and the
-  // correlation of a trial's updates (ukf/consistency.h). A fixed seed: the
-  // figure depends on the recordings only.
+  // correlation of a trial's updates. A fixed seed: the figure depends on
+  // the recordings only.
   std::optional<ukf::NisBootstrap> boot;
-  if (trial_nis.size() >= 2) boot = ukf::BootstrapAverageNis(trial_nis, ukf::kMeasurementDim, 0.95, 4000, 1);
+  if (tables.trial_nis.size() >= 2) boot = ukf::BootstrapAverageNis(tables.trial_nis, ukf::kMeasurementDim, 0.95, 4000, 1);
   {
     std::ofstream f(out / "nis_steps.csv", std::ios::trunc);
     f << "step,updates,mean,median,p95,max\n";
-    for (auto& [k, v] : step_nis) {
+    for (const auto& [k, v] : tables.step_nis) {
       const double mean = std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
       f << k << ',' << v.size() << ',' << CsvNum(mean) << ',' << CsvNum(util::Percentile(v, 0.5)) << ','
         << CsvNum(util::Percentile(v, 0.95)) << ',' << CsvNum(*std::max_element(v.begin(), v.end())) << '\n';
@@ -427,9 +371,7 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
          << ", \"upper_95\": " << Num(boot->upper) << ", \"sd\": " << Num(boot->sd)
          << ", \"contains_3\": " << (boot->contains_dim ? "true" : "false") << "}";
   }
-  json << "},\n  \"measurement_variance\": [" << Num(config.ukf.measurement_variance(0)) << ", "
-       << Num(config.ukf.measurement_variance(1)) << ", " << Num(config.ukf.measurement_variance(2)) << "]\n}\n";
-  std::ofstream(out / "summary.json", std::ios::trunc) << json.str();
+  json << "}";
   std::printf("time-averaged NIS %.3f over %ld updates; 95 %% bounds [%.3f, %.3f] (chi2 %d dof): %s\n",
               nis.average_nis, nis.samples, nis.lower, nis.upper, ukf::kMeasurementDim,
               nis.within ? "consistent" : "OUTSIDE");
@@ -444,8 +386,51 @@ int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
                 boot->runs, boot->lower, boot->upper, (boot->upper - boot->lower) / (nis.upper - nis.lower),
                 boot->contains_dim ? "contains" : "EXCLUDES");
   }
+}
+
+int RunStudy(const StudyOptions& o, const util::CommonOptions& common) {
+  const fs::path out(o.out);
+  fs::create_directories(out);
+  const std::vector<fs::path> rec_dirs = RecordingDirs(o, common, out);
+  const gp::LoadedModel loaded = gp::LoadModelFile(o.model);
+  StudyFilter filter = FilterFor(o, loaded);
+  estimator::EstimatorConfig& config = filter.config;
+  const std::vector<fs::path> files = RecordingFiles(rec_dirs);
+  std::string rec_names;
+  for (const fs::path& d : rec_dirs) rec_names += (rec_names.empty() ? "" : ", ") + d.string();
+
+  // Step 3: the estimator's core over every recording (at the tuned scale
+  // with --tune-noise-scale).
+  std::vector<StudyTrial> study;
+  if (o.tune_noise_scale) {
+    TunedScale tuned = TuneNoiseScale(files, *loaded.model, config);
+    config.ukf.transition.variance_scale = tuned.scale;
+    study = std::move(tuned.trials);
+    std::printf("tune: process-noise scale %.4f (pass --process-noise-scale %.4f to the estimator; check it on "
+                "recordings not used here)\n",
+                config.ukf.transition.variance_scale, config.ukf.transition.variance_scale);
+  } else {
+    study = RunTrials(files, *loaded.model, config);
+  }
+  const std::vector<double> all_nis = FiniteNis(study);
+  StudyTables tables = WriteTrials(study, out);
+  if (tables.rocks.empty()) throw std::runtime_error("no usable episode in " + rec_names);
+
+  std::ostringstream json;
+  json << "{\n  \"model\": \"" << loaded.file_hash << "\",\n  \"prior_length_m\": " << Num(filter.prior_m)
+       << ",\n  \"prior_sd_m\": " << Num(std::sqrt(config.initial_length_variance))
+       << ",\n  \"length_range_m\": [" << Num(filter.domain.min_length_m) << ", " << Num(filter.domain.max_length_m)
+       << "],\n  \"longest_trained_dl_m\": " << Num(filter.domain.max_dl_m) << ",\n  \"process_noise\": \""
+       << o.noise_mode << "\",\n  \"target_noise\": \"" << o.target_noise << "\",\n  \"process_noise_scale\": "
+       << Num(config.ukf.transition.variance_scale) << ",\n  \"process_noise_scale_tuned\": "
+       << (o.tune_noise_scale ? "true" : "false") << ",\n  \"rocks\": [";
+  WriteSteps(tables.rocks, out, json);
+  WriteConsistency(tables, all_nis, out, json);
+  json << ",\n  \"measurement_variance\": [" << Num(config.ukf.measurement_variance(0)) << ", "
+       << Num(config.ukf.measurement_variance(1)) << ", " << Num(config.ukf.measurement_variance(2)) << "]\n}\n";
+  std::ofstream(out / "summary.json", std::ios::trunc) << json.str();
   if (!o.no_plot) cli::RunPlotScript("lambda-study", "lambda_study.py", {out.string()});
-  std::printf("lambda-study: %d trials -> %s\n", trial, out.c_str());
+  std::printf("lambda-study: %d trials -> %s\n", tables.trials, out.c_str());
   return 0;
 }
 

@@ -1,6 +1,8 @@
 // Plot script lookup (see plot_script.h).
 #include "cli/plot_script.h"
 
+#include "cli/self_path.h"
+
 #include <unistd.h>
 
 #include <cstdlib>
@@ -16,8 +18,7 @@ fs::path FindPlotScript(const std::string& name) {
   std::vector<fs::path> candidates;
   if (const char* src = std::getenv("ROCKEX_SOURCE"); src != nullptr && *src != '\0') candidates.push_back(fs::path(src) / rel);
   std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
+  if (const fs::path exe = SelfPath(); exe.has_parent_path()) {
     const fs::path dir = exe.parent_path();  // <build>/bin
     candidates.push_back(dir / "plots" / name);
     candidates.push_back(dir / ".." / "share" / "rockex" / "plots" / name);

@@ -1,5 +1,7 @@
 #include "cli/rig_stack.h"
 
+#include "cli/self_path.h"
+
 #include <signal.h>
 
 #include <filesystem>
@@ -13,7 +15,6 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 
 RigStack::RigStack(RigStackOptions options) : options_(std::move(options)) {
-  if (options_.bin_dir.empty()) options_.bin_dir = fs::canonical("/proc/self/exe").parent_path().string();
   if (options_.log_dir.empty()) options_.log_dir = (fs::temp_directory_path() / "rockex-logs").string();
   fs::create_directories(options_.log_dir);
 }
@@ -21,7 +22,7 @@ RigStack::RigStack(RigStackOptions options) : options_(std::move(options)) {
 RigStack::~RigStack() { Stop(); }
 
 std::string RigStack::Bin(const std::string& service) const {
-  return (fs::path(options_.bin_dir) / ("rockex-" + service)).string();
+  return ServiceBinary(service, options_.bin_dir).string();
 }
 
 std::vector<std::string> RigStack::Common() const {
@@ -52,6 +53,7 @@ std::string RigStack::LogPath(const std::string& name) const {
 }
 
 std::string RigStack::Spawn(const std::string& name, std::vector<std::string> argv, const std::string& ready) {
+  if (!fs::exists(argv.front())) throw std::runtime_error("cannot find " + argv.front() + " (use --bin-dir)");
   const auto common = Common();
   argv.insert(argv.begin() + 1, common.begin(), common.end());
   auto process = std::make_unique<util::Process>(argv, std::vector<std::string>{}, LogPath(name));
@@ -68,7 +70,11 @@ std::string RigStack::Spawn(const std::string& name, std::vector<std::string> ar
 void RigStack::Start() {
   // The recorder first, so it hears every service's first samples (and it is
   // stopped last, below).
-  if (options_.recorder) Spawn("recorder", {Bin("recorder"), "--out", options_.record_dir}, "recording");
+  if (options_.recorder) {
+    std::vector<std::string> rec{Bin("recorder"), "--out", options_.record_dir};
+    rec.insert(rec.end(), options_.recorder_args.begin(), options_.recorder_args.end());
+    Spawn("recorder", rec, "recording");
+  }
   if (options_.spawn_model_server && !options_.model_path.empty()) {
     Spawn("model_server", {Bin("model_server"), "--model", options_.model_path, "--server-id",
                            options_.model_server_id.empty() ? "model-" + options_.rig : options_.model_server_id},
@@ -171,10 +177,24 @@ void RigStack::Stop() {
     if (it->name != "recorder") stop(*it);
   }
   for (auto& c : children_) {
-    if (c.name == "recorder") {
-      std::this_thread::sleep_for(300ms);  // let the last samples reach it
-      stop(c);
+    if (c.name != "recorder") continue;
+    // The services' last samples may still be on their way to it, and no
+    // one can acknowledge for a process that has exited: a short grace.
+    std::this_thread::sleep_for(300ms);
+    // It finishes its files on SIGTERM and prints its summary: read to its
+    // end (a large recording takes a while to close), then wait.
+    c.process->Signal(SIGTERM);
+    RecorderEnd end;
+    while (auto line = c.process->ReadLine(15s)) {
+      if (line->rfind("summary", 0) == 0) end.summary = *line;
     }
+    const auto rc = c.process->Wait(15s);
+    if (!rc) {
+      c.process->Signal(SIGKILL);
+      c.process->Wait(2s);
+    }
+    end.exit_code = rc ? *rc : -1;
+    recorder_end_ = end;
   }
   children_.clear();
 }

@@ -1,7 +1,9 @@
 // A whole simulated rig as child processes — rig_sim, arm_driver,
 // mocap_bridge, estimator, optimizer, optionally recorder and model_server —
 // each a real service binary talking over DDS, for campaigns, data
-// collection and the demo. The destructor stops them all.
+// collection and the demo. The destructor stops them all. It owns the
+// rig's recorder too (also a recorder alone: rig_services false): started
+// first, stopped last, its summary kept (recorder_end()).
 //
 // Start-up is a handshake, not a sleep: each service is started once the
 // ones it reads from are up, and Start() returns when every one has said
@@ -10,6 +12,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,7 +21,7 @@
 namespace rockex::cli {
 
 struct RigStackOptions {
-  std::string bin_dir;             // where rockex-<service> binaries are (default: next to rockex)
+  std::string bin_dir;             // where rockex-<service> binaries are (default: next to rockex, cli/self_path.h)
   int domain = 0;
   std::string rig = "rig1";
   std::string log_dir;             // each service's stderr goes to <log_dir>/<service>.log
@@ -36,6 +39,7 @@ struct RigStackOptions {
   bool optimizer = true;
   bool recorder = false;           // started first and stopped last, so it misses nothing
   std::string record_dir;
+  std::vector<std::string> recorder_args;  // extra rockex-recorder flags
   std::string controller = "gp";   // optimizer --controller
   // Simulator.
   bool small_pit = false;
@@ -63,6 +67,14 @@ class RigStack {
   void Restart(const std::string& name);
   const RigStackOptions& options() const { return options_; }
 
+  // How the recorder ended, once Stop() stopped it: its "summary ..." line
+  // ("" when it printed none) and its exit code (-1: it did not exit).
+  struct RecorderEnd {
+    std::string summary;
+    int exit_code = -1;
+  };
+  const std::optional<RecorderEnd>& recorder_end() const { return recorder_end_; }
+
  private:
   struct Child {
     std::string name;
@@ -78,6 +90,7 @@ class RigStack {
 
   RigStackOptions options_;
   std::vector<Child> children_;
+  std::optional<RecorderEnd> recorder_end_;
 };
 
 }  // namespace rockex::cli

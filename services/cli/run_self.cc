@@ -2,6 +2,7 @@
 
 #include <cstdio>
 
+#include "cli/self_path.h"
 #include "util/process.h"
 
 namespace rockex::cli {
@@ -9,7 +10,7 @@ namespace rockex::cli {
 int RunSelf(const std::vector<std::string>& args, const util::CommonOptions* common, const std::string& prefix,
             const std::filesystem::path& stderr_path) {
   using namespace std::chrono_literals;
-  std::vector<std::string> argv{std::filesystem::canonical("/proc/self/exe").string()};
+  std::vector<std::string> argv{SelfPath().string()};
   if (common != nullptr) {
     argv.insert(argv.end(), {"--domain", std::to_string(common->domain), "--rig", common->rig, "--log-level",
                              common->log_level});
