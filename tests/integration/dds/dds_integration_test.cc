@@ -127,7 +127,8 @@ TEST(DdsIntegration, CallToDeadServerTimesOutWithinTimeout) {
 
 TEST(DdsIntegration, ClientStartedBeforeServerWaitsAndKeepsFirstCall) {
   Process client(Peer({"call-after", "--partition", "rig/late", "--timeout-ms", "3000", "--wait-server-ms", "20000"}));
-  std::this_thread::sleep_for(1s);
+  // The server starts only once the client is up and waiting for one.
+  ASSERT_TRUE(client.WaitFor("waiting for a server", 20s));
   Process server(Peer({"echo-server", "--partition", "rig/late", "--id", "late"}));
   ASSERT_TRUE(client.WaitFor("matched late", 25s));
   auto line = client.ReadLine(10s);
@@ -135,7 +136,8 @@ TEST(DdsIntegration, ClientStartedBeforeServerWaitsAndKeepsFirstCall) {
   auto j = json::parse(*line);
   EXPECT_EQ(j["status"], "ok");
   EXPECT_EQ(j["value"], 4242);
-  EXPECT_GE(j["match_ms"].get<double>(), 900.0);  // it really waited for the server
+  // That it waited is the order above: the server was started only after
+  // the client said it was waiting (no fixed delay to measure against).
 }
 
 // Exit code and stderr line count of a rockex command.
@@ -174,7 +176,7 @@ TEST(DdsIntegration, BadFlagsAndConfigsGiveOneLineErrorAndExitCode2) {
 TEST(DdsIntegration, EchoToolPrintsEveryField) {
   Process echo({BinPath("rockex"), "echo", "BucketState", "--rig", "cli", "--count", "1", "--domain",
                 std::to_string(TestDomain())});
-  std::this_thread::sleep_for(500ms);
+  // The publisher writes once the echo's reader has matched (--readers 1).
   Process pub(Peer({"publish", "--partition", "rig/cli", "--k", "2", "--readers", "1"}));
   auto line = echo.ReadLine(20s);
   ASSERT_TRUE(line.has_value());

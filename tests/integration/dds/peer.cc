@@ -4,7 +4,8 @@
 //   subscribe   --partition P --expect N --timeout-ms T   prints {"topic":..,"sample":..} lines
 //   echo-server --partition P --id S                serve rq/Echo until SIGTERM
 //   rpc-client  --partition P --calls N --window W --targets a,b --timeout-ms T
-//   call-after  --partition P --go-file F --timeout-ms T   match, print "matched", wait for F, call once
+//   call-after  --partition P --go-file F --timeout-ms T   print "waiting for a server", match, print
+//                                                          "matched", wait for F, call once
 #include <chrono>
 #include <deque>
 #include <fstream>
@@ -145,7 +146,9 @@ int RpcClientRun(const dds::Participant& p, const std::string& partition, int ca
     inflight.pop_front();
   }
   const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::this_thread::sleep_for(200ms);  // give duplicates a chance to show up
+  // Not synchronisation: a window in which a duplicate reply, if the
+  // server sent one, would show up (its absence cannot be waited for).
+  std::this_thread::sleep_for(200ms);
   nlohmann::json j{{"calls", calls},           {"ok", ok},
                    {"misrouted", misrouted},   {"lost", lost},
                    {"server_errors", server_errors},
@@ -160,6 +163,7 @@ int CallAfter(const dds::Participant& p, const std::string& partition, const std
               int wait_server_ms) {
   EchoClient client(p, partition);
   const auto t0 = std::chrono::steady_clock::now();
+  std::cout << "waiting for a server" << std::endl;  // the client's endpoints exist
   if (!client.WaitForServer(std::chrono::milliseconds(wait_server_ms))) {
     std::cout << nlohmann::json{{"matched", false}}.dump() << std::endl;
     return 1;

@@ -3,7 +3,8 @@
 //                                           {"ok":..,"identical":..,"mean":[..],"variance":[..],"model_version":..}
 //   bad                                      malformed requests; prints {"case":..,"status":..,"error":..} lines
 //   reload --path M.pb                       hot swap on the server; prints the reply
-//   hammer --input X.csv --seconds S         calls continuously; prints {"calls":..,"failed":..,"versions":[..]}
+//   hammer --input X.csv --seconds S         calls continuously; prints "answered version V" when V first
+//                                            answers, then {"calls":..,"failed":..,"versions":[..]}
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -114,8 +115,9 @@ int Hammer(const dds::Participant& p, const std::string& input, double seconds) 
     ++calls;
     if (!rp.Predict(x, false, out).ok) {
       ++failed;
-    } else {
-      versions.insert(rp.last_model_version());
+    } else if (versions.insert(rp.last_model_version()).second) {
+      // The test swaps models on these lines, not after a sleep.
+      std::cout << "answered version " << rp.last_model_version() << std::endl;
     }
   }
   std::cout << json{{"calls", calls}, {"failed", failed}, {"versions", versions}}.dump() << std::endl;

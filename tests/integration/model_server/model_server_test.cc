@@ -166,14 +166,17 @@ TEST_F(ModelServerTest, HotSwapBetweenExactAndSparseLosesNoRequest) {
   auto server = Server(dir_ / "m1.pb", "ms-kinds");
   Process hammer(Peer({"hammer", "--input", (dir_ / "x.csv").string(), "--seconds", "5"}));
   ASSERT_TRUE(hammer.WaitFor("hammering", 30s));
+  int version = 1;
   for (const char* model : {"m1s.pb", "m1.pb"}) {
-    std::this_thread::sleep_for(500ms);
+    // Swapped under load: the hammer has answers of the model now serving.
+    ASSERT_TRUE(hammer.WaitFor("answered version " + std::to_string(version), 30s)) << version;
     Process reload(Peer({"reload", "--path", (dir_ / model).string()}));
     auto line = reload.ReadLine(30s);
     ASSERT_TRUE(line.has_value());
     EXPECT_EQ(json::parse(*line)["status"], 0) << model << ": " << *line;
+    ++version;
   }
-  auto line = hammer.ReadLine(60s);
+  auto line = hammer.WaitFor("\"calls\"", 60s);
   ASSERT_TRUE(line.has_value());
   auto j = json::parse(*line);
   EXPECT_EQ(j["failed"], 0) << *line;
@@ -212,7 +215,7 @@ TEST_F(ModelServerTest, HotSwapByRequestAndSighupLosesNoRequest) {
   auto server = Server(live, "ms-swap");
   Process hammer(Peer({"hammer", "--input", (dir_ / "x.csv").string(), "--seconds", "6"}));
   ASSERT_TRUE(hammer.WaitFor("hammering", 30s));
-  std::this_thread::sleep_for(500ms);
+  ASSERT_TRUE(hammer.WaitFor("answered version 1", 30s)) << "swapped under load";
   {
     Process reload(Peer({"reload", "--path", (dir_ / "m2.pb").string()}));
     auto line = reload.ReadLine(30s);
@@ -228,7 +231,7 @@ TEST_F(ModelServerTest, HotSwapByRequestAndSighupLosesNoRequest) {
   }
   // SIGHUP reloads the file the server was started with, now replaced by m1 again.
   server->Signal(SIGHUP);
-  auto line = hammer.ReadLine(60s);
+  auto line = hammer.WaitFor("\"calls\"", 60s);
   ASSERT_TRUE(line.has_value());
   auto j = json::parse(*line);
   EXPECT_EQ(j["failed"], 0) << *line;

@@ -346,13 +346,20 @@ TEST(RigIntegration, MocapBridgePublishesPosesFlagsAndSurvivesGarbage) {
   // Warm-up until the bridge's writer has matched our reader (a volatile
   // stream drops what is written before that).
   bool warm = false;
+  uint32_t last_warm = 0;
   for (uint32_t i = 1; i <= 200 && !warm; ++i) {
     send_frame(i, 0);
+    last_warm = i;
     warm = reader.WaitForData(20ms);
   }
   ASSERT_TRUE(warm);
-  std::this_thread::sleep_for(50ms);
-  reader.TakeValid(4096);
+  // Drain the warm-up: every frame up to the last one sent (in order).
+  bool drained = false;
+  for (const auto until = Clock::now() + 5s; !drained && Clock::now() < until;) {
+    reader.WaitForData(100ms);
+    for (auto& s : reader.TakeValid(4096)) drained |= s->frame_number == last_warm;
+  }
+  ASSERT_TRUE(drained) << "warm-up frame " << last_warm << " never arrived";
   expected.clear();
   for (uint32_t i = 201; i <= 500; ++i) {
     const int mode = (i % 50 >= 40 && i % 50 < 45) ? 1 : (i % 30 == 0 ? 2 : 0);
@@ -372,7 +379,7 @@ TEST(RigIntegration, MocapBridgePublishesPosesFlagsAndSurvivesGarbage) {
       sender.Send(g);
       ++garbage;
     }
-    std::this_thread::sleep_for(200us);
+    std::this_thread::sleep_for(200us);  // pacing, not synchronisation: a burst would overrun the socket buffer
   }
   std::vector<rockex_RockPose> got;
   const auto deadline = Clock::now() + 15s;
@@ -426,7 +433,16 @@ TEST(RigIntegration, MocapBridgePublishesPosesFlagsAndSurvivesGarbage) {
             << " us (200 frames)" << std::endl;
   RecordProperty("bridge_latency_median_us", std::to_string(latency_us[100]));
 
-  std::this_thread::sleep_for(500ms);  // one stats interval
+  // The bridge's interval report of the garbage (every 0.3 s) before it stops.
+  auto reported = [&] {
+    for (const auto& l : Lines(err)) {
+      if (l.find("malformed datagrams in the last") != std::string::npos) return true;
+    }
+    return false;
+  };
+  for (const auto until = Clock::now() + 10s; !reported() && Clock::now() < until;) {
+    std::this_thread::sleep_for(50ms);  // polls the log for the line, bounded
+  }
   bridge.Signal(SIGTERM);
   EXPECT_EQ(bridge.Wait(10s), 0);
   const auto log = Lines(err);
