@@ -22,7 +22,6 @@
 #include "model_client/remote_predictor.h"
 #include "optimizer/optimizer_core.h"
 #include "process.h"
-#include "process.h"
 
 namespace {
 using namespace rockex;
