@@ -162,7 +162,9 @@ void RigSession::EndEpisode(const EpisodeMark& mark, const std::string& outcome)
 }
 
 bool RigSession::Quiesce(uint32_t episode, std::string& why) {
-  EndEpisode(EpisodeMark{episode}, "aborted");
+  EpisodeMark end;
+  end.episode = episode;
+  EndEpisode(end, "aborted");
   const auto deadline = Clock::now() + 20s;
   // Only this call's BucketStates count: the arm's mode now, not before.
   state_.reset();

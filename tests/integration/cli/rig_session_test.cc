@@ -84,7 +84,11 @@ TEST_F(RigSessionTest, ResetsCommandsQuiescesAndEndsOnARealRig) {
   ASSERT_TRUE(rig.WaitForState(30s));
 
   // A reset, and the scene it made: BEGIN, bucket state and rock pose of it.
-  const auto rep = rig.Reset({7, "flat", "train_small", 42}, 120s);
+  ResetSpec spec;
+  spec.episode = 7;
+  spec.rock_id = "train_small";
+  spec.seed = 42;
+  const auto rep = rig.Reset(spec, 120s);
   ASSERT_TRUE(rep.ok()) << rep.error;
   EXPECT_EQ(rep.reply->status, rockex_SIM_RESET_OK) << rep.reply->error;
   ASSERT_TRUE(rig.AwaitScene(7, 30s));
