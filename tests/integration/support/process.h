@@ -21,8 +21,10 @@ std::string TestBinPath(const std::string& name);
 // id of kFirstTestDomain..kLastTestDomain by an exclusive lock (flock) on
 // /tmp/rockex-test-domain-<id>.lock, held until the process and every child
 // it started (they inherit the lock) have exited. Two test runs on one
-// machine, from any checkout, therefore never share a domain. Throws
-// std::runtime_error when every id is taken.
+// machine, from any checkout, therefore never share a domain. Processes
+// that do not take the lock (a demo, a long campaign by hand) can still sit
+// on an id: ROCKEX_TEST_DOMAINS="LO-HI" narrows the pool to avoid them.
+// Throws std::runtime_error when every id is taken or the variable is bad.
 int TestDomain();
 // The n-th domain private to this process (n = 0 is TestDomain()), for a
 // test that needs a second, separate DDS world.

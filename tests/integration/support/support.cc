@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <mutex>
 #include <stdexcept>
 
@@ -69,13 +70,20 @@ int TestDomain(int n) {
   static std::mutex mu;
   static std::vector<int> leased;
   std::lock_guard lock(mu);
-  const int pool = kLastTestDomain - kFirstTestDomain + 1;
+  int first = kFirstTestDomain, last = kLastTestDomain;
+  if (const char* range = std::getenv("ROCKEX_TEST_DOMAINS"); range != nullptr && *range != '\0') {
+    if (std::sscanf(range, "%d-%d", &first, &last) != 2 || first < kFirstTestDomain || last > kLastTestDomain ||
+        first > last) {
+      throw std::runtime_error(std::string("TestDomain: ROCKEX_TEST_DOMAINS must be LO-HI within 1-230, not ") + range);
+    }
+  }
+  const int pool = last - first + 1;
   // Start where the pid points, so parallel runs rarely try the same ids.
   int next = static_cast<int>(getpid() % pool);
   while (static_cast<int>(leased.size()) <= n) {
     bool found = false;
     for (int tried = 0; tried < pool && !found; ++tried, next = (next + 1) % pool) {
-      const int id = kFirstTestDomain + next;
+      const int id = first + next;
       if (std::find(leased.begin(), leased.end(), id) != leased.end()) continue;
       if (Lease(id)) {
         leased.push_back(id);
