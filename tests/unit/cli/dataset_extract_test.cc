@@ -19,7 +19,7 @@ namespace rockex::cli {
 namespace {
 
 namespace fs = std::filesystem;
-using test::EncodeCdr;
+using recorder::test::EncodeCdr;  // tests/unit/recorder/test_cdr.h, shared with the recorder's tests
 
 class SyntheticRecording {
  public:
