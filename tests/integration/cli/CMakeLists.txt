@@ -7,7 +7,7 @@ rockex_test(NAME cli_messages_test SOURCES cli_messages_test.cc
 add_dependencies(cli_messages_test rockex rockex-mocap_bridge)
 
 # cli::RigStack and cli::RigSession driving a real simulated rig (rig_sim
-# --small, arm_driver, mocap_bridge, recorder as processes). About 20 s.
+# --small, arm_driver, mocap_bridge, recorder as processes). A few seconds.
 if(TARGET rockex_cli_rig AND TARGET rockex_dds)
   rockex_test(NAME cli_rig_session_test SOURCES rig_session_test.cc
     DEPS rockex_cli_rig rockex_test_support LABELS integration TIMEOUT 300)

@@ -2,8 +2,8 @@
 // --small, arm_driver, mocap_bridge and a recorder as processes on a
 // private DDS domain. Connect, reset and the new scene, a command completed
 // and one refused, quiescing a moving arm, the episode's END as another
-// reader sees it, and the recorder's summary once the stack stops. About
-// 20 s (the small pit's soil is settled once, in the test's cache).
+// reader sees it, and the recorder's summary once the stack stops. A few
+// seconds (the small pit).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
