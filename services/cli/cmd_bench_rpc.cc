@@ -16,8 +16,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "cli/bench_stats.h"
+#include "util/percentile.h"
 #include "cli/command.h"
+#include "cli/self_path.h"
 #include "dds/rpc.h"
 #include "dds/waitset.h"
 #include "util/process.h"
@@ -38,7 +39,7 @@ struct BenchOptions {
   bool json = false;
 };
 
-using cli::Percentile;
+using util::Percentile;
 
 int Serve(const util::CommonOptions& common) {
   dds::Shutdown::Install();
@@ -92,7 +93,7 @@ std::pair<double, double> DdsPerf(int domain, double seconds) {
 
 int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
   if (o.serve) return Serve(common);
-  const std::string self = std::filesystem::canonical("/proc/self/exe").string();
+  const std::string self = cli::SelfPath().string();
   const int domain = common.domain;
   // ddsperf before and after our run, so a change in machine load between the
   // two measurements shows up in both (these machines are noisy).

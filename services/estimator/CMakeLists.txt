@@ -3,7 +3,7 @@
 # also run offline by `rockex estimate`), on the plain messages of common/rig
 # (their DDS converters: common/dds/rig_convert.h); rockex_estimator_offline
 # feeds it recorded CDR bytes (dds::DecodeCdr).
-rockex_library(NAME rockex_estimator_core SOURCES pose_selector.cc estimator_core.cc lambda_study.cc
+rockex_library(NAME rockex_estimator_core SOURCES pose_selector.cc estimator_core.cc
   DEPS rockex_ukf rockex_rig Eigen3::Eigen)
 target_include_directories(rockex_estimator_core PUBLIC ${CMAKE_SOURCE_DIR}/services)
 

@@ -13,12 +13,13 @@
 
 #include "dds/endpoint.h"
 #include "dds/types.h"
+#include "process.h"
 
 namespace rockex::dds {
 namespace {
 using namespace std::chrono_literals;
 
-int Domain() { return 141 + static_cast<int>(getpid() % 30); }
+int Domain() { return test::TestDomain(); }  // tests/integration/support: locked, never shared
 std::string Partition(const char* name) { return std::string("listener-test/") + name + "/" + std::to_string(getpid()); }
 
 struct Pair {

@@ -1,16 +1,13 @@
 // Fig. 6 statistics of the rock-length estimate.
-#include "estimator/lambda_study.h"
+#include "cli/lambda_study.h"
 
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
-#include "ukf/rock_state.h"
+namespace rockex::cli {
 
-namespace rockex::estimator {
-
-LambdaTrial TrialFromEstimates(const std::vector<rig::RockEstimate>& estimates, std::string rock_id,
-                               double true_length_m) {
+LambdaTrial TrialFromEstimates(const std::vector<rig::RockEstimate>& estimates, std::string rock_id, double true_length_m) {
   LambdaTrial t;
   t.rock_id = std::move(rock_id);
   t.true_length_m = true_length_m;
@@ -78,4 +75,4 @@ std::vector<LambdaStepStats> LambdaStatsPerStep(const std::vector<LambdaTrial>& 
   return out;
 }
 
-}  // namespace rockex::estimator
+}  // namespace rockex::cli

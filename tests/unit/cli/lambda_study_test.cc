@@ -1,15 +1,13 @@
 // Tests for the Fig. 6 statistics: trials from estimate streams (prior at
 // step 0, skipped, repeated and stale steps) and per-step mean / sample sd.
-#include "estimator/lambda_study.h"
+#include "cli/lambda_study.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <stdexcept>
 
-#include "ukf/rock_state.h"
-
-namespace rockex::estimator {
+namespace rockex::cli {
 namespace {
 
 rig::RockEstimate Make(uint64_t step, double length_m, double variance, double nis, bool updated = true, bool stale = false) {
@@ -69,4 +67,4 @@ TEST(LambdaStatsPerStep, MeanAndSampleSdAcrossTrialsOfUnequalLength) {
 }
 
 }  // namespace
-}  // namespace rockex::estimator
+}  // namespace rockex::cli

@@ -11,7 +11,7 @@
 
 #include "rig/messages.h"
 
-namespace rockex::estimator {
+namespace rockex::cli {
 
 // One trial: the estimates of one episode, indexed by step (0 = the prior).
 struct LambdaTrial {
@@ -41,4 +41,4 @@ struct LambdaStepStats {
 // Throws std::invalid_argument when a trial's vectors differ in length.
 std::vector<LambdaStepStats> LambdaStatsPerStep(const std::vector<LambdaTrial>& trials);
 
-}  // namespace rockex::estimator
+}  // namespace rockex::cli
