@@ -5,6 +5,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "ukf/rock_state.h"
+
 namespace rockex::cli {
 
 LambdaTrial TrialFromEstimates(const std::vector<rig::RockEstimate>& estimates, std::string rock_id, double true_length_m) {

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ukf/rock_state.h"
+
 namespace rockex::cli {
 namespace {
 
