@@ -1,6 +1,7 @@
 // Dataset CSV reading and writing (see dataset.h).
 #include "rig/dataset.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <cmath>
@@ -230,6 +231,19 @@ std::string FormatDataset(const Dataset& dataset) {
     s += '\n';
   }
   return s;
+}
+
+Dataset FirstRows(const Dataset& dataset, Eigen::Index n) {
+  if (n < 0) throw std::invalid_argument("FirstRows: n must be >= 0, not " + std::to_string(n));
+  n = std::min(n, dataset.size());
+  Dataset d;
+  d.inputs = dataset.inputs.topRows(n);
+  d.outputs = dataset.outputs.topRows(n);
+  if (dataset.has_episodes()) {
+    d.episode.assign(dataset.episode.begin(), dataset.episode.begin() + n);
+    d.rock_id.assign(dataset.rock_id.begin(), dataset.rock_id.begin() + n);
+  }
+  return d;
 }
 
 void WriteDataset(const Dataset& dataset, const std::string& path) {

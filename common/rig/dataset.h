@@ -59,6 +59,12 @@ void WriteDataset(const Dataset& dataset, const std::string& path);
 Eigen::MatrixXd ParseInputs(std::string_view text, const std::string& source = "inputs", Eigen::Index min_rows = 1);
 Eigen::MatrixXd ReadInputs(const std::string& path, Eigen::Index min_rows = 1);
 
+// The first `n` rows of `dataset` (all of it when n >= its size), episode and
+// rock_id columns included; content_hash empty (it is no file's bytes).
+// Throws std::invalid_argument when n < 0. `rockex learn` uses it to train
+// random-collection models of the same sizes as its learned ones.
+Dataset FirstRows(const Dataset& dataset, Eigen::Index n);
+
 // The header line (no newline) of a full dataset, and of an input file.
 std::string DatasetHeader(bool with_episode_columns);
 std::string InputsHeader();

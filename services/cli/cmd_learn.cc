@@ -10,10 +10,16 @@
 //      --stage engage`) join the training set, the model is refit
 //      (`rockex train`: hyperparameters re-optimised) and hot-swapped into the
 //      running model server; no rig service is restarted.
-// After the last round the final model is evaluated too. Writes
-// learning.csv (round, rows, rate, Wilson interval per evaluation condition)
-// and learning_curve.png; every round's campaigns, dataset and model under
-// round-<r>/.
+// After the last round the final model is evaluated too.
+// With --random-data BIG (a random collection larger than the last round's
+// model), every evaluation point of a learned model with n rows gets its
+// baseline in the same run: a model trained on the first n rows of BIG (same
+// train flags), hot-swapped in, evaluated on the same seed and conditions,
+// then the learned model is swapped back. So the two curves differ only in
+// where the rows came from, not in how many (issue 16 §2).
+// Writes learning.csv (round, source learned|random, rows, rate, Wilson
+// interval per evaluation condition) and learning_curve.png; every round's
+// campaigns, dataset and model under round-<r>/.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -47,6 +53,8 @@ struct LearnOptions {
   uint64_t learn_seed = 5100;        // round r learns on seeds learn_seed + 100 r + condition index
   uint64_t seed = 31337;             // evaluation seed (as `reproduce table2`)
   int train_restarts = 1;
+  std::vector<std::string> train_args;  // extra `rockex train` flags for every refit (e.g. --mean kinematic)
+  std::string random_data;              // the random-collection baseline at the same sizes (optional)
   cli::CampaignConfig run;
 };
 
@@ -94,11 +102,22 @@ int RunLearn(LearnOptions o, const util::CommonOptions& common) {
   }
   const fs::path out(o.out);
   fs::create_directories(out);
-  rig::Dataset data;
+  rig::Dataset data, random;
   long model_rows = 0;
   try {
     data = rig::ReadDataset(o.data);
     model_rows = static_cast<long>(gp::LoadModelFile(o.model).model->training_size());
+    if (!o.random_data.empty()) {
+      random = rig::ReadDataset(o.random_data);
+      // The two curves share their first point only if BIG starts with --data.
+      const Eigen::Index n = std::min(random.size(), data.size());
+      if (random.size() < data.size() || random.inputs.topRows(n) != data.inputs.topRows(n)) {
+        std::fprintf(stderr,
+                     "rockex learn: warning: %s does not begin with the rows of %s: the random curve does not "
+                     "start from the starting model\n",
+                     o.random_data.c_str(), o.data.c_str());
+      }
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "rockex learn: error: %s\n", e.what());
     return 1;
@@ -115,24 +134,66 @@ int RunLearn(LearnOptions o, const util::CommonOptions& common) {
     return 1;
   }
   std::ofstream curve(out / "learning.csv");
-  curve << "round,model,model_rows,model_version,condition,trials,successes,success_rate,wilson_low,wilson_high,"
-           "engage_rows_added\n";
+  curve << "round,source,model,model_rows,model_version,condition,trials,successes,success_rate,wilson_low,"
+           "wilson_high,engage_rows_added\n";
   std::string model = fs::absolute(o.model).string();
   uint32_t version = 1;
-  auto evaluate = [&](int round, const fs::path& dir, long added) -> bool {
+  auto train = [&](const fs::path& data_csv, const fs::path& model_out, const fs::path& log) -> bool {
+    std::vector<std::string> args{"train", "--data", data_csv.string(), "--out", model_out.string(), "--restarts",
+                                  std::to_string(o.train_restarts)};
+    args.insert(args.end(), o.train_args.begin(), o.train_args.end());
+    if (cli::RunSelf(args, nullptr, "  ", log) == 0) return true;
+    std::fprintf(stderr, "rockex learn: error: training failed (see %s)\n", log.c_str());
+    return false;
+  };
+  // Evaluates the model the server holds now (`path`, `rows` rows) on every
+  // evaluation condition; one learning.csv line per condition.
+  auto evaluate_served = [&](int round, const char* source, const std::string& path, long rows, const fs::path& dir,
+                             long added) -> bool {
     for (const auto c : eval) {
-      std::printf("== round %d: evaluating the %ld-row model on %s (%d trials, seed %llu)\n", round, model_rows,
+      std::printf("== round %d: evaluating the %ld-row %s model on %s (%d trials, seed %llu)\n", round, rows, source,
                   campaign::ToString(c).c_str(), o.eval_trials, static_cast<unsigned long long>(o.seed));
       std::fflush(stdout);
       const auto s = runner->Run(c, o.eval_trials, o.seed, dir / ("eval-" + campaign::ToString(c)));
       if (s.exit_code != 0 || s.ran == 0) return false;
       const auto ci = campaign::Wilson95(s.successes, s.ran);
-      curve << round << "," << model << "," << model_rows << "," << version << "," << campaign::ToString(c) << ","
-            << s.ran << "," << s.successes << "," << static_cast<double>(s.successes) / s.ran << "," << ci.low << ","
-            << ci.high << "," << added << "\n";
+      curve << round << "," << source << "," << path << "," << rows << "," << version << ","
+            << campaign::ToString(c) << "," << s.ran << "," << s.successes << ","
+            << static_cast<double>(s.successes) / s.ran << "," << ci.low << "," << ci.high << "," << added << "\n";
       curve.flush();
       std::printf("   %s: %d/%d = %.2f [%.2f, %.2f]\n", campaign::ToString(c).c_str(), s.successes, s.ran,
                   static_cast<double>(s.successes) / s.ran, ci.low, ci.high);
+    }
+    return true;
+  };
+  // The learned model's point, then (with --random-data, after round 0,
+  // whose model is the random one) the random-collection model of the same
+  // size, served in between and swapped back.
+  auto evaluate = [&](int round, const fs::path& dir, long added) -> bool {
+    if (!evaluate_served(round, "learned", model, model_rows, dir, added)) return false;
+    if (random.size() == 0 || round == 0) return true;
+    const fs::path rnd = dir / "random";
+    fs::create_directories(rnd);
+    const rig::Dataset head = rig::FirstRows(random, model_rows);
+    if (head.size() < model_rows) {
+      std::fprintf(stderr, "rockex learn: warning: %s has only %ld rows: its baseline is smaller than the %ld-row model\n",
+                   o.random_data.c_str(), static_cast<long>(head.size()), model_rows);
+    }
+    rig::WriteDataset(head, (rnd / "dataset.csv").string());
+    const std::string rmodel = fs::absolute(rnd / "model.pb").string();
+    std::printf("== round %d: training the random-collection baseline on the first %ld rows of %s\n", round,
+                static_cast<long>(head.size()), o.random_data.c_str());
+    std::fflush(stdout);
+    if (!train(rnd / "dataset.csv", rmodel, rnd / "train.log")) return false;
+    std::string why;
+    if (!runner->SwapModel(rmodel, version, why)) {
+      std::fprintf(stderr, "rockex learn: error: hot swap: %s\n", why.c_str());
+      return false;
+    }
+    if (!evaluate_served(round, "random", rmodel, static_cast<long>(head.size()), rnd, 0)) return false;
+    if (!runner->SwapModel(model, version, why)) {
+      std::fprintf(stderr, "rockex learn: error: hot swap back to %s: %s\n", model.c_str(), why.c_str());
+      return false;
     }
     return true;
   };
@@ -183,12 +244,7 @@ int RunLearn(LearnOptions o, const util::CommonOptions& common) {
     std::printf("== round %d/%d: training on %ld rows (%ld new ENGAGE rows)\n", r, o.rounds,
                 static_cast<long>(data.size()), added_last);
     std::fflush(stdout);
-    if (cli::RunSelf({"train", "--data", (rdir / "dataset.csv").string(), "--out", next, "--restarts",
-                   std::to_string(o.train_restarts)},
-                  nullptr, "  ", rdir / "train.log") != 0) {
-      std::fprintf(stderr, "rockex learn: error: training failed (see %s)\n", (rdir / "train.log").c_str());
-      return 1;
-    }
+    if (!train(rdir / "dataset.csv", next, rdir / "train.log")) return 1;
     std::string why;
     if (!runner->SwapModel(next, version, why)) {
       std::fprintf(stderr, "rockex learn: error: hot swap: %s\n", why.c_str());
@@ -235,6 +291,11 @@ const cli::Registrar kLearn{
       app.add_option("--seed", o->seed, "evaluation seed (never a learning or tuning seed)")->capture_default_str();
       app.add_option("--train-restarts", o->train_restarts, "optimiser restarts per output per refit")
           ->capture_default_str();
+      app.add_option("--train-arg", o->train_args, "extra rockex train flag for every refit (repeat; --train-arg=--mean "
+                                                   "--train-arg=kinematic)");
+      app.add_option("--random-data", o->random_data,
+                     "a larger random collection: each learned model's baseline is trained on its first rows, as many "
+                     "as the learned model has, and evaluated in the same run");
       app.add_option("--parallel", o->run.parallel, "rigs at once (one model server)")
           ->check(CLI::Range(1, 16))
           ->capture_default_str();

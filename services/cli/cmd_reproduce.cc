@@ -30,36 +30,39 @@ namespace fs = std::filesystem;
 
 // A row of the table: a controller and the campaign flags that make it, and
 // when train_args is not empty its own model: trained with those extra
-// `rockex train` flags on the same dataset as the table's model.
+// `rockex train` flags on the same dataset as the table's model; or, with
+// model_path, a model given as a file (one `rockex learn` made, say: then the
+// row is not trained on the table's data alone, and the table says so).
 struct Variant {
   std::string name;
   std::string controller;           // rockex campaign --controller
   std::vector<std::string> args;    // more rockex campaign flags
   std::string description;
   std::vector<std::string> train_args;
+  std::string model_path;
 };
 
 // The variants known by name. "paper" is the paper's method and is always
 // a row, so every other row is measured against it.
 const std::vector<Variant>& KnownVariants() {
   static const std::vector<Variant> v{
-      {"paper", "gp", {}, "the paper's controller: argmin J (eq. 20-22) each step, one step ahead, random data", {}},
-      {"scripted", "scripted", {}, "the scripted push (the Fig. 1 heuristic): straight ahead, then the scoop", {}},
+      {"paper", "gp", {}, "the paper's controller: argmin J (eq. 20-22) each step, one step ahead, random data", {}, {}},
+      {"scripted", "scripted", {}, "the scripted push (the Fig. 1 heuristic): straight ahead, then the scoop", {}, {}},
       {"dl-min", "gp", {"--optimizer-arg=--dl-min=0.005"},
-       "the paper's controller, the bucket always advancing (dL_b >= 5 mm)", {}},
-      {"horizon2", "gp", {"--optimizer-arg=--horizon=2"}, "look-ahead over 2 steps, the first move applied", {}},
-      {"horizon3", "gp", {"--optimizer-arg=--horizon=3"}, "look-ahead over 3 steps, the first move applied", {}},
+       "the paper's controller, the bucket always advancing (dL_b >= 5 mm)", {}, {}},
+      {"horizon2", "gp", {"--optimizer-arg=--horizon=2"}, "look-ahead over 2 steps, the first move applied", {}, {}},
+      {"horizon3", "gp", {"--optimizer-arg=--horizon=3"}, "look-ahead over 3 steps, the first move applied", {}, {}},
       {"kinematic", "gp", {},
        "the paper's controller on a model with the bucket-kinematic prior mean (the GPs learn the rock's motion "
        "relative to 'the rock stays put'; same data, trained with --mean bucket_kinematic)",
-       {"--mean", "bucket_kinematic"}},
+       {"--mean", "bucket_kinematic"}, {}},
       {"kinematic-h2", "gp", {"--optimizer-arg=--horizon=2"},
-       "kinematic, with the look-ahead over 2 steps", {"--mean", "bucket_kinematic"}},
+       "kinematic, with the look-ahead over 2 steps", {"--mean", "bucket_kinematic"}, {}},
       {"zw4", "gp", {"--optimizer-arg=--z-weight=4"},
        "the paper's controller with z_rb weighted 4x in J and in the capture test (a rock above or below the "
-       "capture point is farther than one ahead of it)", {}},
+       "capture point is farther than one ahead of it)", {}, {}},
       {"kinematic-zw4", "gp", {"--optimizer-arg=--z-weight=4"}, "kinematic and zw4 together",
-       {"--mean", "bucket_kinematic"}},
+       {"--mean", "bucket_kinematic"}, {}},
   };
   return v;
 }
@@ -100,7 +103,7 @@ std::vector<Variant> SelectVariants(const ReproduceOptions& o) {
   for (const auto& def : o.custom_variants) {
     const auto eq = def.find('=');
     if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--variant '" + def + "': NAME=CONTROLLER[,FLAG...]");
-    Variant v{def.substr(0, eq), "", {}, "custom: " + def.substr(eq + 1), {}};
+    Variant v{def.substr(0, eq), "", {}, "custom: " + def.substr(eq + 1), {}, {}};
     std::stringstream ss(def.substr(eq + 1));
     std::string item;
     std::getline(ss, v.controller, ',');
@@ -110,9 +113,15 @@ std::vector<Variant> SelectVariants(const ReproduceOptions& o) {
     while (std::getline(ss, item, ',')) {
       if (item.rfind("train:", 0) == 0) {
         v.train_args.push_back(item.substr(6));
+      } else if (item.rfind("model:", 0) == 0) {
+        v.model_path = item.substr(6);
+        if (v.model_path.empty()) throw std::invalid_argument("--variant '" + def + "': model: needs a file");
       } else {
         v.args.push_back(item);
       }
+    }
+    if (!v.model_path.empty() && !v.train_args.empty()) {
+      throw std::invalid_argument("--variant '" + def + "': give model: or train: flags, not both");
     }
     all[v.name] = v;
   }
@@ -213,6 +222,17 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
   for (const auto& v : variants) {
     variant_model[v.name] = model;
     variant_model_hash[v.name] = loaded.file_hash;
+    if (!v.model_path.empty()) {
+      try {
+        variant_model_hash[v.name] = gp::LoadModelFile(v.model_path).file_hash;
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "rockex reproduce: error: %s's model %s: %s\n", v.name.c_str(), v.model_path.c_str(),
+                     e.what());
+        return 1;
+      }
+      variant_model[v.name] = fs::absolute(v.model_path).string();
+      continue;
+    }
     if (v.train_args.empty()) continue;
     if (dataset_csv.empty()) {
       std::fprintf(stderr, "rockex reproduce: error: variant %s trains its own model: give --data (the dataset of --model)\n",
@@ -354,6 +374,10 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
   for (const auto& v : variants) {
     md << "- **" << v.name << "**: " << v.description;
     if (!v.train_args.empty()) md << " (its own model " << variant_model_hash[v.name] << ")";
+    if (!v.model_path.empty()) {
+      md << " (the given model " << variant_model[v.name] << ", " << variant_model_hash[v.name]
+         << ": not trained on this table's data alone)";
+    }
     md << "\n";
   }
   md << "\nFailures per cell (reason: trials):\n\n";
@@ -407,7 +431,8 @@ const cli::Registrar kReproduce{
       app.add_option("--variant", o->custom_variants,
                      "define a row: NAME=CONTROLLER[,campaign flag...][,train:train flag...] (repeat), e.g. "
                      "look=gp,--optimizer-arg=--horizon=2; a train: flag gives the row its own model, trained on "
-                     "the same dataset with that rockex train flag (kin=gp,train:--mean=bucket_kinematic)");
+                     "the same dataset with that rockex train flag (kin=gp,train:--mean=bucket_kinematic); model:FILE gives it a model "
+                     "file instead (learned=gp,model:learn/final.pb)");
       app.add_option("--conditions", o->conditions, "conditions (rows of the table)")->delimiter(',')->capture_default_str();
       app.add_flag("--small", o->small_pit, "the small fast pit (tests, quick checks)");
       app.add_option("--campaign-arg", o->campaign_args, "extra rockex campaign flag for every cell (repeat)");

@@ -3,10 +3,15 @@
 // rigs, their ENGAGE steps added, a refit, a hot swap into the running model
 // server. The next trials' estimates must come from the new model (version
 // 2, more rows), the model must have grown by exactly the rows the round's
-// extraction kept, and no rig service may have been restarted.
+// extraction kept, and no rig service may have been restarted. The random
+// collection is one episode longer than the first model's data: the
+// random-collection baseline of the final point is trained on its first rows,
+// as many as the learned model has (or all of them), served in between and
+// swapped back.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -56,14 +61,29 @@ TEST(Learn, ARoundAddsItsEngageStepsAndTheNextTrialsUseTheSwappedModel) {
     return argv;
   };
   int rc = -1;
-  auto out = test::RunCommand(rockex({"collect", "--spawn-rig", "--sim-small", "--episodes", "2", "--steps", "10",
+  auto out = test::RunCommand(rockex({"collect", "--spawn-rig", "--sim-small", "--episodes", "3", "--steps", "10",
                                       "--seed", "33", "--out", (dir / "rec").string()}),
                               600s, rc);
   ASSERT_EQ(rc, 0) << test::JoinLines(out);
   out = test::RunCommand({test::BinPath("rockex"), "dataset", "--in", (dir / "rec").string(), "--out",
-                          (dir / "d0.csv").string()},
+                          (dir / "random.csv").string()},
                          120s, rc);
   ASSERT_EQ(rc, 0) << test::JoinLines(out);
+  // d0: the rows of the first two episodes (the file is in episode order).
+  {
+    std::ifstream in(dir / "random.csv");
+    std::ofstream d0(dir / "d0.csv");
+    std::string line;
+    std::getline(in, line);
+    const auto head = test::SplitCsvLine(line);
+    const auto ep = std::find(head.begin(), head.end(), "episode") - head.begin();
+    ASSERT_LT(static_cast<std::size_t>(ep), head.size()) << line;
+    d0 << line << "\n";
+    while (std::getline(in, line)) {
+      if (!line.empty() && std::stol(test::SplitCsvLine(line).at(ep)) <= 2) d0 << line << "\n";
+    }
+  }
+  const long rows_random = static_cast<long>(Rows(dir / "random.csv").size());
   out = test::RunCommand({test::BinPath("rockex"), "train", "--data", (dir / "d0.csv").string(), "--out",
                           (dir / "m0.pb").string(), "--restarts", "1"},
                          300s, rc);
@@ -75,14 +95,18 @@ TEST(Learn, ARoundAddsItsEngageStepsAndTheNextTrialsUseTheSwappedModel) {
                                  (dir / "m0.pb").string(), "--rounds", "1", "--trials-per-round", "2",
                                  "--eval-trials", "1", "--learn-conditions", "train-rocks-flat",
                                  "--eval-conditions", "train-rocks-flat", "--parallel", "2", "--learn-seed", "700",
-                                 "--seed", "701", "--out", (dir / "learn").string()}),
+                                 "--seed", "701", "--random-data", (dir / "random.csv").string(), "--out",
+                                 (dir / "learn").string()}),
                          900s, rc);
   const std::string log = test::JoinLines(out);
   ASSERT_EQ(rc, 0) << log;
 
+  ASSERT_GT(rows_random, rows0) << "the third episode adds rows";
   const auto curve = Rows(dir / "learn" / "learning.csv");
-  ASSERT_EQ(curve.size(), 2u) << log;
+  ASSERT_EQ(curve.size(), 3u) << log;
   EXPECT_EQ(curve[0].at("round"), "0");
+  EXPECT_EQ(curve[0].at("source"), "learned");
+  EXPECT_EQ(curve[1].at("source"), "learned");
   EXPECT_EQ(std::stol(curve[0].at("model_rows")), rows0);
   EXPECT_EQ(curve[0].at("model_version"), "1");
   const long added = std::stol(curve[1].at("engage_rows_added"));
@@ -91,6 +115,17 @@ TEST(Learn, ARoundAddsItsEngageStepsAndTheNextTrialsUseTheSwappedModel) {
   EXPECT_EQ(std::stol(curve[1].at("model_rows")), rows0 + added);
   EXPECT_EQ(static_cast<long>(Rows(dir / "learn" / "round-1" / "dataset.csv").size()), rows0 + added);
   EXPECT_EQ(curve[1].at("model_version"), "2");
+  // The random-collection baseline of the final point: as many rows as the
+  // learned model (or all the random rows), its own model, version 3.
+  EXPECT_EQ(curve[2].at("round"), "1");
+  EXPECT_EQ(curve[2].at("source"), "random");
+  EXPECT_EQ(std::stol(curve[2].at("model_rows")), std::min(rows0 + added, rows_random));
+  EXPECT_EQ(curve[2].at("model_version"), "3");
+  EXPECT_EQ(static_cast<long>(Rows(dir / "learn" / "final" / "random" / "dataset.csv").size()),
+            std::min(rows0 + added, rows_random));
+  for (const auto& row : Rows(dir / "learn" / "final" / "random" / "eval-train-rocks-flat" / "trials.csv")) {
+    EXPECT_EQ(row.at("model_version"), "3");
+  }
 
   // The evaluation before the swap ran on version 1, the one after on 2.
   for (const auto& row : Rows(dir / "learn" / "round-1" / "eval-train-rocks-flat" / "trials.csv")) {

@@ -136,5 +136,25 @@ TEST(DatasetTest, InputFiles) {
   EXPECT_THROW(ParseInputs(InputsHeader() + "\n1,2,3,4,5,6,7\n"), DatasetError);
 }
 
+TEST(DatasetTest, FirstRowsKeepsTheHeadWithItsEpisodes) {
+  const std::string ep = kHeader + ",episode,rock_id\n";
+  std::string text = ep;
+  for (int i = 0; i < 5; ++i) text += kRow + "," + std::to_string(i / 2 + 1) + ",rock" + std::to_string(i) + "\n";
+  const Dataset d = ParseDataset(text);
+  const Dataset head = FirstRows(d, 3);
+  ASSERT_EQ(head.size(), 3);
+  EXPECT_EQ(head.inputs, d.inputs.topRows(3));
+  EXPECT_EQ(head.outputs, d.outputs.topRows(3));
+  EXPECT_EQ(head.episode, (std::vector<std::int64_t>{1, 1, 2}));
+  EXPECT_EQ(head.rock_id, (std::vector<std::string>{"rock0", "rock1", "rock2"}));
+  EXPECT_TRUE(head.content_hash.empty());
+  EXPECT_EQ(FirstRows(d, 99).size(), 5);
+  EXPECT_EQ(FirstRows(d, 0).size(), 0);
+  EXPECT_THROW(FirstRows(d, -1), std::invalid_argument);
+  // Without episode columns the head has none either.
+  const Dataset plain = ParseDataset(kHeader + "\n" + kRow + "\n" + kRow + "\n");
+  EXPECT_FALSE(FirstRows(plain, 1).has_episodes());
+}
+
 }  // namespace
 }  // namespace rockex::rig
