@@ -1,6 +1,7 @@
 // Fig. 3 capture stage machine.
 #include "control/stage_machine.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -28,6 +29,10 @@ StageMachine::StageMachine(StageMachineConfig config, std::unique_ptr<EngagePoli
   }
   if (config_.max_steps < 1 || config_.max_lost_steps < 0 || config_.max_stale_steps < 0) {
     throw std::invalid_argument("StageMachine: invalid step limits");
+  }
+  if (!(config_.scoop_align_z_gain >= 0.0) || !std::isfinite(config_.scoop_align_z_gain) ||
+      !(config_.scoop_align_z_max_m >= 0.0) || !std::isfinite(config_.scoop_align_z_max_m)) {
+    throw std::invalid_argument("StageMachine: scoop_align_z gain and max must be finite and >= 0");
   }
   if (config_.scoop_moves.empty()) throw std::invalid_argument("StageMachine: empty scoop sequence");
   for (const BucketMove& m : config_.scoop_moves) {
@@ -142,6 +147,10 @@ Decision StageMachine::Next(const ControllerInputs& in) {
   BucketMove move = config_.scoop_moves[scoop_index_];
   if (scoop_index_ == 0 && config_.scoop_from_approach_attitude) {
     move.dtheta_rad += config_.approach.theta_b_rad - in.bucket.theta_rad;
+  }
+  if (scoop_index_ == 0 && config_.scoop_align_z_gain > 0.0 && in.has_estimate && !in.estimate_stale) {
+    const double m = config_.scoop_align_z_max_m;
+    move.dz_m += std::clamp(config_.scoop_align_z_gain * in.estimate(ukf::kZrb), -m, m);
   }
   ++scoop_index_;
   return Make(Stage::kScoop, move, "scoop move " + std::to_string(scoop_index_), r_r);

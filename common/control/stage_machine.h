@@ -46,6 +46,15 @@ struct StageMachineConfig {
   // the scoop's start, from the bucket state), so every scoop ends at the
   // same absolute attitude.
   bool scoop_from_approach_attitude = true;
+  // The capture test looks at the distance r_R only, so a scoop can start
+  // with the rock well above or below the capture point (on disturbed soil
+  // 5.5-8.6 cm above, in failed trials), and the curl then passes under it or
+  // into it. With a gain g > 0 the first scoop move also moves the bucket by
+  // dz = g * z_rb of the estimate the scoop started from (z_rb = rock minus
+  // capture point), clamped to +-scoop_align_z_max_m: the curl starts at the
+  // rock's height. 0 (the default, the paper's scoop): no change.
+  double scoop_align_z_gain = 0.0;
+  double scoop_align_z_max_m = 0.08;
   int max_steps = 80;        // all stages together, before FAILED
   int max_lost_steps = 5;    // consecutive steps on a predict-only estimate
   int max_stale_steps = 3;   // consecutive STOPs for stale inputs / failed optimisation

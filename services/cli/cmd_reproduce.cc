@@ -63,6 +63,9 @@ const std::vector<Variant>& KnownVariants() {
        "capture point is farther than one ahead of it)", {}, {}},
       {"kinematic-zw4", "gp", {"--optimizer-arg=--z-weight=4"}, "kinematic and zw4 together",
        {"--mean", "bucket_kinematic"}, {}},
+      {"align-z", "gp", {"--optimizer-arg=--scoop-align-z=1"},
+       "the paper's controller, the scoop's first move also bringing the capture point to the rock's estimated "
+       "height (the capture test looks at r_R only)", {}, {}},
   };
   return v;
 }

@@ -256,6 +256,14 @@ int main(int argc, char** argv) {
   app.add_flag("!--scoop-as-written", o.stages.scoop_from_approach_attitude,
                "send the scoop's relative moves as written (default: the first also turns the bucket back to the "
                "approach angle, so the scoop ends at the same attitude whatever ENGAGE left)");
+  app.add_option("--scoop-align-z", o.stages.scoop_align_z_gain,
+                 "gain g: the scoop's first move also moves the bucket by g * z_rb (clamped to --scoop-align-z-max), "
+                 "so the curl starts at the rock's height; 0: the paper's scoop")
+      ->check(util::NonNegative())
+      ->capture_default_str();
+  app.add_option("--scoop-align-z-max", o.stages.scoop_align_z_max_m, "bound of the --scoop-align-z move (m)")
+      ->check(util::NonNegative())
+      ->capture_default_str();
   app.add_option("--max-estimate-age-s", o.core.max_estimate_age_s, "older estimates (rig clock) are stale")
       ->check(util::Positive())
       ->capture_default_str();

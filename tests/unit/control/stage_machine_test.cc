@@ -234,6 +234,35 @@ TEST_F(StageMachineTest, ScoopStartsFromTheApproachAttitude) {
   }
 }
 
+// With scoop_align_z_gain g the first scoop move also moves the bucket by
+// g * z_rb of the capture-time estimate (clamped), so the curl starts at the
+// rock's height; the other moves and the default (g = 0) are unchanged.
+TEST_F(StageMachineTest, ScoopAlignsTheCapturePointWithTheRockHeight) {
+  config_.approach.offset_x_m = 0.02;
+  config_.approach.tolerance_m = 0.1;
+  config_.scoop_align_z_max_m = 0.05;
+  struct Case {
+    double gain, z_rb, expected_extra_dz;
+  };
+  for (const Case c : {Case{0.0, 0.03, 0.0}, Case{1.0, 0.03, 0.03}, Case{0.5, -0.04, -0.02}, Case{1.0, 0.09, 0.05},
+                       Case{1.0, -0.09, -0.05}}) {
+    config_.scoop_align_z_gain = c.gain;
+    ModelEngageConfig engage;
+    engage.capture_radius_m = 0.12;  // every case is inside r_S at once
+    auto sm = MakeModelController(optimizer_, config_, engage);
+    sm->Next(Inputs(0.25, 0.0));
+    Decision d = sm->Next(Inputs(0.02, c.z_rb));  // reached, inside r_S: the scoop's first move
+    ASSERT_EQ(d.stage, Stage::kScoop) << d.reason;
+    EXPECT_NEAR(d.command.dz_m, config_.scoop_moves[0].dz_m + c.expected_extra_dz, 1e-12) << c.gain << " " << c.z_rb;
+    EXPECT_NEAR(d.command.dx_m, config_.scoop_moves[0].dx_m, 0.0);
+    d = sm->Next(Inputs(0.02, c.z_rb));
+    ASSERT_EQ(d.stage, Stage::kScoop);
+    EXPECT_NEAR(d.command.dz_m, config_.scoop_moves[1].dz_m, 0.0);
+  }
+  config_.scoop_align_z_gain = -1.0;
+  EXPECT_THROW(Make(), std::invalid_argument);
+}
+
 // A bucket state with a NaN pose is never acted on.
 TEST_F(StageMachineTest, NonFiniteBucketStateStops) {
   auto sm = Make();
