@@ -4,12 +4,12 @@
 // (e.g. a UR over RTDE) would be a third one.
 //
 // The lock-step protocol (what rig_sim implements on ArmSetpoint/ArmFeedback):
-//  - Setpoint seq k >= 1, dt_s = the servo period (fixed, e.g. 0.008 s): move
+//  - ArmSetpoint seq k >= 1, dt_s = the servo period (fixed, e.g. 0.008 s): move
 //    the bucket to (x, z, theta) over dt_s (velocity = the constant velocity
 //    that gets there from setpoint k-1), advance physics by dt_s, then answer
 //    ONE ArmFeedback with seq = k, the rig clock after the step, the measured
 //    pose, and fault/reason. The driver sends k+1 only after feedback k.
-//  - Setpoint seq 0, dt_s = 0 (pose fields 0): a pose query. Do not move, do
+//  - ArmSetpoint seq 0, dt_s = 0 (pose fields 0): a pose query. Do not move, do
 //    not advance physics; answer ArmFeedback seq 0 with the current pose and
 //    clock. The driver sends it at start-up until answered.
 //  - Unsolicited ArmFeedback seq 0: "the bucket is here now" (after a sim
@@ -40,9 +40,9 @@ class ArmBackend {
   // The arm advances only on setpoints (simulation): see above.
   virtual bool lock_step() const = 0;
   // Sends one setpoint (or a pose query: seq 0, dt_s 0). Does not block long.
-  virtual void Send(const Setpoint& setpoint) = 0;
+  virtual void Send(const ArmSetpoint& setpoint) = 0;
   // Feedback received so far, waiting up to `timeout` for the first one.
-  virtual std::vector<Feedback> Receive(std::chrono::nanoseconds timeout) = 0;
+  virtual std::vector<ArmFeedback> Receive(std::chrono::nanoseconds timeout) = 0;
   // Something is listening to our setpoints (DDS matched; always for in-process).
   virtual bool connected() const = 0;
 };

@@ -159,8 +159,8 @@ bool ArmDriverCore::WantsSetpoint() const {
   return busy() && traj_.Active() && (!awaiting_ || feedback_stale_);
 }
 
-Setpoint ArmDriverCore::NextSetpoint() {
-  Setpoint sp = traj_.Next();
+ArmSetpoint ArmDriverCore::NextSetpoint() {
+  ArmSetpoint sp = traj_.Next();
   sp.seq = next_seq_++;
   sp.last = !traj_.Active();
   outstanding_ = sp;
@@ -174,7 +174,7 @@ Setpoint ArmDriverCore::NextSetpoint() {
   return sp;
 }
 
-void ArmDriverCore::OnFeedback(const Feedback& fb) {
+void ArmDriverCore::OnFeedback(const ArmFeedback& fb) {
   if (fb.seq == 0) {
     if (busy()) {
       BeginStop("backend reported a pose reset while moving", true);

@@ -85,7 +85,7 @@ class ArmDriverCore {
   // A setpoint should be sent now.
   bool WantsSetpoint() const;
   // The next setpoint (seq assigned here, from 1). Precondition: WantsSetpoint().
-  Setpoint NextSetpoint();
+  ArmSetpoint NextSetpoint();
   // Waiting for feedback on the last setpoint.
   bool awaiting_feedback() const { return awaiting_; }
   // Stopping without feedback: setpoints do not wait, the caller paces them.
@@ -97,7 +97,7 @@ class ArmDriverCore {
   // when idle or holding; while busy it is a fault). seq of the outstanding
   // setpoint: acknowledges it. Any other seq is ignored (but its fault flag
   // is honoured).
-  void OnFeedback(const Feedback& feedback);
+  void OnFeedback(const ArmFeedback& feedback);
   // One servo period passed while awaiting feedback.
   void OnMissedPeriod();
 
@@ -125,7 +125,7 @@ class ArmDriverCore {
   bool ready_ = false;
   uint64_t next_seq_ = 1;
   bool awaiting_ = false;
-  Setpoint outstanding_;
+  ArmSetpoint outstanding_;
   int missed_periods_ = 0;
   bool feedback_stale_ = false;
   bool fault_stop_ = false;        // the current stop ends in HOLDING

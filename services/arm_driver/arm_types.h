@@ -1,29 +1,23 @@
 // Plain data the arm driver core exchanges with its service and its backends:
-// poses, limits, commands, setpoints, feedback and the published state. They
-// carry idl/rig.idl's BucketCommand, ArmSetpoint, ArmFeedback and BucketState
-// without DDS (pose and velocity grouped for the trajectory; the enums are
-// common/rig's), so the logic is tested without a network.
+// limits, commands and the published state. They carry idl/rig.idl's
+// BucketCommand and BucketState without DDS (pose and velocity grouped for the
+// trajectory; the enums are common/rig's), so the logic is tested without a
+// network. The servo link (ArmPose, ArmSetpoint, ArmFeedback) is
+// common/rig/arm_link.h, shared with rig_sim.
 #pragma once
 
 #include <cstdint>
 #include <string>
 
+#include "rig/arm_link.h"
 #include "rig/messages.h"
 
 namespace rockex::arm_driver {
 
-// Bucket capture-point pose in the world x-z plane (ARCHITECTURE.md).
-struct ArmPose {
-  double x_m = 0.0;
-  double z_m = 0.0;
-  double theta_rad = 0.0;
-};
-
-struct ArmVelocity {
-  double vx_mps = 0.0;
-  double vz_mps = 0.0;
-  double omega_radps = 0.0;
-};
+using rig::ArmPose;
+using rig::ArmVelocity;
+using rig::ArmSetpoint;
+using rig::ArmFeedback;
 
 // Per-axis limits (x and z share the linear ones). All > 0.
 struct ArmLimits {
@@ -56,26 +50,6 @@ struct Command {
   double duration_s = 0.0;
   int64_t issued_ns = 0;       // rig clock
   std::string source;
-};
-
-// ArmSetpoint. seq 0 with dt_s 0 is a pose query (see arm_backend.h).
-struct Setpoint {
-  uint64_t seq = 0;
-  ArmPose pose;
-  // (pose_k - pose_{k-1}) / dt_s: the constant velocity that carries the
-  // previous setpoint onto this one over dt_s.
-  ArmVelocity velocity;
-  double dt_s = 0.0;
-  bool last = false;  // the last setpoint of a move or stop (ArmSetpoint.last)
-};
-
-// ArmFeedback. seq 0: an unsolicited pose report (start-up, pose query, sim reset).
-struct Feedback {
-  uint64_t seq = 0;
-  int64_t stamp_ns = 0;        // rig clock
-  ArmPose pose;
-  bool fault = false;
-  std::string reason;
 };
 
 // BucketState.

@@ -7,23 +7,23 @@
 namespace rockex::arm_driver {
 
 LoopbackBackend::LoopbackBackend(const ArmPose& start, bool realtime) : realtime_(realtime), pose_(start) {
-  queue_.push_back(Feedback{0, clock_ns_, pose_, false, {}});  // "the arm is here" at start-up
+  queue_.push_back(ArmFeedback{0, clock_ns_, pose_, false, {}});  // "the arm is here" at start-up
 }
 
-void LoopbackBackend::Send(const Setpoint& sp) {
+void LoopbackBackend::Send(const ArmSetpoint& sp) {
   if (sp.seq == 0) {
-    queue_.push_back(Feedback{0, clock_ns_, pose_, false, {}});
+    queue_.push_back(ArmFeedback{0, clock_ns_, pose_, false, {}});
     return;
   }
   if (muted_) return;
   pose_ = sp.pose;
   clock_ns_ += std::llround(sp.dt_s * 1e9);
-  queue_.push_back(Feedback{sp.seq, clock_ns_, pose_, !fault_reason_.empty(), fault_reason_});
+  queue_.push_back(ArmFeedback{sp.seq, clock_ns_, pose_, !fault_reason_.empty(), fault_reason_});
   due_ = std::chrono::steady_clock::now() +
          std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(sp.dt_s));
 }
 
-std::vector<Feedback> LoopbackBackend::Receive(std::chrono::nanoseconds timeout) {
+std::vector<ArmFeedback> LoopbackBackend::Receive(std::chrono::nanoseconds timeout) {
   if (queue_.empty()) {
     if (timeout.count() > 0) std::this_thread::sleep_for(timeout);
     return {};
@@ -38,7 +38,7 @@ std::vector<Feedback> LoopbackBackend::Receive(std::chrono::nanoseconds timeout)
       std::this_thread::sleep_until(due_);
     }
   }
-  std::vector<Feedback> out(queue_.begin(), queue_.end());
+  std::vector<ArmFeedback> out(queue_.begin(), queue_.end());
   queue_.clear();
   return out;
 }

@@ -19,8 +19,8 @@ class LoopbackBackend : public ArmBackend {
 
   std::string name() const override { return "loopback"; }
   bool lock_step() const override { return true; }
-  void Send(const Setpoint& setpoint) override;
-  std::vector<Feedback> Receive(std::chrono::nanoseconds timeout) override;
+  void Send(const ArmSetpoint& setpoint) override;
+  std::vector<ArmFeedback> Receive(std::chrono::nanoseconds timeout) override;
   bool connected() const override { return true; }
 
   // Test hooks: answer setpoints with fault (or not at all) from now on.
@@ -32,7 +32,7 @@ class LoopbackBackend : public ArmBackend {
   bool realtime_;
   int64_t clock_ns_ = 0;
   ArmPose pose_;
-  std::deque<Feedback> queue_;
+  std::deque<ArmFeedback> queue_;
   std::chrono::steady_clock::time_point due_{};
   std::string fault_reason_;
   bool muted_ = false;

@@ -140,7 +140,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
       }
     }
     if (!core.ready() && now - last_query > std::chrono::seconds(1) && backend->connected()) {
-      backend->Send(Setpoint{});  // pose query: seq 0, dt_s 0
+      backend->Send(ArmSetpoint{});  // pose query: seq 0, dt_s 0
       last_query = now;
     }
     if (core.WantsSetpoint()) {
@@ -148,7 +148,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
       ++setpoints;
       if (core.open_loop()) std::this_thread::sleep_for(period);
     }
-    std::vector<Feedback> feedback;
+    std::vector<ArmFeedback> feedback;
     if (core.awaiting_feedback() && !core.open_loop()) {
       feedback = backend->Receive(period);  // lock-step: wait for this setpoint's feedback
       if (feedback.empty()) core.OnMissedPeriod();

@@ -6,7 +6,7 @@ namespace rockex::arm_driver {
 SimBackend::SimBackend(const dds::Participant& p, const std::string& partition)
     : writer_(p, partition, dds::profile::Command()), reader_(p, partition, dds::profile::Sensor(64)) {}
 
-void SimBackend::Send(const Setpoint& sp) {
+void SimBackend::Send(const ArmSetpoint& sp) {
   rockex_ArmSetpoint s{};
   s.seq = sp.seq;
   s.x_m = sp.pose.x_m;
@@ -20,11 +20,11 @@ void SimBackend::Send(const Setpoint& sp) {
   writer_.Write(s);
 }
 
-std::vector<Feedback> SimBackend::Receive(std::chrono::nanoseconds timeout) {
+std::vector<ArmFeedback> SimBackend::Receive(std::chrono::nanoseconds timeout) {
   if (timeout.count() > 0) reader_.WaitForData(timeout);
-  std::vector<Feedback> out;
+  std::vector<ArmFeedback> out;
   for (auto& f : reader_.TakeValid()) {
-    out.push_back(Feedback{f->seq, f->stamp_ns, ArmPose{f->x_m, f->z_m, f->theta_rad}, f->fault, f->reason});
+    out.push_back(ArmFeedback{f->seq, f->stamp_ns, ArmPose{f->x_m, f->z_m, f->theta_rad}, f->fault, f->reason});
   }
   return out;
 }

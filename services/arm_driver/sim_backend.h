@@ -18,8 +18,8 @@ class SimBackend : public ArmBackend {
 
   std::string name() const override { return "sim"; }
   bool lock_step() const override { return true; }
-  void Send(const Setpoint& setpoint) override;
-  std::vector<Feedback> Receive(std::chrono::nanoseconds timeout) override;
+  void Send(const ArmSetpoint& setpoint) override;
+  std::vector<ArmFeedback> Receive(std::chrono::nanoseconds timeout) override;
   bool connected() const override { return writer_.MatchedReaders() > 0; }
 
  private:

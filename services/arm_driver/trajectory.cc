@@ -112,9 +112,9 @@ double TrajectoryGenerator::PathAt(int k) const {
   return 0.5 * v_s_ * ramp_s_ + v_s_ * (t - ramp_s_);
 }
 
-Setpoint TrajectoryGenerator::Next() {
+ArmSetpoint TrajectoryGenerator::Next() {
   ++step_;
-  Setpoint sp;
+  ArmSetpoint sp;
   sp.dt_s = dt_s_;
   const ArmPose prev = current_;
   if (!stopping_ && step_ == steps_) {

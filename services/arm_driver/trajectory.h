@@ -22,7 +22,7 @@
 // bucket moves on the straight segment p0-p1 (direction phi is kept) and,
 // the workspace being a box, stays inside it when p0 and p1 are.
 //
-// Setpoint k (k = 1..N) is p(k dt); its velocity is (p_k - p_{k-1}) / dt.
+// ArmSetpoint k (k = 1..N) is p(k dt); its velocity is (p_k - p_{k-1}) / dt.
 // Because p is C1 with |p_i''| <= a_i and |p_i'| <= v_i, consecutive
 // setpoints differ by at most v_i dt and their velocities by at most a_i dt.
 //
@@ -52,7 +52,7 @@ class TrajectoryGenerator {
   // More setpoints to come.
   bool Active() const { return step_ < steps_; }
   // The next setpoint (seq left 0 for the caller). Precondition: Active().
-  Setpoint Next();
+  ArmSetpoint Next();
   // Decelerate along the path at the limit from the last emitted setpoint.
   // No-op when not Active().
   void BeginStop();

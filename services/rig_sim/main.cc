@@ -83,7 +83,7 @@ double CpuSeconds() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-void ToDds(const FeedbackOut& f, rockex_ArmFeedback& d) {
+void ToDds(const ArmFeedback& f, rockex_ArmFeedback& d) {
   d.seq = f.seq;
   d.stamp_ns = f.stamp_ns;
   d.x_m = f.pose.x_m;
@@ -194,7 +194,8 @@ class Rig {
       return;
     }
     const StepOutcome out =
-        core_.OnSetpoint(SetpointIn{s.seq, sim::Pose2{s.x_m, s.z_m, s.theta_rad}, s.dt_s, static_cast<bool>(s.last)});
+        core_.OnSetpoint(ArmSetpoint{s.seq, {s.x_m, s.z_m, s.theta_rad}, {s.vx_mps, s.vz_mps, s.omega_radps}, s.dt_s,
+                                     static_cast<bool>(s.last)});
     if (out.feedback.fault) spdlog::warn("fault: {}", out.feedback.reason);
     PublishFeedback(out.feedback);
     if (out.truth) PublishTruth(*out.truth);
@@ -235,7 +236,7 @@ class Rig {
       if (write_errors_++ == 0) spdlog::error("{} write failed: {} (further errors counted)", what, e.what());
     }
   }
-  void PublishFeedback(const FeedbackOut& f) {
+  void PublishFeedback(const ArmFeedback& f) {
     dds::Owned<rockex_ArmFeedback> d;
     ToDds(f, *d);
     Write(feedback_, *d, "ArmFeedback");

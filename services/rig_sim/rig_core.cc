@@ -78,26 +78,26 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
   return out;
 }
 
-FeedbackOut RigCore::PoseReport() const {
-  FeedbackOut f;
+ArmFeedback RigCore::PoseReport() const {
+  ArmFeedback f;
   f.seq = 0;
   f.stamp_ns = clock_ns_;
-  f.pose = world_.BucketPose();  // logic_error before the first Reset
+  f.pose = ToArmPose(world_.BucketPose());  // logic_error before the first Reset
   return f;
 }
 
-FeedbackOut RigCore::Refuse(const SetpointIn& s, std::string reason) {
+ArmFeedback RigCore::Refuse(const ArmSetpoint& s, std::string reason) {
   ++counters_.faults;
-  FeedbackOut f;
+  ArmFeedback f;
   f.seq = s.seq;
   f.stamp_ns = clock_ns_;
-  f.pose = world_.BucketPose();
+  f.pose = ToArmPose(world_.BucketPose());
   f.fault = true;
   f.reason = std::move(reason);
   return f;
 }
 
-StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
+StepOutcome RigCore::OnSetpoint(const ArmSetpoint& s) {
   if (!has_scene_) throw std::logic_error("RigCore::OnSetpoint before the first Reset");
   StepOutcome out;
   if (s.seq == 0) {
@@ -105,21 +105,22 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
     return out;
   }
   const sim::Pose2 now = world_.BucketPose();
+  const sim::Pose2 target = ToPose2(s.pose);
   if (!std::isfinite(s.dt_s) || !(s.dt_s > 0.0 && s.dt_s <= 1.0)) {
     out.feedback = Refuse(s, Fmt("refused setpoint %llu: dt_s %g outside (0, 1] s", static_cast<unsigned long long>(s.seq), s.dt_s));
     return out;
   }
-  if (!std::isfinite(s.target.x_m) || !std::isfinite(s.target.z_m) || !std::isfinite(s.target.theta_rad)) {
+  if (!std::isfinite(target.x_m) || !std::isfinite(target.z_m) || !std::isfinite(target.theta_rad)) {
     out.feedback = Refuse(s, Fmt("refused setpoint %llu: non-finite pose", static_cast<unsigned long long>(s.seq)));
     return out;
   }
   // Within one servo step of `from` (false for NaN).
   auto within_step = [&](const sim::Pose2& from) {
-    return std::hypot(s.target.x_m - from.x_m, s.target.z_m - from.z_m) <= config_.max_step_m &&
-           std::abs(s.target.theta_rad - from.theta_rad) <= config_.max_step_rad;
+    return std::hypot(target.x_m - from.x_m, target.z_m - from.z_m) <= config_.max_step_m &&
+           std::abs(target.theta_rad - from.theta_rad) <= config_.max_step_rad;
   };
-  const double jump_m = std::hypot(s.target.x_m - now.x_m, s.target.z_m - now.z_m);
-  const double jump_rad = std::abs(s.target.theta_rad - now.theta_rad);
+  const double jump_m = std::hypot(target.x_m - now.x_m, target.z_m - now.z_m);
+  const double jump_rad = std::abs(target.theta_rad - now.theta_rad);
   if (pre_reset_pose_) {
     if (!within_step(now) && within_step(*pre_reset_pose_)) {
       out.feedback = PoseReport();  // in flight across the reset: tell the driver again where the bucket is
@@ -137,14 +138,14 @@ StepOutcome RigCore::OnSetpoint(const SetpointIn& s) {
             jump_rad, config_.max_step_rad);
   }
   const auto w0 = std::chrono::steady_clock::now();
-  world_.Step(refusal.empty() ? s.target : now, s.dt_s);  // a refused jump holds still for dt_s
+  world_.Step(refusal.empty() ? target : now, s.dt_s);  // a refused jump holds still for dt_s
   counters_.step_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
   ++counters_.steps;
   clock_ns_ += std::llround(s.dt_s * 1e9);
   if (refusal.empty()) {
     out.feedback.seq = s.seq;
     out.feedback.stamp_ns = clock_ns_;
-    out.feedback.pose = world_.BucketPose();
+    out.feedback.pose = ToArmPose(world_.BucketPose());
   } else {
     out.feedback = Refuse(s, std::move(refusal));
   }

@@ -50,6 +50,7 @@
 #include <vector>
 
 #include "natnet/frame.h"
+#include "rig/arm_link.h"
 #include "rig/messages.h"
 #include "services/rig_sim/mocap_stream.h"
 #include "sim/config.h"
@@ -69,22 +70,12 @@ struct RigConfig {
   std::size_t max_trajectory_points = 20000;  // per episode, for rendering
 };
 
-// ArmSetpoint.
-struct SetpointIn {
-  uint64_t seq = 0;
-  sim::Pose2 target;
-  double dt_s = 0.0;
-  bool last = false;  // the last setpoint of a command (see the protocol above)
-};
-
-// ArmFeedback.
-struct FeedbackOut {
-  uint64_t seq = 0;
-  int64_t stamp_ns = 0;
-  sim::Pose2 pose;
-  bool fault = false;
-  std::string reason;
-};
+// ArmSetpoint in, ArmFeedback out: common/rig/arm_link.h (the poses are the
+// world's sim::Pose2 field for field, see ToPose2 / ToArmPose).
+using rig::ArmFeedback;
+using rig::ArmSetpoint;
+inline sim::Pose2 ToPose2(const rig::ArmPose& p) { return {p.x_m, p.z_m, p.theta_rad}; }
+inline rig::ArmPose ToArmPose(const sim::Pose2& p) { return {p.x_m, p.z_m, p.theta_rad}; }
 
 // GroundTruth.
 struct TruthOut {
@@ -121,12 +112,12 @@ struct ResetOutcome {
   sim::ResetResult result;        // valid unless kResetBadRequest
   rig::EpisodeEvent begin;        // BEGIN; publish these (unless kResetBadRequest)
   TruthOut truth;
-  FeedbackOut pose_report;        // seq 0: the bucket's new pose
+  ArmFeedback pose_report;        // seq 0: the bucket's new pose
   std::optional<natnet::Frame> mocap;  // always set unless kResetBadRequest
 };
 
 struct StepOutcome {
-  FeedbackOut feedback;
+  ArmFeedback feedback;
   std::optional<TruthOut> truth;
   std::optional<natnet::Frame> mocap;
 };
@@ -158,10 +149,10 @@ class RigCore {
 
   // One ArmSetpoint (protocol above). Throws std::logic_error before the
   // first successful Reset.
-  StepOutcome OnSetpoint(const SetpointIn& setpoint);
+  StepOutcome OnSetpoint(const ArmSetpoint& setpoint);
 
   // Feedback seq 0 with the bucket's current pose. std::logic_error before Reset.
-  FeedbackOut PoseReport() const;
+  ArmFeedback PoseReport() const;
 
   // While the setpoint stream pauses (the service calls this once no
   // setpoint came for idle_flush_ms of wall time, and again every
@@ -191,7 +182,7 @@ class RigCore {
 
  private:
   TruthOut Truth();
-  FeedbackOut Refuse(const SetpointIn& s, std::string reason);
+  ArmFeedback Refuse(const ArmSetpoint& s, std::string reason);
 
   RigConfig config_;
   sim::World world_;

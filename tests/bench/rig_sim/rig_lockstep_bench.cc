@@ -61,7 +61,7 @@ void BM_InProcess(benchmark::State& state) {
     const double c0 = SelfCpuSeconds();
     for (int k = 0; k < kCommands * 125; ++k) {
       target.x_m += kPushMps * kDt_s;
-      benchmark::DoNotOptimize(rig.OnSetpoint(rig_sim::SetpointIn{seq++, target, kDt_s}));
+      benchmark::DoNotOptimize(rig.OnSetpoint(rig_sim::ArmSetpoint{seq++, rig_sim::ToArmPose(target), {}, kDt_s}));
     }
     wall += std::chrono::duration<double>(Clock::now() - w0).count();
     cpu += SelfCpuSeconds() - c0;

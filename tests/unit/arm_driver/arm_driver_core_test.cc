@@ -27,8 +27,8 @@ DriverConfig Config() {
 struct Rig {
   explicit Rig(const ArmPose& start = {0.5, 0.2, 0.1}) : core(Config()), arm(start) { Pump(); }
   // Runs the lock-step loop until nothing is left to do; returns setpoints sent.
-  std::vector<Setpoint> Pump(int max_steps = 100000) {
-    std::vector<Setpoint> sent;
+  std::vector<ArmSetpoint> Pump(int max_steps = 100000) {
+    std::vector<ArmSetpoint> sent;
     for (int i = 0; i < max_steps; ++i) {
       if (core.WantsSetpoint()) {
         sent.push_back(core.NextSetpoint());
@@ -90,7 +90,7 @@ TEST(ArmDriverCore, RelativeCommandCompletesWithEndOfStepPoseAndStamp) {
 
 TEST(ArmDriverCore, ConsecutiveSetpointsNeverJumpAcrossCommands) {
   Rig rig;
-  std::vector<Setpoint> all;
+  std::vector<ArmSetpoint> all;
   ASSERT_EQ(rig.core.Submit(rig.Cmd(1, rig::CommandKind::kRelative, 0.15, 0.0, 0.0, 1.0)).outcome, SubmitOutcome::kAccepted);
   for (auto& s : rig.Pump()) all.push_back(s);
   ASSERT_EQ(rig.core.Submit(rig.Cmd(2, rig::CommandKind::kAbsolute, 0.3, 0.5, -0.2, 2.0)).outcome, SubmitOutcome::kAccepted);
@@ -191,7 +191,7 @@ double MoveFor(Rig& rig, int k) {
             SubmitOutcome::kAccepted);
   double v = 0.0;
   for (int i = 0; i < k; ++i) {
-    const Setpoint sp = rig.core.NextSetpoint();
+    const ArmSetpoint sp = rig.core.NextSetpoint();
     v = sp.velocity.vx_mps;
     rig.arm.Send(sp);
     for (const auto& f : rig.arm.Receive(std::chrono::nanoseconds(0))) rig.core.OnFeedback(f);
@@ -199,7 +199,7 @@ double MoveFor(Rig& rig, int k) {
   return v;
 }
 
-void ExpectSmoothDeceleration(const std::vector<Setpoint>& sent, double v0) {
+void ExpectSmoothDeceleration(const std::vector<ArmSetpoint>& sent, double v0) {
   ASSERT_GT(sent.size(), 2u);
   double v_prev = v0;
   for (const auto& s : sent) {
@@ -215,7 +215,7 @@ TEST(ArmDriverCore, StaleFeedbackStopsSmoothlyOpenLoopAndHolds) {
   const double v0 = MoveFor(rig, 50);
   ASSERT_GT(v0, 0.15);
   rig.arm.Mute(true);  // the arm stops answering
-  const Setpoint unanswered = rig.core.NextSetpoint();
+  const ArmSetpoint unanswered = rig.core.NextSetpoint();
   rig.arm.Send(unanswered);
   for (int i = 0; i < 5; ++i) rig.core.OnMissedPeriod();
   EXPECT_EQ(rig.core.state().mode, rig::BucketMode::kMoving);  // 5 periods: not stale yet
@@ -223,7 +223,7 @@ TEST(ArmDriverCore, StaleFeedbackStopsSmoothlyOpenLoopAndHolds) {
   EXPECT_EQ(rig.core.state().mode, rig::BucketMode::kStopping);
   EXPECT_TRUE(rig.core.open_loop());
   EXPECT_NE(rig.core.state().reason.find("stale"), std::string::npos);
-  std::vector<Setpoint> sent{unanswered};
+  std::vector<ArmSetpoint> sent{unanswered};
   while (rig.core.WantsSetpoint()) sent.push_back(rig.core.NextSetpoint());  // no feedback needed
   ExpectSmoothDeceleration(sent, v0);
   EXPECT_EQ(rig.core.state().mode, rig::BucketMode::kHolding);
@@ -261,8 +261,8 @@ TEST(ArmDriverCore, BackendFaultStopsSmoothlyLockStepAndHolds) {
 TEST(ArmDriverCore, TrackingErrorAndPoseResetWhileMovingAreFaults) {
   Rig rig;
   MoveFor(rig, 10);
-  const Setpoint sp = rig.core.NextSetpoint();
-  Feedback off{sp.seq, 0, sp.pose, false, {}};
+  const ArmSetpoint sp = rig.core.NextSetpoint();
+  ArmFeedback off{sp.seq, 0, sp.pose, false, {}};
   off.pose.z_m += 0.06;
   rig.core.OnFeedback(off);
   EXPECT_EQ(rig.core.state().mode, rig::BucketMode::kStopping);
@@ -270,14 +270,14 @@ TEST(ArmDriverCore, TrackingErrorAndPoseResetWhileMovingAreFaults) {
 
   Rig rig2;
   MoveFor(rig2, 10);
-  rig2.core.OnFeedback(Feedback{0, 0, {0, 0, 0}, false, {}});
+  rig2.core.OnFeedback(ArmFeedback{0, 0, {0, 0, 0}, false, {}});
   EXPECT_EQ(rig2.core.state().mode, rig::BucketMode::kStopping);
   EXPECT_NE(rig2.core.state().reason.find("pose reset"), std::string::npos);
 }
 
 TEST(ArmDriverCore, PoseReportWhileIdleMovesTheHeldPose) {
   Rig rig;
-  rig.core.OnFeedback(Feedback{0, 42, {1.0, 0.3, 0.0}, false, {}});  // rig_sim reset the scene
+  rig.core.OnFeedback(ArmFeedback{0, 42, {1.0, 0.3, 0.0}, false, {}});  // rig_sim reset the scene
   EXPECT_EQ(rig.core.held_pose().x_m, 1.0);
   EXPECT_EQ(rig.core.state().stamp_ns, 42);
   const auto s = rig.core.TakeStates();

@@ -18,7 +18,7 @@ ArmLimits Limits() { return ArmLimits{0.25, 0.5, 1.0, 2.0}; }
 std::vector<ArmPose> RunAll(TrajectoryGenerator& g, const ArmPose& start, std::vector<ArmVelocity>* vel = nullptr) {
   std::vector<ArmPose> out{start};
   while (g.Active()) {
-    const Setpoint sp = g.Next();
+    const ArmSetpoint sp = g.Next();
     out.push_back(sp.pose);
     if (vel) vel->push_back(sp.velocity);
     EXPECT_DOUBLE_EQ(sp.dt_s, kDt);

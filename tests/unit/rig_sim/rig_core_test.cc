@@ -17,6 +17,11 @@ namespace {
 
 constexpr double kDt = 0.008;
 
+// A setpoint to `target` over dt_s (the velocity is not used by the rig).
+ArmSetpoint Sp(uint64_t seq, const sim::Pose2& target, double dt_s, bool last = false) {
+  return ArmSetpoint{seq, ToArmPose(target), {}, dt_s, last};
+}
+
 RigConfig SmallRig() {
   RigConfig c;
   c.world = sim::SmallTestConfig();
@@ -41,7 +46,7 @@ ResetRequest SmallRequest(uint64_t seed = 3, uint32_t episode = 1) {
 TEST(RigCore, ResetBeginsAnEpisodeWithPoseReportTruthAndMocap) {
   RigCore rig(SmallRig());
   EXPECT_FALSE(rig.has_scene());
-  EXPECT_THROW(rig.OnSetpoint(SetpointIn{1, {}, kDt}), std::logic_error);
+  EXPECT_THROW(rig.OnSetpoint(Sp(1, {}, kDt)), std::logic_error);
   const ResetOutcome r = rig.Reset(SmallRequest());
   ASSERT_EQ(r.status, kResetOk) << r.error;
   EXPECT_TRUE(rig.has_scene());
@@ -73,7 +78,7 @@ TEST(RigCore, SetpointsStepAnswerOnceAndPublishTruthEveryNSteps) {
   for (uint64_t k = 1; k <= 12; ++k) {
     target.x_m += 0.001;
     target.theta_rad += 0.002;
-    const StepOutcome s = rig.OnSetpoint(SetpointIn{k + 100, target, kDt});
+    const StepOutcome s = rig.OnSetpoint(Sp(k + 100, target, kDt));
     EXPECT_EQ(s.feedback.seq, k + 100);
     EXPECT_FALSE(s.feedback.fault) << s.feedback.reason;
     EXPECT_EQ(s.feedback.stamp_ns, static_cast<int64_t>(k) * 8'000'000);
@@ -95,7 +100,7 @@ TEST(RigCore, SetpointsStepAnswerOnceAndPublishTruthEveryNSteps) {
   EXPECT_EQ(frames, 11);  // floor(0.096 s * 120)
   EXPECT_EQ(rig.clock_ns(), 96'000'000);
   // A pose query (seq 0) moves nothing and does not advance the clock.
-  const StepOutcome q = rig.OnSetpoint(SetpointIn{0, {}, 0.0});
+  const StepOutcome q = rig.OnSetpoint(Sp(0, {}, 0.0));
   EXPECT_EQ(q.feedback.seq, 0u);
   EXPECT_EQ(q.feedback.stamp_ns, 96'000'000);
   EXPECT_NEAR(q.feedback.pose.x_m, target.x_m, 1e-6);
@@ -112,27 +117,27 @@ TEST(RigCore, RefusesJumpsAndNonFiniteSetpointsWithAFault) {
   const sim::Pose2 start = r.result.bucket_start;
 
   // 2 cm jump: refused, the bucket holds still for dt (clock advances).
-  StepOutcome s = rig.OnSetpoint(SetpointIn{1, {start.x_m + 0.02, start.z_m, start.theta_rad}, kDt});
+  StepOutcome s = rig.OnSetpoint(Sp(1, {start.x_m + 0.02, start.z_m, start.theta_rad}, kDt));
   EXPECT_TRUE(s.feedback.fault);
   EXPECT_EQ(s.feedback.seq, 1u);
   EXPECT_NE(s.feedback.reason.find("jump 0.0200 m > max step 0.0100 m"), std::string::npos) << s.feedback.reason;
   EXPECT_NEAR(s.feedback.pose.x_m, start.x_m, 1e-6);
   EXPECT_EQ(s.feedback.stamp_ns, 8'000'000);
   // Angle jump.
-  s = rig.OnSetpoint(SetpointIn{2, {start.x_m, start.z_m, start.theta_rad + 0.1}, kDt});
+  s = rig.OnSetpoint(Sp(2, {start.x_m, start.z_m, start.theta_rad + 0.1}, kDt));
   EXPECT_TRUE(s.feedback.fault);
   EXPECT_NE(s.feedback.reason.find("rad > max step"), std::string::npos) << s.feedback.reason;
   EXPECT_NEAR(s.feedback.pose.theta_rad, start.theta_rad, 1e-6);
   // Non-finite pose and bad dt: refused, nothing advances.
-  s = rig.OnSetpoint(SetpointIn{3, {std::nan(""), start.z_m, 0.0}, kDt});
+  s = rig.OnSetpoint(Sp(3, {std::nan(""), start.z_m, 0.0}, kDt));
   EXPECT_TRUE(s.feedback.fault);
   EXPECT_NE(s.feedback.reason.find("non-finite"), std::string::npos);
-  s = rig.OnSetpoint(SetpointIn{4, start, 0.0});
+  s = rig.OnSetpoint(Sp(4, start, 0.0));
   EXPECT_TRUE(s.feedback.fault);
   EXPECT_NE(s.feedback.reason.find("dt_s"), std::string::npos);
   EXPECT_EQ(rig.clock_ns(), 16'000'000);
   // Just inside the limit: accepted.
-  s = rig.OnSetpoint(SetpointIn{5, {start.x_m + 0.0099, start.z_m, start.theta_rad + 0.049}, kDt});
+  s = rig.OnSetpoint(Sp(5, {start.x_m + 0.0099, start.z_m, start.theta_rad + 0.049}, kDt));
   EXPECT_FALSE(s.feedback.fault) << s.feedback.reason;
   EXPECT_NEAR(s.feedback.pose.x_m, start.x_m + 0.0099, 1e-6);
   EXPECT_EQ(rig.counters().faults, 4u);
@@ -147,9 +152,9 @@ TEST(RigCore, SetpointInFlightAcrossAResetGetsThePoseAgain) {
   c.max_step_rad = 0.05;
   RigCore rig(c);
   ASSERT_EQ(rig.Reset(SmallRequest()).status, kResetOk);
-  StepOutcome s = rig.OnSetpoint(SetpointIn{1, rig.PoseReport().pose, kDt});
+  StepOutcome s = rig.OnSetpoint(Sp(1, ToPose2(rig.PoseReport().pose), kDt));
   ASSERT_FALSE(s.feedback.fault) << s.feedback.reason;
-  const sim::Pose2 old = s.feedback.pose;
+  const sim::Pose2 old = ToPose2(s.feedback.pose);
   ResetRequest moved = SmallRequest();
   moved.bucket_x_m = old.x_m + 0.05;  // the next episode starts the bucket 5 cm further on
   moved.bucket_z_m = old.z_m;
@@ -160,17 +165,17 @@ TEST(RigCore, SetpointInFlightAcrossAResetGetsThePoseAgain) {
   ASSERT_GT(std::hypot(start.x_m - old.x_m, start.z_m - old.z_m), 0.02);
   const int64_t clock = rig.clock_ns();
 
-  s = rig.OnSetpoint(SetpointIn{2, old, kDt});  // the driver still holds the old pose
+  s = rig.OnSetpoint(Sp(2, old, kDt));  // the driver still holds the old pose
   EXPECT_FALSE(s.feedback.fault) << s.feedback.reason;
   EXPECT_EQ(s.feedback.seq, 0u);
   EXPECT_NEAR(s.feedback.pose.x_m, start.x_m, 1e-6);
   EXPECT_EQ(rig.clock_ns(), clock);  // nothing stepped
   EXPECT_EQ(rig.counters().faults, 0u);
 
-  s = rig.OnSetpoint(SetpointIn{3, start, kDt});  // adopted
+  s = rig.OnSetpoint(Sp(3, start, kDt));  // adopted
   EXPECT_FALSE(s.feedback.fault) << s.feedback.reason;
   EXPECT_EQ(s.feedback.seq, 3u);
-  s = rig.OnSetpoint(SetpointIn{4, old, kDt});  // now a jump like any other
+  s = rig.OnSetpoint(Sp(4, old, kDt));  // now a jump like any other
   EXPECT_TRUE(s.feedback.fault);
   EXPECT_EQ(s.feedback.seq, 4u);
 }
@@ -178,10 +183,10 @@ TEST(RigCore, SetpointInFlightAcrossAResetGetsThePoseAgain) {
 TEST(RigCore, BadResetChangesNothingAndResetKeepsTheRigClock) {
   RigCore rig(SmallRig());
   ASSERT_EQ(rig.Reset(SmallRequest(3, 1)).status, kResetOk);
-  sim::Pose2 target = rig.PoseReport().pose;
+  sim::Pose2 target = ToPose2(rig.PoseReport().pose);
   for (uint64_t k = 1; k <= 10; ++k) {
     target.x_m += 0.001;
-    rig.OnSetpoint(SetpointIn{k, target, kDt});
+    rig.OnSetpoint(Sp(k, target, kDt));
   }
   ResetRequest bad = SmallRequest(3, 2);
   bad.rock_id = "no_such_rock";
@@ -228,7 +233,7 @@ std::vector<TruthOut> Episode(uint64_t seed) {
   sim::Pose2 target = r.result.bucket_start;
   for (uint64_t k = 1; k <= 60; ++k) {  // 0.48 s at 50 mm/s forward
     target.x_m += 0.05 * kDt;
-    out.push_back(*rig.OnSetpoint(SetpointIn{k, target, kDt}).truth);
+    out.push_back(*rig.OnSetpoint(Sp(k, target, kDt)).truth);
   }
   return out;
 }
@@ -265,7 +270,7 @@ TEST(RigCore, IdleRepeatsTheFrameAndACommandsLastStepEndsWithFrameAndTruth) {
     for (uint64_t k = 1; k <= 30; ++k) {
       target.x_m += 0.05 * kDt;
       const bool last = k % 7 == 0;  // "commands" of 7 steps: 56 ms, ends off the 120 Hz grid and the truth period
-      const StepOutcome out = rig.OnSetpoint(SetpointIn{k, target, kDt, last});
+      const StepOutcome out = rig.OnSetpoint(Sp(k, target, kDt, last));
       if (out.truth) truth.push_back(*out.truth);
       if (out.mocap) frames.push_back(*out.mocap);
       if (last) {
