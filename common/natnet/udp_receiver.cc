@@ -12,8 +12,8 @@
 #include <system_error>
 
 namespace rockex::natnet {
-using socket_detail::ParseIpv4;
-using socket_detail::SystemError;
+using util::socket_detail::ParseIpv4;
+using util::socket_detail::SystemError;
 
 UdpReceiver::UdpReceiver(const UdpReceiverOptions& options) {
   const uint32_t bind_ip = ParseIpv4(options.bind_address, "UdpReceiver bind address");
@@ -32,7 +32,7 @@ UdpReceiver::UdpReceiver(const UdpReceiverOptions& options) {
     iface_ip = ParseIpv4(options.multicast_interface_address, "UdpReceiver multicast interface");
   }
 
-  fd_ = SocketFd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
+  fd_ = util::SocketFd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!fd_.valid()) throw SystemError("UdpReceiver: socket");
   if (multicast) {
     const int one = 1;

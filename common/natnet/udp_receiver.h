@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "natnet/frame.h"
-#include "natnet/socket_fd.h"
+#include "util/socket_fd.h"
 #include "natnet/udp_sender.h"
 
 namespace rockex::natnet {
@@ -49,7 +49,7 @@ class UdpReceiver {
   std::optional<ReceivedDatagram> Receive(std::chrono::milliseconds timeout);
 
  private:
-  SocketFd fd_;
+  util::SocketFd fd_;
   std::vector<uint8_t> buffer_;
   uint16_t local_port_ = 0;
 };

@@ -12,8 +12,8 @@
 #include "natnet/frame.h"
 
 namespace rockex::natnet {
-using socket_detail::ParseIpv4;
-using socket_detail::SystemError;
+using util::socket_detail::ParseIpv4;
+using util::socket_detail::SystemError;
 
 UdpSender::UdpSender(const UdpSenderOptions& options) {
   destination_ip_be_ = ParseIpv4(options.destination_address, "UdpSender destination");
@@ -24,7 +24,7 @@ UdpSender::UdpSender(const UdpSenderOptions& options) {
   destination_port_ = options.destination_port;
   multicast_ = IN_MULTICAST(ntohl(destination_ip_be_));
 
-  fd_ = SocketFd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
+  fd_ = util::SocketFd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!fd_.valid()) throw SystemError("UdpSender: socket");
   if (multicast_) {
     const unsigned char ttl = static_cast<unsigned char>(options.multicast_ttl);

@@ -6,7 +6,7 @@
 #include <span>
 #include <string>
 
-#include "natnet/socket_fd.h"
+#include "util/socket_fd.h"
 
 namespace rockex::natnet {
 
@@ -37,7 +37,7 @@ class UdpSender {
   bool is_multicast() const { return multicast_; }
 
  private:
-  SocketFd fd_;
+  util::SocketFd fd_;
   uint32_t destination_ip_be_ = 0;  // network byte order
   uint16_t destination_port_ = 0;
   bool multicast_ = false;

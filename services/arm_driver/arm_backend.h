@@ -1,7 +1,8 @@
 // What the arm driver needs from an arm: send a servo setpoint, receive the
 // measured pose. Implementations: SimBackend (rig_sim over DDS, sim_backend.h),
-// LoopbackBackend (in-process dry run / tests, loopback_backend.h); a real arm
-// (e.g. a UR over RTDE) would be a third one.
+// LoopbackBackend (in-process dry run / tests, loopback_backend.h) and
+// UrRtdeBackend (a Universal Robots arm over RTDE, ur_rtde_backend.h: lock-step
+// too, the controller's data packages pacing the setpoints).
 //
 // The lock-step protocol (what rig_sim implements on ArmSetpoint/ArmFeedback):
 //  - ArmSetpoint seq k >= 1, dt_s = the servo period (fixed, e.g. 0.008 s): move
@@ -19,10 +20,10 @@
 //    of wall time, the driver stops open loop (setpoints paced at the servo
 //    period, not waiting) and holds; a late feedback with an old seq is ignored.
 //
-// A real-arm backend would return lock_step() == false: the arm runs its own
-// wall-clock servo loop, and the driver would send a setpoint every period
-// and accept asynchronous feedback (not implemented yet: the service refuses
-// such a backend).
+// A backend with lock_step() == false (an arm whose servo loop ignores our
+// pacing, with asynchronous feedback) is not supported. A real arm fits the
+// lock-step protocol when its feedback stream is the clock: UrRtdeBackend
+// answers setpoint k with the next RTDE data package.
 #pragma once
 
 #include <chrono>
@@ -45,6 +46,13 @@ class ArmBackend {
   virtual std::vector<ArmFeedback> Receive(std::chrono::nanoseconds timeout) = 0;
   // Something is listening to our setpoints (DDS matched; always for in-process).
   virtual bool connected() const = 0;
+  // The driver accepted a CLEAR_FAULT: a backend that latches faults of its
+  // own (ur_rtde_backend.h) unlatches them (they come back at once if the
+  // condition persists). No-op for the others.
+  virtual void ClearFault() {}
+  // One-line events the operator should see (connected, lost, fault
+  // latched), oldest first; the service logs them. None for the others.
+  virtual std::vector<std::string> TakeEvents() { return {}; }
 };
 
 }  // namespace rockex::arm_driver

@@ -185,6 +185,12 @@ void ArmDriverCore::OnFeedback(const ArmFeedback& fb) {
     state_.pose = fb.pose;
     state_.stamp_ns = fb.stamp_ns;
     traj_.Hold(fb.pose);
+    if (fb.fault && state_.mode == rig::BucketMode::kIdle) {
+      // A real arm's fault at rest (an e-stop, a lost connection): hold until CLEAR_FAULT.
+      state_.reason = "backend fault: " + (fb.reason.empty() ? std::string("(no reason given)") : fb.reason);
+      SetMode(rig::BucketMode::kHolding);
+      return;
+    }
     if (first || state_.mode == rig::BucketMode::kIdle) Snapshot();
     return;
   }

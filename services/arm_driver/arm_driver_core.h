@@ -94,7 +94,8 @@ class ArmDriverCore {
   bool busy() const { return state_.mode == rig::BucketMode::kMoving || state_.mode == rig::BucketMode::kStopping; }
 
   // Feedback from the backend. seq 0: a pose report (adopted as the held pose
-  // when idle or holding; while busy it is a fault). seq of the outstanding
+  // when idle or holding; while busy it is a fault; with its fault flag set
+  // while idle, IDLE -> HOLDING with the reason). seq of the outstanding
   // setpoint: acknowledges it. Any other seq is ignored (but its fault flag
   // is honoured).
   void OnFeedback(const ArmFeedback& feedback);

@@ -3,12 +3,13 @@
 // The logic is ArmDriverCore; this file only wires DDS, the backend and the
 // clock to it.
 #include <chrono>
+#include <fstream>
+#include <sstream>
 #include <cmath>
 #include <iostream>
 #include <memory>
 #include <numbers>
 #include <stdexcept>
-#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -19,7 +20,10 @@
 #include "dds/waitset.h"
 #include "services/arm_driver/arm_driver_core.h"
 #include "services/arm_driver/loopback_backend.h"
+#include "services/arm_driver/servo_loop.h"
 #include "services/arm_driver/sim_backend.h"
+#include "services/arm_driver/ur_config.h"
+#include "services/arm_driver/ur_rtde_backend.h"
 #include "util/cli.h"
 #include "util/logging.h"
 #include "util/ready.h"
@@ -35,6 +39,7 @@ struct Options {
   ArmPose start;
   bool loopback_realtime = false;
   double idle_state_period_s = 1.0;
+  std::string ur_config;
   DriverConfig config;
 };
 
@@ -62,9 +67,25 @@ rig::BucketState ToBucketState(const DriverState& s) {
   return b;
 }
 
+// The UR backend from its config file, checked against the driver's limits
+// (std::invalid_argument: exit 2).
+std::unique_ptr<ArmBackend> MakeUrBackend(const Options& o) {
+  if (o.ur_config.empty()) throw std::invalid_argument("--backend ur-rtde needs --ur-config FILE");
+  UrConfig ur = LoadUrConfig(o.ur_config);
+  CheckAgainstDriver(ur, o.config);
+  std::ifstream in(ur.program_path);
+  if (!in) throw std::invalid_argument("UR program " + ur.program_path + " cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string program = RenderProgram(text.str(), ur);
+  spdlog::info("UR: {} (RTDE {}, script port {}{}), workspace x [{}, {}] z [{}, {}] theta [{}, {}]", ur.host,
+               ur.rtde_port, ur.script_port, ur.send_program ? ", program sent at connect" : ", program on the pendant",
+               ur.workspace.x_min_m, ur.workspace.x_max_m, ur.workspace.z_min_m, ur.workspace.z_max_m,
+               ur.workspace.theta_min_rad, ur.workspace.theta_max_rad);
+  return std::make_unique<UrRtdeBackend>(std::move(ur), std::move(program));
+}
+
 int Run(const Options& o, const util::CommonOptions& common) {
-  const auto period = std::chrono::duration_cast<std::chrono::nanoseconds>(
-      std::chrono::duration<double>(o.config.servo_dt_s));
   ArmDriverCore core(o.config);  // validates the configuration (std::invalid_argument -> exit 2)
   dds::Participant p(common.domain, common.dds_config);
   const std::string partition = dds::RigPartition(common.rig);
@@ -73,6 +94,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
   std::unique_ptr<ArmBackend> backend;
   if (o.backend == "sim") {
     backend = std::make_unique<SimBackend>(p, partition);
+  } else if (o.backend == "ur-rtde") {
+    backend = MakeUrBackend(o);
   } else {
     backend = std::make_unique<LoopbackBackend>(o.start, o.loopback_realtime);
   }
@@ -106,11 +129,10 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
   };
 
-  auto last_query = Clock::time_point{};
+  ServoLoop loop(core, *backend, [&](std::chrono::milliseconds t) { ws.Wait(t); });
   bool shutting_down = false;
   bool announced = false;
   Clock::time_point shutdown_deadline;
-  uint64_t setpoints = 0;
   const auto t_start = Clock::now();
   while (true) {
     const auto now = Clock::now();
@@ -129,7 +151,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
     for (auto& r : commands.Take()) {
       if (!r.valid()) continue;
       const Command c = FromDds(*r, r.info.publication_handle);
-      const SubmitResult res = core.Submit(c);
+      const SubmitResult res = loop.Submit(c);
       if (res.outcome == SubmitOutcome::kRejected) {
         spdlog::warn("rejected command {} ({} from '{}'): {}", c.command_id, rig::ToString(c.kind), c.source,
                      res.reason);
@@ -139,26 +161,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
         spdlog::debug("accepted command {} ({} from '{}')", c.command_id, rig::ToString(c.kind), c.source);
       }
     }
-    if (!core.ready() && now - last_query > std::chrono::seconds(1) && backend->connected()) {
-      backend->Send(ArmSetpoint{});  // pose query: seq 0, dt_s 0
-      last_query = now;
-    }
-    if (core.WantsSetpoint()) {
-      backend->Send(core.NextSetpoint());
-      ++setpoints;
-      if (core.open_loop()) std::this_thread::sleep_for(period);
-    }
-    std::vector<ArmFeedback> feedback;
-    if (core.awaiting_feedback() && !core.open_loop()) {
-      feedback = backend->Receive(period);  // lock-step: wait for this setpoint's feedback
-      if (feedback.empty()) core.OnMissedPeriod();
-    } else if (core.WantsSetpoint()) {
-      feedback = backend->Receive(std::chrono::nanoseconds(0));
-    } else {
-      ws.Wait(std::chrono::milliseconds(20));
-      feedback = backend->Receive(std::chrono::nanoseconds(0));
-    }
-    for (const auto& f : feedback) core.OnFeedback(f);
+    loop.Step();
+    for (const auto& e : backend->TakeEvents()) spdlog::warn("{}: {}", backend->name(), e);
     if (!announced && core.ready()) {
       announced = true;
       util::AnnounceReady("arm_driver");
@@ -170,7 +174,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
-  spdlog::info("stopped: {} setpoints in {:.1f} s, {} duplicate commands ignored", setpoints, wall_s,
+  spdlog::info("stopped: {} setpoints in {:.1f} s, {} duplicate commands ignored", loop.setpoints(), wall_s,
                core.ignored_commands());
   return 0;
 }
@@ -184,9 +188,11 @@ int main(int argc, char** argv) {
   util::AddCommonOptions(app, common);
   Options o;
   DriverConfig& c = o.config;
-  app.add_option("--backend", o.backend, "sim (rig_sim over DDS) | loopback (in-process test/dry-run arm)")
-      ->check(CLI::IsMember({"sim", "loopback"}))
+  app.add_option("--backend", o.backend,
+                 "sim (rig_sim over DDS) | loopback (in-process test/dry-run arm) | ur-rtde (a Universal Robots arm)")
+      ->check(CLI::IsMember({"sim", "loopback", "ur-rtde"}))
       ->capture_default_str();
+  app.add_option("--ur-config", o.ur_config, "ur-rtde: the arm's config file (JSON, see deploy/rig/ur10e.json)");
   app.add_option("--servo-hz", o.servo_hz, "servo rate (Hz); setpoint period 1/servo-hz")
       ->check(CLI::Range(1.0, 10000.0))
       ->capture_default_str();

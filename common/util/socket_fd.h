@@ -1,5 +1,5 @@
 // Move-only owner of a POSIX file descriptor; closes it on destruction. And
-// the small socket helpers the UDP sender and receiver share.
+// the small socket helpers the socket users share (NatNet UDP, RTDE TCP).
 #pragma once
 
 #include <arpa/inet.h>
@@ -12,7 +12,7 @@
 #include <system_error>
 #include <utility>
 
-namespace rockex::natnet {
+namespace rockex::util {
 
 class SocketFd {
  public:
@@ -58,4 +58,4 @@ inline std::system_error SystemError(const char* what) {
 }
 }  // namespace socket_detail
 
-}  // namespace rockex::natnet
+}  // namespace rockex::util
