@@ -129,9 +129,9 @@ Calibration ParseCalibration(std::string_view text) {
   if (auto it = entries.find("preset"); it != entries.end()) {
     if (it->second.first == "motive_y_up") {
       rotation = Calibration::MotiveYUp().rotation();
-    } else if (it->second.first != "identity") {
+    } else if (it->second.first != "identity" && it->second.first != "motive_z_up") {
       throw std::invalid_argument("calibration line " + std::to_string(it->second.second) + ": unknown preset " +
-                                  util::QuotePrefix(it->second.first) + " (motive_y_up, identity)");
+                                  util::QuotePrefix(it->second.first) + " (motive_y_up, motive_z_up, identity)");
     }
   }
   const auto quat_it = entries.find("rotation_wxyz");

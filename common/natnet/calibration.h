@@ -20,7 +20,8 @@
 //
 // Config file format (ParseCalibration), one `key = value` per line, `#`
 // starts a comment, numbers separated by spaces or commas:
-//   preset          = motive_y_up | identity    (optional, default identity)
+//   preset          = motive_y_up | motive_z_up | identity   (optional, default identity;
+//                     motive_z_up, Motive's Z-up setting, is the identity: x, y, z map unchanged)
 //   rotation_wxyz   = w x y z                   (unit quaternion, |q| within 1e-3 of 1; normalised)
 //   rotation_matrix = r00 r01 r02 r10 r11 r12 r20 r21 r22   (row major, orthonormal, det +1, within 1e-6)
 //   translation_m   = tx ty tz                  (world position of the mocap origin; default 0 0 0)

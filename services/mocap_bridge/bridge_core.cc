@@ -32,11 +32,86 @@ BridgeCore::BridgeCore(BridgeConfig config) : config_(std::move(config)) {
     throw std::invalid_argument("BridgeCore: quaternion_norm_tolerance must be > 0");
   }
   constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  last_good_.body_id = config_.body_id;
+  if (config_.body_name.empty()) body_id_ = config_.body_id;
+  last_good_.body_id = body_id_.value_or(0);
   last_good_.x_m = last_good_.z_m = last_good_.theta_rad = last_good_.mean_error_m = kNaN;
 }
 
-std::optional<rig::RockPose> BridgeCore::ProcessDatagram(std::span<const uint8_t> bytes, std::size_t wire_bytes) {
+const char* ToString(Silence s) {
+  switch (s) {
+    case Silence::kNone: return "none";
+    case Silence::kNoPackets: return "no_packets";
+    case Silence::kOtherVersion: return "other_version";
+    case Silence::kBodyNotDefined: return "body_not_defined";
+    case Silence::kBodyNotInFrames: return "body_not_in_frames";
+    case Silence::kBodyNotTracked: return "body_not_tracked";
+  }
+  return "?";
+}
+
+bool BridgeCore::OnServerInfo(const natnet::ServerInfo& info) {
+  server_info_ = info;
+  if (!info.natnet.IsSupported()) return false;
+  config_.version = info.natnet;
+  return true;
+}
+
+bool BridgeCore::OnModelDefinitions(const natnet::ModelDefinitions& defs) {
+  models_ = defs;
+  if (config_.body_name.empty()) return true;
+  const natnet::RigidBodyDefinition* b = defs.Find(config_.body_name);
+  if (b == nullptr) return false;  // keep an id found earlier: Motive may be mid-edit
+  body_id_ = b->id;
+  last_good_.body_id = b->id;
+  return true;
+}
+
+Silence BridgeCore::Diagnose(const BridgeCounters& before) const {
+  const BridgeCounters& c = counters_;
+  if (c.poses > before.poses) return Silence::kNone;
+  if (c.datagrams == before.datagrams) return Silence::kNoPackets;
+  if (c.packets_ok == before.packets_ok) return Silence::kOtherVersion;
+  if (c.frames_body_unresolved > before.frames_body_unresolved) return Silence::kBodyNotDefined;
+  if (c.frames_not_tracked > before.frames_not_tracked || c.frames_invalid_pose > before.frames_invalid_pose) {
+    return Silence::kBodyNotTracked;
+  }
+  return Silence::kBodyNotInFrames;
+}
+
+std::string BridgeCore::Explain(Silence s) const {
+  const std::string body = config_.body_name.empty() ? "body id " + std::to_string(config_.body_id)
+                                                     : "rigid body '" + config_.body_name + "'";
+  switch (s) {
+    case Silence::kNone: return "poses arrive";
+    case Silence::kNoPackets:
+      return "no NatNet packets at all: check Motive's streaming is on, its transmission type (multicast/unicast) "
+             "and interface match ours, and that UDP 1510/1511 pass the firewall";
+    case Silence::kOtherVersion: {
+      std::string e = "packets arrive but none parses as NatNet " + natnet::ToString(config_.version);
+      if (server_info_ && !server_info_->natnet.IsSupported()) {
+        e += " (the server streams NatNet " + natnet::ToString(server_info_->natnet) + ", not supported)";
+      } else if (!server_info_) {
+        e += " (no server info: another NatNet version? set --natnet-version or enable the command channel)";
+      }
+      return e + "; last error: " + last_error_.Describe();
+    }
+    case Silence::kBodyNotDefined: {
+      if (!models_) return body + ": no model definitions from the server yet (command channel, port 1510)";
+      std::string names;
+      for (const auto& b : models_->rigid_bodies) names += (names.empty() ? "" : ", ") + b.name;
+      return body + " is not in Motive's model definitions (rigid bodies: " + (names.empty() ? "none" : names) + ")";
+    }
+    case Silence::kBodyNotInFrames:
+      return body + " (id " + std::to_string(body_id_.value_or(-1)) +
+             ") is not in the frames: is the asset enabled for streaming in Motive?";
+    case Silence::kBodyNotTracked:
+      return body + " is in the frames but not tracked: markers occluded or out of the cameras' view";
+  }
+  return "?";
+}
+
+std::optional<rig::RockPose> BridgeCore::ProcessDatagram(std::span<const uint8_t> bytes, std::size_t wire_bytes,
+                                                         int64_t received_rig_ns) {
   ++counters_.datagrams;
   if (wire_bytes > bytes.size()) {
     last_error_ = natnet::ParseStatus{natnet::ParseError::kOversized, "datagram", 0,
@@ -62,15 +137,33 @@ std::optional<rig::RockPose> BridgeCore::ProcessDatagram(std::span<const uint8_t
   have_frame_ = true;
   last_frame_number_ = frame_.frame_number;
 
+  if (!body_id_) {
+    ++counters_.frames_body_unresolved;
+    return std::nullopt;
+  }
   rig::RockPose sample = last_good_;
-  sample.body_id = config_.body_id;
+  sample.body_id = *body_id_;
   sample.frame_number = frame_.frame_number;
-  sample.stamp_ns = std::isfinite(frame_.timestamp_s) && std::abs(frame_.timestamp_s) < 9.2e9
-                        ? std::llround(frame_.timestamp_s * 1e9)
-                        : 0;
+  const int64_t frame_ns = std::isfinite(frame_.timestamp_s) && std::abs(frame_.timestamp_s) < 9.2e9
+                               ? std::llround(frame_.timestamp_s * 1e9)
+                               : 0;
+  if (config_.timestamps == TimestampSource::kFrame) {
+    sample.stamp_ns = frame_ns;
+  } else {
+    const uint64_t hz = server_info_ ? server_info_->clock_frequency_hz : 0;
+    if (hz > 0 && frame_.transmit_ticks >= frame_.camera_mid_exposure_ticks) {
+      auto ns = [hz](uint64_t ticks) {
+        return static_cast<int64_t>(ticks / hz) * 1'000'000'000 +
+               static_cast<int64_t>((ticks % hz) * 1'000'000'000ull / hz);
+      };
+      sample.stamp_ns = clock_.ToRig(ns(frame_.camera_mid_exposure_ticks), ns(frame_.transmit_ticks), received_rig_ns);
+    } else {
+      sample.stamp_ns = clock_.ToRig(frame_ns, received_rig_ns);
+    }
+  }
   sample.tracking_valid = false;
 
-  const natnet::RigidBody* body = frame_.FindRigidBody(config_.body_id);
+  const natnet::RigidBody* body = frame_.FindRigidBody(*body_id_);
   if (body == nullptr) {
     ++counters_.frames_without_body;
     return sample;
@@ -90,6 +183,7 @@ std::optional<rig::RockPose> BridgeCore::ProcessDatagram(std::span<const uint8_t
   sample.mean_error_m = body->mean_error_m;
   sample.tracking_valid = true;
   last_good_ = sample;
+  ++counters_.poses;
   return sample;
 }
 

@@ -5,8 +5,10 @@ rockex_test(NAME natnet_frame_parser_test SOURCES frame_parser_test.cc DEPS rock
 rockex_test(NAME natnet_frame_encoder_test SOURCES frame_encoder_test.cc DEPS rockex_natnet)
 rockex_test(NAME natnet_frame_robustness_test SOURCES frame_robustness_test.cc DEPS rockex_natnet)
 rockex_test(NAME natnet_calibration_test SOURCES calibration_test.cc DEPS rockex_natnet)
+rockex_test(NAME natnet_calibration_fit_test SOURCES calibration_fit_test.cc DEPS rockex_natnet)
 rockex_test(NAME natnet_udp_test SOURCES udp_test.cc DEPS rockex_natnet)
 rockex_test(NAME mocap_bridge_core_test SOURCES bridge_core_test.cc DEPS rockex_mocap_core)
+rockex_test(NAME natnet_command_test SOURCES command_test.cc DEPS rockex_mocap_core)
 
 # The codec sources compiled again, with ASan+UBSan, into the fuzz targets
 # (the rockex_natnet archive itself is built without sanitizers).
@@ -14,7 +16,8 @@ set(_natnet_codec
   ${CMAKE_SOURCE_DIR}/common/natnet/version.cc
   ${CMAKE_SOURCE_DIR}/common/natnet/frame.cc
   ${CMAKE_SOURCE_DIR}/common/natnet/frame_parser.cc
-  ${CMAKE_SOURCE_DIR}/common/natnet/frame_encoder.cc)
+  ${CMAKE_SOURCE_DIR}/common/natnet/frame_encoder.cc
+  ${CMAKE_SOURCE_DIR}/common/natnet/command.cc)
 set(_sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 
 # Seeded mutation fuzzer: ctest label "fuzz", runs ROCKEX_FUZZ_SECONDS (default 60).

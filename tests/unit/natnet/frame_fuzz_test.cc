@@ -1,14 +1,17 @@
-// Seeded mutation fuzzer for ParseFrameOfData, built with ASan+UBSan: starts
-// from valid datagrams of every version and mutates (bit flips, byte sets,
-// interesting int32s, inserts, deletes, truncation, splices, header-size
-// fix-ups) for ROCKEX_FUZZ_SECONDS (default 60) seconds. Fails on any
-// sanitizer report, and on a decoded datagram the encoder does not give back.
+// Seeded mutation fuzzer for ParseFrameOfData and the command channel's
+// parsers (ParseServerInfo, ParseModelDefinitions), built with ASan+UBSan:
+// starts from valid datagrams of every version and mutates (bit flips, byte
+// sets, interesting int32s, inserts, deletes, truncation, splices,
+// header-size fix-ups) for ROCKEX_FUZZ_SECONDS (default 60) seconds in all,
+// two thirds on frames, one third on the command channel. Fails on any
+// sanitizer report, and on a decoded frame the encoder does not give back.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cstdlib>
 #include <random>
 
+#include "natnet/command.h"
 #include "natnet/frame_encoder.h"
 #include "natnet/frame_parser.h"
 #include "natnet_seeds.h"
@@ -100,7 +103,7 @@ TEST(FrameFuzz, ParserSurvivesMutatedInput) {
   versions.push_back(NatNetVersion{2, 10});  // unsupported ones must be refused cleanly too
   versions.push_back(NatNetVersion{6, 0});
   std::mt19937_64 rng(20240611);
-  const double seconds = FuzzSeconds();
+  const double seconds = FuzzSeconds() * 2.0 / 3.0;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
   uint64_t executions = 0;
   uint64_t decoded = 0;
@@ -131,6 +134,70 @@ TEST(FrameFuzz, ParserSurvivesMutatedInput) {
   std::printf("natnet fuzz: %llu executions in %.0f s (%llu decoded as frames)\n",
               static_cast<unsigned long long>(executions), seconds, static_cast<unsigned long long>(decoded));
   RecordProperty("executions", std::to_string(executions));
+  EXPECT_GT(executions, 0u);
+}
+
+// Server info and model definitions of every version: rigid bodies with and
+// without markers, marker sets, cameras; the fuzzer mutates these.
+std::vector<std::pair<NatNetVersion, std::vector<uint8_t>>> CommandSeeds() {
+  std::vector<std::pair<NatNetVersion, std::vector<uint8_t>>> seeds;
+  for (const NatNetVersion& v : testing::SeedVersions()) {
+    ServerInfo info;
+    info.application = "Motive";
+    info.application_version = {3, 1, 0, 0};
+    info.natnet = v;
+    info.clock_frequency_hz = 10'000'000;
+    info.data_port = 1511;
+    info.multicast = true;
+    info.multicast_group = {239, 255, 42, 99};
+    seeds.emplace_back(v, EncodeServerInfo(info));
+    ModelDefinitions d;
+    d.rigid_bodies.push_back({"rock", 7, -1, {0.0f, 0.01f, 0.0f}, 4});
+    d.rigid_bodies.push_back({"bucket", 2, -1, {}, 0});
+    d.marker_sets = {"rock", "all"};
+    d.cameras = 2;
+    seeds.emplace_back(v, EncodeModelDefinitions(d, v));
+  }
+  return seeds;
+}
+
+TEST(FrameFuzz, CommandChannelParsersSurviveMutatedInput) {
+  const auto seeds = CommandSeeds();
+  std::mt19937_64 rng(20261222);
+  const double seconds = FuzzSeconds() / 3.0;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  uint64_t executions = 0, decoded = 0;
+  std::vector<uint8_t> input;
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (int batch = 0; batch < 256; ++batch) {
+      const auto& [version, seed] = seeds[rng() % seeds.size()];
+      input = seed;
+      Mutate(input, seeds[rng() % seeds.size()].second, rng);
+      if (rng() % 2 == 0 && input.size() >= 2) {  // keep the message id often, so the body is reached
+        input[0] = seed[0];
+        input[1] = seed[1];
+      }
+      ++executions;
+      ServerInfo info;
+      const ParseStatus si = ParseServerInfo(input, info);
+      if (si.ok()) {
+        ++decoded;
+        ASSERT_LT(info.application.size(), 256u);
+      } else {
+        ASSERT_FALSE(si.Describe().empty());
+      }
+      ModelDefinitions defs;
+      const ParseStatus md = ParseModelDefinitions(input, version, defs);
+      if (md.ok()) {
+        ++decoded;
+        for (const auto& b : defs.rigid_bodies) ASSERT_LT(b.name.size(), ParseLimits::kMaxNameBytes);
+      } else {
+        ASSERT_FALSE(md.Describe().empty());
+      }
+    }
+  }
+  std::printf("natnet command fuzz: %llu executions in %.0f s (%llu decoded)\n",
+              static_cast<unsigned long long>(executions), seconds, static_cast<unsigned long long>(decoded));
   EXPECT_GT(executions, 0u);
 }
 
