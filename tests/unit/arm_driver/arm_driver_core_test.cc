@@ -285,6 +285,17 @@ TEST(ArmDriverCore, PoseReportWhileIdleMovesTheHeldPose) {
   EXPECT_EQ(s.back().pose.x_m, 1.0);
 }
 
+TEST(ArmDriverCore, AFaultReportedAtRestHoldsUntilCleared) {
+  Rig rig;
+  rig.core.OnFeedback(ArmFeedback{0, 50, {0.5, 0.2, 0.1}, true, "safety status PROTECTIVE_STOP"});  // a real arm's e-stop
+  EXPECT_EQ(rig.core.state().mode, rig::BucketMode::kHolding);
+  EXPECT_EQ(rig.core.state().reason, "backend fault: safety status PROTECTIVE_STOP");
+  EXPECT_EQ(rig.core.Submit(rig.Cmd(1, rig::CommandKind::kRelative, 0.01)).outcome, SubmitOutcome::kRejected);
+  EXPECT_EQ(rig.core.Submit(rig.Cmd(2, rig::CommandKind::kClearFault)).outcome, SubmitOutcome::kAccepted);
+  EXPECT_EQ(rig.core.state().mode, rig::BucketMode::kIdle);
+  EXPECT_EQ(rig.core.Submit(rig.Cmd(3, rig::CommandKind::kRelative, 0.01)).outcome, SubmitOutcome::kAccepted);
+}
+
 TEST(ArmDriverCore, NotReadyBeforeFeedbackAndStaleStopAtRestIsHarmless) {
   ArmDriverCore core(Config());
   EXPECT_FALSE(core.ready());
