@@ -5,19 +5,14 @@
 // diagnostics; and camera-exposure stamps on the rig clock.
 #include <gtest/gtest.h>
 
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
-#include <atomic>
 #include <chrono>
-#include <thread>
 
 #include "natnet/command.h"
 #include "natnet/command_channel.h"
 #include "natnet/frame_encoder.h"
 #include "natnet/rigid_body_pose.h"
 #include "services/mocap_bridge/bridge_core.h"
+#include "unit/natnet/generated_motive.h"
 
 namespace rockex::mocap_bridge {
 namespace {
@@ -27,26 +22,9 @@ using std::chrono::milliseconds;
 
 const NatNetVersion kVersions[] = {{3, 1}, {4, 0}, {4, 1}};
 
-natnet::ServerInfo Motive(NatNetVersion v) {
-  natnet::ServerInfo info;
-  info.application = "Motive";
-  info.application_version = {3, 0, 1, 0};
-  info.natnet = v;
-  info.clock_frequency_hz = 10'000'000;
-  info.data_port = 1511;
-  info.multicast = false;
-  info.multicast_group = {239, 255, 42, 99};
-  return info;
-}
-
-natnet::ModelDefinitions Models() {
-  natnet::ModelDefinitions d;
-  d.rigid_bodies.push_back({"bucket", 2, -1, {}, 3});
-  d.rigid_bodies.push_back({"rock", 7, -1, {0.0f, 0.01f, 0.0f}, 5});
-  d.marker_sets = {"rock", "all"};
-  d.cameras = 3;
-  return d;
-}
+using testing::GeneratedMotive;
+using testing::Models;
+using testing::Motive;
 
 TEST(NatNetCommand, ConnectRequestIsPingWithTheClientVersion) {
   const auto m = natnet::EncodeConnect(NatNetVersion{4, 1, 0, 0});
@@ -136,79 +114,6 @@ TEST(NatNetCommand, UnknownTypesAreSkippedBySizeIn41AndStopOlderDecoding) {
   ASSERT_TRUE(natnet::ParseModelDefinitions(q, NatNetVersion{3, 1}, old).ok());
   EXPECT_FALSE(old.complete);
 }
-
-// A generated Motive on 127.0.0.1: answers NAT_CONNECT and
-// NAT_REQUEST_MODELDEF on its command socket and, once connected, streams
-// frames (unicast) to the client's address, as Motive does.
-class GeneratedMotive {
- public:
-  explicit GeneratedMotive(NatNetVersion v) : version_(v) {
-    fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
-    socklen_t len = sizeof a;
-    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
-    port_ = ntohs(a.sin_port);
-    timeval tv{0, 2000};
-    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    thread_ = std::thread([this] { Run(); });
-  }
-  ~GeneratedMotive() {
-    stop_ = true;
-    thread_.join();
-    ::close(fd_);
-  }
-  uint16_t port() const { return port_; }
-  int connects() const { return connects_; }
-  int model_requests() const { return model_requests_; }
-
- private:
-  void Run() {
-    uint8_t buf[2048];
-    sockaddr_in client{};
-    bool have_client = false;
-    uint32_t frame = 1;
-    while (!stop_) {
-      sockaddr_in from{};
-      socklen_t len = sizeof from;
-      const ssize_t n = ::recvfrom(fd_, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&from), &len);
-      if (n >= 4) {
-        const uint16_t id = static_cast<uint16_t>(buf[0] | (buf[1] << 8));
-        std::vector<uint8_t> reply;
-        if (id == natnet::kMessageConnect) {
-          ++connects_;
-          reply = natnet::EncodeServerInfo(Motive(version_));
-          client = from;
-          have_client = true;
-        } else if (id == natnet::kMessageRequestModelDef) {
-          ++model_requests_;
-          reply = natnet::EncodeModelDefinitions(Models(), version_);
-        }
-        if (!reply.empty()) ::sendto(fd_, reply.data(), reply.size(), 0, reinterpret_cast<sockaddr*>(&from), len);
-      }
-      if (have_client) {  // one frame per wake-up: the rock at (0.3, 0.1), tracked
-        natnet::Frame f;
-        f.frame_number = frame++;
-        f.timestamp_s = 1.0 + frame / 120.0;
-        f.camera_mid_exposure_ticks = 10'000'000ull + frame * 83'333ull;
-        f.transmit_ticks = f.camera_mid_exposure_ticks + 40'000;  // 4 ms of Motive latency
-        f.rigid_bodies.push_back(natnet::ToRigidBody(2, natnet::PlanarPose{0, 0, 0}, natnet::Calibration::MotiveYUp()));
-        f.rigid_bodies.push_back(
-            natnet::ToRigidBody(7, natnet::PlanarPose{0.3, 0.1, 0.2}, natnet::Calibration::MotiveYUp(), true));
-        const auto bytes = natnet::EncodeFrameOfData(f, version_);
-        ::sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&client), sizeof client);
-      }
-    }
-  }
-  NatNetVersion version_;
-  int fd_ = -1;
-  uint16_t port_ = 0;
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  std::atomic<int> connects_{0}, model_requests_{0};
-};
 
 TEST(NatNetCommand, BridgeDetectsTheVersionAndFindsTheRockByNameOverUdp) {
   for (const NatNetVersion v : kVersions) {
