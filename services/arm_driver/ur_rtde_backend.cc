@@ -201,6 +201,7 @@ void UrRtdeBackend::WriteInputs(const std::array<double, 6>& target, int32_t mod
 
 void UrRtdeBackend::Disconnect(const std::string& why) {
   if (!client_) return;
+  malformed_before_ += client_->malformed_packages();
   client_.reset();
   servo_mode_ = false;
   settle_left_ = 0;
@@ -254,6 +255,7 @@ std::optional<UrRtdeBackend::Sample> UrRtdeBackend::Evaluate(const std::vector<r
     finite = finite && std::isfinite(tcp[i]) && std::isfinite(values[idx_[2]].v[i]);
   }
   if (!finite) {
+    ++nonfinite_packages_;
     ++counters_.malformed_packages;
     return std::nullopt;
   }
@@ -334,7 +336,7 @@ std::vector<ArmFeedback> UrRtdeBackend::Receive(std::chrono::nanoseconds timeout
   std::vector<std::vector<rtde::Value>> packages;
   try {
     packages = client_->Receive(timeout);
-    counters_.malformed_packages = client_->malformed_packages();  // client-side count (this connection)
+    counters_.malformed_packages = malformed_before_ + client_->malformed_packages() + nonfinite_packages_;
   } catch (const rtde::RtdeError& e) {
     Disconnect(e.what());
     report_fault();

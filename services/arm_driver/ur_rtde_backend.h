@@ -70,7 +70,7 @@ struct UrCounters {
   uint64_t connects = 0;
   uint64_t connection_losses = 0;
   uint64_t data_packages = 0;
-  uint64_t malformed_packages = 0;
+  uint64_t malformed_packages = 0;  // skipped: wrong size or recipe, unknown type, non-finite pose
   uint64_t refused_targets = 0;   // outside the workspace or not finite: never written
   uint64_t targets_written = 0;
 };
@@ -131,6 +131,8 @@ class UrRtdeBackend : public ArmBackend {
   UrRuntime last_runtime_ = UrRuntime::kStopped;
   std::vector<std::string> events_;
   UrCounters counters_;
+  uint64_t malformed_before_ = 0;    // in connections before this one
+  uint64_t nonfinite_packages_ = 0;  // well-formed, but a non-finite pose or time
   std::size_t idx_[7] = {};  // recipe indices: timestamp, tcp, q, runtime, safety, status, echo
 };
 

@@ -16,6 +16,7 @@
 
 #include "dds/endpoint.h"
 #include "dds/types.h"
+#include "natnet/calibration.h"
 #include "process.h"
 #include "unit/natnet/generated_motive.h"
 
@@ -126,6 +127,40 @@ TEST(MocapMotive, SaysWhenTheNamedBodyIsNotDefined) {
   EXPECT_NE(log.find("rigid body 'boulder' is not in Motive's model definitions (rigid bodies: bucket, rock)"),
             std::string::npos)
       << log;
+}
+
+// `rockex calibrate`: pairs from a known calibration come back as that
+// calibration, in the file the bridge reads; bad input and a large residual
+// are refused with their exit codes.
+TEST(MocapMotive, CalibrateFitsPairsIntoTheBridgesCalibrationFile) {
+  const natnet::Calibration truth(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.03, Eigen::Vector3d::UnitZ())) * natnet::Calibration::MotiveYUp().rotation(),
+      Eigen::Vector3d(-0.4, 0.0, -0.1));
+  const std::string pairs = Tmp("pairs.csv"), out = Tmp("calibration.txt");
+  {
+    std::ofstream f(pairs);
+    f << "mocap_x,mocap_y,mocap_z,world_x,world_z\n";
+    for (double x : {0.2, 0.5, 0.8}) {
+      for (double z : {0.0, 0.3}) {
+        const Eigen::Vector3d m = truth.PointToMocap(Eigen::Vector3d(x, 0.0, z));
+        f << m.x() << "," << m.y() << "," << m.z() << "," << x << "," << z << "\n";
+      }
+    }
+  }
+  Process ok({BinPath("rockex"), "calibrate", pairs, "-o", out});
+  EXPECT_EQ(ok.Wait(30s), 0);
+  const natnet::Calibration fitted = natnet::LoadCalibrationFile(out);
+  EXPECT_LT(fitted.rotation().angularDistance(truth.rotation()), 1e-5);
+  EXPECT_LT((fitted.translation_m() - truth.translation_m()).norm(), 1e-5);
+
+  std::ofstream(pairs, std::ios::app) << "0.5,0.5,0.5,0.5,0.1\n";  // one wrong pair: a large residual
+  Process bad_fit({BinPath("rockex"), "calibrate", pairs});
+  EXPECT_EQ(bad_fit.Wait(30s), 1);
+  std::ofstream(pairs) << "x,y\n1,2\n";
+  Process bad_csv({BinPath("rockex"), "calibrate", pairs});
+  EXPECT_EQ(bad_csv.Wait(30s), 2);
+  std::filesystem::remove(pairs);
+  std::filesystem::remove(out);
 }
 
 }  // namespace

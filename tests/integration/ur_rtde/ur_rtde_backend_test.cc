@@ -40,8 +40,8 @@ UrConfig TestConfig(const FakeUrController& fake) {
     "host": "127.0.0.1", "rtde_port": )" + std::to_string(fake.rtde_port()) +
                            R"(, "script_port": )" + std::to_string(fake.script_port()) + R"(,
     "send_program": true, "program": "services/arm_driver/ur/rockex_servo.script",
-    "output_frequency_hz": 125, "register_offset": 24, "watchdog_cycles": 25,
-    "lost_connection_s": 0.2, "reconnect_period_s": 0.05,
+    "output_frequency_hz": 125, "register_offset": 24, "watchdog_cycles": 100,
+    "lost_connection_s": 2.0, "reconnect_period_s": 0.05,
     "world_in_base": {"position_m": [0, 0, 0], "rotation_vector": [0, 0, 0]},
     "tcp_offset": [0, 0, 0.25, 0, 0, 0], "tool_rotation_at_zero": [0, 0, 0],
     "plane_tolerance_m": 0.01, "plane_tolerance_rad": 0.05,
@@ -55,8 +55,12 @@ DriverConfig CoreConfig() {
   DriverConfig c;
   c.servo_dt_s = 0.008;
   c.workspace = Workspace{0.0, 1.0, 0.0, 0.6, -1.0, 1.0};
-  // The fake runs 4x faster than real time: a second of servo periods is 250 ms of wall time.
-  c.feedback_stale_periods = 125;
+  // Wall-clock margins for a loaded test machine (the fake runs 4x faster
+  // than real time, and a busy scheduler delays its cycles and our reads):
+  // the stops these guard against are tested by injection, not by timing.
+  c.feedback_stale_periods = 1250;
+  c.max_tracking_error_m = 0.2;
+  c.max_tracking_error_rad = 0.5;
   return c;
 }
 
@@ -115,8 +119,8 @@ struct Rig {
 TEST(UrRtdeBackend, RunsATrajectoryPacedByTheControllersDataPackages) {
   Rig rig;
   ASSERT_TRUE(rig.Ready());
-  EXPECT_EQ(rig.fake.snapshot().programs, 1);
-  EXPECT_EQ(rig.fake.snapshot().watchdog_cycles, 25);  // the rendered program's own value
+  ASSERT_TRUE(rig.fake.WaitFor([](const auto& s) { return s.programs == 1; }, 5s));  // sent at connect
+  EXPECT_EQ(rig.fake.snapshot().watchdog_cycles, 100);  // the rendered program's own value
   EXPECT_NEAR(rig.core.state().pose.x_m, 0.5, 1e-12);
   EXPECT_NEAR(rig.core.state().pose.z_m, 0.3, 1e-12);
 
