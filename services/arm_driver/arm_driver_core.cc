@@ -159,8 +159,8 @@ bool ArmDriverCore::WantsSetpoint() const {
   return busy() && traj_.Active() && (!awaiting_ || feedback_stale_);
 }
 
-Setpoint ArmDriverCore::NextSetpoint() {
-  Setpoint sp = traj_.Next();
+ArmSetpoint ArmDriverCore::NextSetpoint() {
+  ArmSetpoint sp = traj_.Next();
   sp.seq = next_seq_++;
   sp.last = !traj_.Active();
   outstanding_ = sp;
@@ -174,7 +174,7 @@ Setpoint ArmDriverCore::NextSetpoint() {
   return sp;
 }
 
-void ArmDriverCore::OnFeedback(const Feedback& fb) {
+void ArmDriverCore::OnFeedback(const ArmFeedback& fb) {
   if (fb.seq == 0) {
     if (busy()) {
       BeginStop("backend reported a pose reset while moving", true);
@@ -185,6 +185,12 @@ void ArmDriverCore::OnFeedback(const Feedback& fb) {
     state_.pose = fb.pose;
     state_.stamp_ns = fb.stamp_ns;
     traj_.Hold(fb.pose);
+    if (fb.fault && state_.mode == rig::BucketMode::kIdle) {
+      // A real arm's fault at rest (an e-stop, a lost connection): hold until CLEAR_FAULT.
+      state_.reason = "backend fault: " + (fb.reason.empty() ? std::string("(no reason given)") : fb.reason);
+      SetMode(rig::BucketMode::kHolding);
+      return;
+    }
     if (first || state_.mode == rig::BucketMode::kIdle) Snapshot();
     return;
   }
