@@ -3,4 +3,4 @@ rockex_library(NAME rockex_dds
   SOURCES error.cc entity.cc qos.cc participant.cc endpoint.cc waitset.cc listener.cc rpc_common.cc rpc_client.cc rpc_server.cc
     json.cc catalog.cc raw.cc
     rig_convert.cc
-  DEPS rockex_util rockex_rig rockex_idl CycloneDDS::ddsc spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)
+  DEPS rockex_util rockex_security rockex_rig rockex_idl CycloneDDS::ddsc spdlog::spdlog nlohmann_json::nlohmann_json Threads::Threads)

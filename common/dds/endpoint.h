@@ -45,7 +45,7 @@ class Writer {
     topic_ = Entity(detail::CreateTopic(p, TopicTraits<T>::Descriptor(), topic));
     publisher_ = Entity(detail::CreatePublisher(p, partition));
     writer_ = Entity(Check(dds_create_writer(publisher_.get(), topic_.get(), qos.get(), nullptr),
-                           "creating writer for " + topic));
+                           "creating writer for " + topic + " in partition '" + partition + "'"));
   }
   void Write(const T& sample) { Check(dds_write(writer_.get(), &sample), "write"); }
   dds_entity_t get() const { return writer_.get(); }
@@ -86,7 +86,7 @@ class Reader {
     }
     subscriber_ = Entity(detail::CreateSubscriber(p, partition));
     reader_ = Entity(Check(dds_create_reader(subscriber_.get(), topic_.get(), qos.get(), nullptr),
-                           "creating reader for " + topic));
+                           "creating reader for " + topic + " in partition '" + partition + "'"));
     condition_ = Entity(Check(dds_create_readcondition(reader_.get(), DDS_ANY_STATE), "readcondition"));
   }
 

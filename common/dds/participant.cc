@@ -8,6 +8,10 @@
 #include <mutex>
 
 #include "dds/error.h"
+#include "dds/qos.h"
+#include "security/check.h"
+#include "security/identity.h"
+#include "util/cli.h"
 
 namespace rockex::dds {
 namespace {
@@ -43,9 +47,61 @@ std::string NormaliseConfig(const std::string& config) {
 std::mutex domains_mutex;
 std::map<int, dds_entity_t> domains;
 
+// The dds.sec.* properties of an identity (Cyclone's DDS Security plugins,
+// shipped with libddsc; library names resolve without a path).
+void SetSecurityProperties(dds_qos_t* qos, const security::IdentityFiles& f) {
+  auto file = [](const std::filesystem::path& p) { return "file:" + p.string(); };
+  dds_qset_prop(qos, "dds.sec.auth.library.path", "dds_security_auth");
+  dds_qset_prop(qos, "dds.sec.auth.library.init", "init_authentication");
+  dds_qset_prop(qos, "dds.sec.auth.library.finalize", "finalize_authentication");
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", file(f.identity_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", file(f.certificate).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", file(f.private_key).c_str());
+  dds_qset_prop(qos, "dds.sec.crypto.library.path", "dds_security_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.init", "init_crypto");
+  dds_qset_prop(qos, "dds.sec.crypto.library.finalize", "finalize_crypto");
+  dds_qset_prop(qos, "dds.sec.access.library.path", "dds_security_ac");
+  dds_qset_prop(qos, "dds.sec.access.library.init", "init_access_control");
+  dds_qset_prop(qos, "dds.sec.access.library.finalize", "finalize_access_control");
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(f.permissions_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", file(f.governance).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", file(f.permissions).c_str());
+}
+
 }  // namespace
 
+std::optional<SecurityIdentity> ProcessSecurity() {
+  const util::Invocation& inv = util::CurrentInvocation();
+  if (inv.security_dir.empty()) return std::nullopt;
+  if (!inv.identity.empty()) return SecurityIdentity{inv.security_dir, inv.identity};
+  const auto id = security::IdentityFor(inv.program, inv.command, inv.rig);
+  if (!id) {
+    throw SecurityError("DDS Security: " + inv.program + " has no identity of its own in " + inv.security_dir +
+                        "; fix: set ROCKEX_IDENTITY to one of " + inv.security_dir + "/identities (e.g. observer)");
+  }
+  return SecurityIdentity{inv.security_dir, *id};
+}
+
 Participant::Participant(int domain_id, const std::string& config) : domain_id_(domain_id) {
+  Create(config, ProcessSecurity());
+}
+
+Participant::Participant(int domain_id, const std::string& config, const std::optional<SecurityIdentity>& security)
+    : domain_id_(domain_id) {
+  Create(config, security);
+}
+
+void Participant::Create(const std::string& config, const std::optional<SecurityIdentity>& security) {
+  const int domain_id = domain_id_;
+  Qos qos;
+  if (security) {
+    const security::IdentityFiles files = security::FilesOf(security->dir, security->identity);
+    const std::string problem = security::CheckIdentity(security->dir, security->identity, files, domain_id);
+    if (!problem.empty()) throw SecurityError(problem);
+    SetSecurityProperties(qos.get(), files);
+    identity_ = security->identity;
+    SetSecurityContext(security->identity, (files.permissions.parent_path() / "permissions.xml").string());
+  }
   const bool env_config = std::getenv("CYCLONEDDS_URI") != nullptr;
   {
     std::lock_guard lock(Capture().mutex);
@@ -69,8 +125,15 @@ Participant::Participant(int domain_id, const std::string& config) : domain_id_(
       domains[domain_id] = d;
     }
   }
-  const dds_entity_t p = dds_create_participant(static_cast<dds_domainid_t>(domain_id), nullptr, nullptr);
+  const dds_entity_t p =
+      dds_create_participant(static_cast<dds_domainid_t>(domain_id), security ? qos.get() : nullptr, nullptr);
   restore();
+  if (p < 0 && security) {
+    throw SecurityError("DDS Security (identity " + security->identity + "): Cyclone refused the participant on domain " +
+                        std::to_string(domain_id) + " (" + reason("no detail") + "); fix: `rockex security check --out " +
+                        security->dir + " --identity " + security->identity + " --domain " +
+                        std::to_string(domain_id) + "` says which file");
+  }
   if (p < 0) {
     if (env_config && config.empty()) {
       throw ConfigError("invalid Cyclone DDS config from CYCLONEDDS_URI (" + reason("rejected") + ")", p);

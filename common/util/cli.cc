@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 
 #include "util/quote.h"
@@ -27,6 +28,36 @@ CLI::Validator NumberAbove(double floor, bool inclusive, const char* what) {
 }
 }  // namespace
 
+namespace {
+// The options AddCommonOptions filled, read back by Parse once parsed (they
+// live in main for the whole process).
+const CommonOptions* parsed_options = nullptr;
+Invocation invocation;
+
+// Records the invocation; `--security` becomes ROCKEX_SECURITY for the
+// child processes (a rig stack's services), which pick their own identity.
+// ROCKEX_IDENTITY is this process's only: it is read and removed.
+void RecordInvocation(const CLI::App& app, int argc, char** argv) {
+  invocation = {};
+  std::string program = argc > 0 ? argv[0] : app.get_name();
+  if (const auto slash = program.rfind('/'); slash != std::string::npos) program.erase(0, slash + 1);
+  invocation.program = program;
+  for (const CLI::App* sub : app.get_subcommands()) invocation.command = sub->get_name();
+  if (parsed_options == nullptr) return;
+  invocation.rig = parsed_options->rig;
+  if (!parsed_options->security.empty()) {
+    invocation.security_dir = std::filesystem::absolute(parsed_options->security).lexically_normal().string();
+    ::setenv("ROCKEX_SECURITY", invocation.security_dir.c_str(), 1);
+  }
+  if (const char* id = std::getenv("ROCKEX_IDENTITY"); id != nullptr) {
+    invocation.identity = id;
+    ::unsetenv("ROCKEX_IDENTITY");
+  }
+}
+}  // namespace
+
+const Invocation& CurrentInvocation() { return invocation; }
+
 CLI::Validator Positive() { return NumberAbove(0.0, false, "> 0"); }
 CLI::Validator NonNegative() { return NumberAbove(0.0, true, ">= 0"); }
 
@@ -34,6 +65,8 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
   options.rig = EnvOr("ROCKEX_RIG", options.rig);
   options.log_level = EnvOr("ROCKEX_LOG_LEVEL", options.log_level);
   options.dds_config = EnvOr("CYCLONEDDS_URI", options.dds_config);
+  options.security = EnvOr("ROCKEX_SECURITY", options.security);
+  parsed_options = &options;
   const std::string domain = EnvOr("ROCKEX_DOMAIN", "");
   if (!domain.empty()) {
     char* end = nullptr;
@@ -50,6 +83,9 @@ void AddCommonOptions(CLI::App& app, CommonOptions& options) {
       ->capture_default_str();
   app.add_option("--dds-config", options.dds_config,
                  "Cyclone DDS configuration: file URI or inline XML (env CYCLONEDDS_URI)");
+  app.add_option("--security", options.security,
+                 "DDS Security: the PKI directory of `rockex security init`; this process takes its own "
+                 "identity in it by program and --rig (env ROCKEX_SECURITY; off when empty)");
 }
 
 int ExitCodeFor(const std::exception& e) {
@@ -103,6 +139,7 @@ std::optional<int> Parse(CLI::App& app, int argc, char** argv) {
     std::cerr << app.get_name() << ": error: " << what << " (see --help)\n";
     return kUsageError;
   }
+  RecordInvocation(app, argc, argv);
   return std::nullopt;
 }
 

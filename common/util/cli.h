@@ -1,5 +1,6 @@
 // Command-line conventions shared by every rockex binary: --domain, --rig,
-// --log-level, --dds-config and --help, and one-line errors with exit code 2.
+// --log-level, --dds-config, --security and --help, and one-line errors with
+// exit code 2.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -14,7 +15,23 @@ struct CommonOptions {
   std::string rig = "rig1";    // rig id; partition "rig/<rig>"; env ROCKEX_RIG
   std::string log_level = "info";  // trace|debug|info|warn|error|off; env ROCKEX_LOG_LEVEL
   std::string dds_config;      // Cyclone config (file URI or XML); env CYCLONEDDS_URI
+  std::string security;        // DDS Security PKI directory (rockex security init); env ROCKEX_SECURITY
 };
+
+// How this process was started, for a choice made far from main: the DDS
+// Security identity every dds::Participant of the process takes
+// (security/identity.h) follows from the program, its subcommand and --rig.
+// Filled by AddCommonOptions and Parse; `security_dir` empty: security off.
+// `identity` is ROCKEX_IDENTITY when set (one process acting as another
+// identity: tests, an operator's console as observer), else empty.
+struct Invocation {
+  std::string program;       // argv[0]'s basename
+  std::string command;       // the parsed subcommand ("" for a service)
+  std::string rig;
+  std::string security_dir;  // absolute
+  std::string identity;
+};
+const Invocation& CurrentInvocation();
 
 // Adds the common flags to `app` (defaults from the environment).
 void AddCommonOptions(CLI::App& app, CommonOptions& options);
