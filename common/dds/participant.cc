@@ -1,6 +1,7 @@
 #include "dds/participant.h"
 
 #include <dds/ddsrt/log.h>
+#include <spdlog/spdlog.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -143,6 +144,7 @@ void Participant::Create(const std::string& config, const std::optional<Security
                    p);
   }
   participant_ = Entity(p);
+  if (security) spdlog::info("DDS Security: identity {} on domain {} ({})", identity_, domain_id, security->dir);
 }
 
 }  // namespace rockex::dds

@@ -7,7 +7,8 @@
 // horizon in the same run (interleaved state by state, so a load change on
 // the machine hits every horizon alike), with the ratios to H = 1, model
 // round trips and rows per step. States are drawn over the model's training
-// range (the ENGAGE region).
+// range (the ENGAGE region). With `--security DIR` the model-server side
+// runs twice, plain and with DDS Security, and prints secure/plain ratios.
 #include <signal.h>
 
 #include <algorithm>
@@ -76,6 +77,37 @@ void Measure(Planners& p, const std::vector<ukf::RockState>& states, std::vector
   }
 }
 
+// The step times through a model server in another process (`secure`: both
+// with DDS Security, the server as compute/model_server, this client as the
+// PKI's bench identity; else both plain, whatever ROCKEX_SECURITY says);
+// false when the server did not come up.
+bool Remote(const std::string& model, const Options& o, const util::CommonOptions& common,
+            const control::StateDomain& domain, const std::vector<ukf::RockState>& states, bool secure,
+            std::vector<Side>& far, std::vector<int>& max_calls) {
+  const std::string server_bin = cli::ServiceBinary("model_server").string();
+  util::Process server({server_bin, "--model", model, "--server-id", "bench-control", "--domain",
+                        std::to_string(common.domain), "--log-level", "warn", "--security",
+                        secure ? common.security : std::string()});
+  std::optional<dds::SecurityIdentity> identity;
+  if (secure) identity = dds::ProcessSecurity();
+  dds::Participant p(common.domain, common.dds_config, identity);
+  model_client::RemotePredictor remote(p, {2000ms, "bench-control", false});
+  if (!remote.WaitForServer(30s)) {
+    std::fprintf(stderr, "rockex bench-control: error: %s model server did not come up for %s\n",
+                 secure ? "secure" : "plain", model.c_str());
+    return false;
+  }
+  Planners served(remote, domain, o.horizons);
+  std::vector<Side> warm;
+  Measure(served, {states.begin(), states.begin() + std::min<int>(5, o.steps)}, warm);
+  Measure(served, states, far);
+  max_calls.clear();
+  for (const auto& planner : served.planners) max_calls.push_back(planner->max_predict_calls());
+  server.Signal(SIGTERM);
+  server.Wait(5s);
+  return true;
+}
+
 // The figures of one model file, or nullopt when its server did not come up.
 std::optional<nlohmann::json> BenchModel(const std::string& model, const Options& o, const util::CommonOptions& common,
                                          int& failures) {
@@ -97,22 +129,10 @@ std::optional<nlohmann::json> BenchModel(const std::string& model, const Options
   Planners in_process(*loaded.model, domain, o.horizons);
   Measure(in_process, states, local);
 
-  const std::string server_bin =
-      cli::ServiceBinary("model_server").string();
-  util::Process server({server_bin, "--model", model, "--server-id", "bench-control", "--domain",
-                        std::to_string(common.domain), "--log-level", "warn"});
-  dds::Participant p(common.domain, common.dds_config);
-  model_client::RemotePredictor remote(p, {2000ms, "bench-control", false});
-  if (!remote.WaitForServer(30s)) {
-    std::fprintf(stderr, "rockex bench-control: error: model server did not come up for %s\n", model.c_str());
-    return std::nullopt;
-  }
-  Planners served(remote, domain, o.horizons);
-  std::vector<Side> warm;
-  Measure(served, {states.begin(), states.begin() + std::min<int>(5, o.steps)}, warm);
-  Measure(served, states, far);
-  server.Signal(SIGTERM);
-  server.Wait(5s);
+  std::vector<int> max_calls;
+  if (!Remote(model, o, common, domain, states, false, far, max_calls)) return std::nullopt;
+  std::vector<Side> secure;
+  if (!common.security.empty() && !Remote(model, o, common, domain, states, true, secure, max_calls)) return std::nullopt;
 
   const double n = static_cast<double>(o.steps);
   nlohmann::json rows = nlohmann::json::array();
@@ -127,9 +147,17 @@ std::optional<nlohmann::json> BenchModel(const std::string& model, const Options
                     {"remote_p50_over_h1", Percentile(far[h].ms, 0.5) / base_p50},
                     {"remote_p99_over_h1", Percentile(far[h].ms, 0.99) / base_p99},
                     {"round_trips_per_step", far[h].round_trips / n},
-                    {"max_round_trips", served.planners[h]->max_predict_calls()},
+                    {"max_round_trips", max_calls[h]},
                     {"rows_per_step", far[h].rows / n},
                     {"failures", local[h].failures + far[h].failures}});
+    if (!secure.empty()) {
+      failures += secure[h].failures;
+      const double sp50 = Percentile(secure[h].ms, 0.5), sp99 = Percentile(secure[h].ms, 0.99);
+      rows.back()["secure_remote_p50_ms"] = sp50;
+      rows.back()["secure_remote_p99_ms"] = sp99;
+      rows.back()["secure_over_plain_p50"] = sp50 / std::max(1e-9, Percentile(far[h].ms, 0.5));
+      rows.back()["secure_over_plain_p99"] = sp99 / std::max(1e-9, Percentile(far[h].ms, 0.99));
+    }
   }
   return nlohmann::json{{"model", model}, {"training_size", loaded.model->training_size()}, {"rows", rows}};
 }
@@ -162,6 +190,14 @@ int Run(const Options& o, const util::CommonOptions& common) {
                   r["remote_p50_over_h1"].get<double>(), r["remote_p99_over_h1"].get<double>(),
                   r["round_trips_per_step"].get<double>(), r["max_round_trips"].get<int>(),
                   r["rows_per_step"].get<double>());
+    }
+    if (m["rows"][0].contains("secure_remote_p50_ms")) {
+      std::printf("  DDS Security (model server remote):\n  H  secure p50 / p99 ms   secure / plain p50  p99\n");
+      for (const auto& r : m["rows"]) {
+        std::printf("  %d  %8.2f / %8.2f     %5.2fx  %5.2fx\n", r["horizon"].get<int>(),
+                    r["secure_remote_p50_ms"].get<double>(), r["secure_remote_p99_ms"].get<double>(),
+                    r["secure_over_plain_p50"].get<double>(), r["secure_over_plain_p99"].get<double>());
+      }
     }
   }
   std::printf("failures %d\n", failures);

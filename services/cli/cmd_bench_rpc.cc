@@ -1,7 +1,9 @@
 // rockex-cli-requires: rockex_dds
 // `rockex bench rpc`: round-trip latency (p50/p99) and calls/s of a small
 // request/reply between two processes, next to `ddsperf ping/pong` measured
-// in the same run on the same machine, as a ratio.
+// in the same run on the same machine, as a ratio. With `--security DIR`
+// the same calls run twice, plain and then with DDS Security (both sides
+// the PKI's "bench" identity), and the secure/plain ratios are printed.
 #include <signal.h>
 #include <unistd.h>
 
@@ -11,6 +13,7 @@
 #include <filesystem>
 #include <iostream>
 #include <numeric>
+#include <optional>
 #include <regex>
 #include <thread>
 
@@ -91,23 +94,30 @@ std::pair<double, double> DdsPerf(int domain, double seconds) {
   return {Percentile(p50, 0.5), Percentile(p99, 0.5)};
 }
 
-int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
-  if (o.serve) return Serve(common);
+struct Phase {
+  std::vector<double> rtt_us;
+  int failures = 0;
+  double serial_s = 0, pipelined_s = 0;
+};
+
+// One server process and one client participant, plain or secure.
+std::optional<Phase> Measure(const BenchOptions& o, const util::CommonOptions& common, bool secure) {
   const std::string self = cli::SelfPath().string();
   const int domain = common.domain;
-  // ddsperf before and after our run, so a change in machine load between the
-  // two measurements shows up in both (these machines are noisy).
-  const auto before = DdsPerf(domain + 1, o.ddsperf_s / 2);
-  util::Process server({self, "bench", "rpc", "--serve", "--domain", std::to_string(domain)});
+  // The server of the plain phase is plain whatever ROCKEX_SECURITY says.
+  util::Process server({self, "bench", "rpc", "--serve", "--domain", std::to_string(domain), "--security",
+                        secure ? common.security : std::string()});
   if (!server.WaitFor("serving", 20s)) {
     std::cerr << "rockex bench rpc: error: server did not start\n";
-    return 1;
+    return std::nullopt;
   }
-  dds::Participant p(domain, common.dds_config);
+  std::optional<dds::SecurityIdentity> identity;
+  if (secure) identity = dds::ProcessSecurity();
+  dds::Participant p(domain, common.dds_config, identity);
   EchoClient client(p, "bench");
   if (!client.WaitForServer(20s)) {
     std::cerr << "rockex bench rpc: error: server not matched\n";
-    return 1;
+    return std::nullopt;
   }
   std::vector<uint8_t> payload(static_cast<std::size_t>(o.payload_bytes), 0x5a);
   dds::Owned<rockex_EchoRequest> rq;
@@ -117,9 +127,10 @@ int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
     return client.Call(*rq, 2s);
   };
   for (int i = 0; i < 2000; ++i) one(i);  // warm up
-  std::vector<double> rtt_us;
+  Phase ph;
+  std::vector<double>& rtt_us = ph.rtt_us;
   rtt_us.reserve(static_cast<std::size_t>(o.calls));
-  int failures = 0;
+  int& failures = ph.failures;
   const auto t0 = std::chrono::steady_clock::now();
   for (int i = 0; i < o.calls; ++i) {
     const auto a = std::chrono::steady_clock::now();
@@ -131,7 +142,7 @@ int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
     }
     rtt_us.push_back(std::chrono::duration<double, std::micro>(b - a).count());
   }
-  const double serial_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ph.serial_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   // Pipelined: `window` calls in flight.
   std::deque<uint64_t> inflight;
   const auto t1 = std::chrono::steady_clock::now();
@@ -146,10 +157,29 @@ int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
   for (auto s : inflight) {
     if (!client.Wait(s, 2s).ok()) ++failures;
   }
-  const double pipelined_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  ph.pipelined_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   server.Signal(SIGTERM);
   server.Wait(5s);
   rq->payload = {};  // borrowed
+  return ph;
+}
+
+int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
+  if (o.serve) return Serve(common);
+  const int domain = common.domain;
+  // ddsperf before and after our run, so a change in machine load between the
+  // two measurements shows up in both (these machines are noisy).
+  const auto before = DdsPerf(domain + 1, o.ddsperf_s / 2);
+  const auto plain = Measure(o, common, false);
+  if (!plain) return 1;
+  std::optional<Phase> secure;
+  if (!common.security.empty()) {
+    secure = Measure(o, common, true);
+    if (!secure) return 1;
+  }
+  const std::vector<double>& rtt_us = plain->rtt_us;
+  const int failures = plain->failures + (secure ? secure->failures : 0);
+  const double serial_s = plain->serial_s, pipelined_s = plain->pipelined_s;
 
   const auto after = DdsPerf(domain + 1, o.ddsperf_s / 2);
   const double ddsperf_p50 = (before.first + after.first) / 2, ddsperf_p99 = (before.second + after.second) / 2;
@@ -165,12 +195,28 @@ int BenchRpc(const BenchOptions& o, const util::CommonOptions& common) {
                    {"ddsperf_p50_us", ddsperf_p50},
                    {"ddsperf_p99_us", ddsperf_p99},
                    {"p50_ratio_vs_ddsperf", ddsperf_p50 > 0 ? p50 / ddsperf_p50 : 0.0}};
+  double sp50 = 0, sp99 = 0;
+  if (secure) {
+    sp50 = Percentile(secure->rtt_us, 0.5);
+    sp99 = Percentile(secure->rtt_us, 0.99);
+    j["secure_rpc_p50_us"] = sp50;
+    j["secure_rpc_p99_us"] = sp99;
+    j["secure_rpc_serial_calls_per_s"] = o.calls / secure->serial_s;
+    j["secure_rpc_pipelined_calls_per_s"] = o.calls / secure->pipelined_s;
+    j["secure_over_plain_p50"] = sp50 / p50;
+    j["secure_over_plain_p99"] = sp99 / p99;
+  }
   if (o.json) {
     std::cout << j.dump() << std::endl;
   } else {
     std::printf("rpc round trip (%d calls, %d-byte payload, 2 processes, loopback)\n", o.calls, o.payload_bytes);
     std::printf("  rockex rpc   p50 %8.1f us   p99 %8.1f us   serial %8.0f calls/s   pipelined(%d) %8.0f calls/s\n", p50,
                 p99, o.calls / serial_s, o.window, o.calls / pipelined_s);
+    if (secure) {
+      std::printf("  secure rpc   p50 %8.1f us   p99 %8.1f us   serial %8.0f calls/s   pipelined(%d) %8.0f calls/s\n",
+                  sp50, sp99, o.calls / secure->serial_s, o.window, o.calls / secure->pipelined_s);
+      std::printf("  secure / plain: p50 %.2fx  p99 %.2fx\n", sp50 / p50, sp99 / p99);
+    }
     std::printf("  ddsperf ping p50 %8.1f us   p99 %8.1f us   (same run)\n", ddsperf_p50, ddsperf_p99);
     std::printf("  ratio p50 rockex/ddsperf: %.2f   failures: %d\n", ddsperf_p50 > 0 ? p50 / ddsperf_p50 : 0.0,
                 failures);
