@@ -31,6 +31,9 @@
 #   --bin DIR            rockex binaries (default: ROCKEX_BIN or build/bin)
 #   --cache-dir DIR      rig_sim settled-soil cache (default /tmp/rockex-soil-cache)
 #   --hold               after start, wait for SIGINT/SIGTERM instead of running campaigns
+#   --security DIR|auto  DDS Security: every service its own identity from the PKI in DIR
+#                        (`rockex security init --rigs <the rigs> --domain <D>`), or auto: a new
+#                        PKI for this run in STATE/pki; a plain participant then sees nothing
 #   --replicas N         model-server replicas, one per node compute, compute2, ... (default 1);
 #                        clients pick a live one and fail over (pids in STATE/pids/<node>.model_server)
 # Each rig's rock is NatNet body <rig index> (rig1: 1, rig2: 2), so a sample of
@@ -173,6 +176,7 @@ node_cmd() {
     case $k in 1) peers+=(ROCKEX_PEER_RIG1="${node_addr[$rig]}") ;; 2) peers+=(ROCKEX_PEER_RIG2="${node_addr[$rig]}") ;;
                3) peers+=(ROCKEX_PEER_EXTRA="${node_addr[$rig]}") ;; esac
   done
+  [ -z "${security:-}" ] || peers+=(ROCKEX_SECURITY="$security")
   NODE_CMD=(ip netns exec "$(ns_name "$id" "$node")" env ROCKEX_DOMAIN="$domain" ROCKEX_DDS_INTERFACE=rx0
             CYCLONEDDS_URI="file://$repo/deploy/docker/cyclonedds-$dds.xml" "${peers[@]}" "$@")
 }
@@ -290,7 +294,7 @@ next_rig() {
 
 cmd_run() {
   id="" out="" rigs="rig1 rig2" replicas=1 model="" train=0 controller=gp trials=2 max_steps=80 trial_timeout=300
-  dds=multicast domain=0 record=0 monitor=0 hold=0
+  dds=multicast domain=0 record=0 monitor=0 hold=0 security=""
   bin=${ROCKEX_BIN:-$repo/build/bin} cache_dir=/tmp/rockex-soil-cache
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -311,6 +315,7 @@ cmd_run() {
       --cache-dir) cache_dir=$2; shift ;;
       --hold) hold=1 ;;
       --replicas) replicas=$2; shift ;;
+      --security) security=$2; shift ;;
       *) die "unknown option '$1' (see the header of $0)" ;;
     esac
     shift
@@ -336,7 +341,17 @@ cmd_run() {
   mkdir -p "$state/pids" "$out"
   out=$(cd "$out" && pwd)
   echo $$ >"$state/runner.pid"
-  printf 'rigs="%s"\ndds=%s\ndomain=%s\n' "$rigs" "$dds" "$domain" >"$state/config"
+  if [ "$security" = auto ]; then
+    security="$state/pki"
+    "$bin/rockex" security init --out "$security" --rigs "$(echo $rigs | tr ' ' ',')" --domain "$domain" >/dev/null ||
+      die "rockex security init failed"
+    log "DDS Security: a new PKI in $security"
+  elif [ -n "$security" ]; then
+    security=$(cd "$security" && pwd) || die "--security $security: no such directory"
+    "$bin/rockex" --domain "$domain" security check --out "$security" >/dev/null ||
+      die "--security $security: \`rockex --domain $domain security check --out $security\` reports a problem"
+  fi
+  printf 'rigs="%s"\ndds=%s\ndomain=%s\nsecurity="%s"\n' "$rigs" "$dds" "$domain" "$security" >"$state/config"
   # From here on, whatever happens, the namespaces and their processes go.
   trap 'rc=$?; trap - EXIT INT TERM; log "tearing down"; teardown "$id"; exit $rc' EXIT
   trap 'log "interrupted"; exit 130' INT
