@@ -33,6 +33,7 @@ packages=(
   libboost-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libpng-dev zlib1g-dev
+  libssl-dev openssl
   python3 python3-numpy python3-matplotlib
   iproute2 procps psmisc
   nodejs npm

@@ -1,27 +1,21 @@
 #include "security/check.h"
 
-#include <openssl/err.h>
-#include <openssl/pem.h>
-#include <openssl/pkcs7.h>
-#include <openssl/x509.h>
-#include <openssl/x509v3.h>
 #include <sys/stat.h>
 
 #include <ctime>
 #include <memory>
 #include <regex>
 
+#include "security/libcrypto.h"
+
 namespace rockex::security {
 namespace fs = std::filesystem;
+#if ROCKEX_HAVE_LIBCRYPTO
 namespace {
 
-template <class T, void (*F)(T*)>
-struct Deleter {
-  void operator()(T* p) const { F(p); }
-};
-using Cert = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using Bio = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
-using Store = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
+using Cert = Ptr<X509>;
+using Bio = Ptr<BIO>;
+using Store = Ptr<X509_STORE>;
 
 std::string OpenSslError() {
   const unsigned long e = ERR_get_error();
@@ -98,7 +92,7 @@ std::string VerifySmime(const fs::path& document, const fs::path& ca_path, std::
     return {};
   }
   BIO* content = nullptr;
-  std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>> p7(SMIME_read_PKCS7(in.get(), &content));
+  Ptr<PKCS7> p7(SMIME_read_PKCS7(in.get(), &content));
   Bio content_owner(content);
   if (!p7) {
     why = "is not an S/MIME signed document (" + OpenSslError() + ")";
@@ -122,6 +116,7 @@ std::string VerifySmime(const fs::path& document, const fs::path& ca_path, std::
 }
 
 std::string CheckIdentity(const fs::path& dir, const std::string& identity, const IdentityFiles& f, int domain) {
+  if (!HaveCrypto()) return {};  // Cyclone's own checks still apply
   const std::string id = "identity " + identity;
   const std::string reissue = "fix: `rockex security rotate --out " + dir.string() + " --identity " + identity +
                               "` on the PKI host and copy " + (dir / "identities" / FileStem(identity)).string() +
@@ -155,7 +150,7 @@ std::string CheckIdentity(const fs::path& dir, const std::string& identity, cons
   {
     Store store(X509_STORE_new());
     X509_STORE_add_cert(store.get(), ca.get());
-    std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>> ctx(X509_STORE_CTX_new());
+    Ptr<X509_STORE_CTX> ctx(X509_STORE_CTX_new());
     X509_STORE_CTX_init(ctx.get(), store.get(), cert.get(), nullptr);
     if (X509_verify_cert(ctx.get()) != 1) {
       return "DDS Security (" + id + "): certificate " + f.certificate.string() + " is not signed by the identity CA " +
@@ -165,7 +160,7 @@ std::string CheckIdentity(const fs::path& dir, const std::string& identity, cons
   }
   {
     Bio b(BIO_new_file(f.private_key.c_str(), "r"));
-    std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>> key(
+    Ptr<EVP_PKEY> key(
         b ? PEM_read_bio_PrivateKey(b.get(), nullptr, nullptr, nullptr) : nullptr);
     if (!key || X509_check_private_key(cert.get(), key.get()) != 1) {
       ERR_clear_error();
@@ -209,5 +204,13 @@ std::string CheckIdentity(const fs::path& dir, const std::string& identity, cons
   }
   return {};
 }
+
+#else
+std::string VerifySmime(const fs::path&, const fs::path&, std::string& why) {
+  why = "cannot be checked: rockex was built without OpenSSL's headers";
+  return {};
+}
+std::string CheckIdentity(const fs::path&, const std::string&, const IdentityFiles&, int) { return {}; }
+#endif
 
 }  // namespace rockex::security

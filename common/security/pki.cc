@@ -1,13 +1,6 @@
 #include "security/pki.h"
 
 #include <fcntl.h>
-#include <openssl/bn.h>
-#include <openssl/err.h>
-#include <openssl/evp.h>
-#include <openssl/pem.h>
-#include <openssl/pkcs7.h>
-#include <openssl/x509.h>
-#include <openssl/x509v3.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -19,18 +12,16 @@
 #include <stdexcept>
 
 #include "security/identity.h"
+#include "security/libcrypto.h"
 
 namespace rockex::security {
 namespace fs = std::filesystem;
+#if ROCKEX_HAVE_LIBCRYPTO
 namespace {
 
-template <class T, void (*F)(T*)>
-struct Deleter {
-  void operator()(T* p) const { F(p); }
-};
-using Key = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
-using Cert = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using Bio = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
+using Key = Ptr<EVP_PKEY>;
+using Cert = Ptr<X509>;
+using Bio = Ptr<BIO>;
 
 [[noreturn]] void Fail(const std::string& what) {
   const unsigned long e = ERR_get_error();
@@ -120,7 +111,7 @@ Cert MakeCert(const std::string& cn, EVP_PKEY* key, X509* issuer, EVP_PKEY* issu
   Cert c(X509_new());
   X509* x = c.get();
   X509_set_version(x, 2);
-  std::unique_ptr<BIGNUM, Deleter<BIGNUM, BN_free>> serial(BN_new());
+  Ptr<BIGNUM> serial(BN_new());
   BN_rand(serial.get(), 63, BN_RAND_TOP_ANY, BN_RAND_BOTTOM_ANY);
   BN_to_ASN1_INTEGER(serial.get(), X509_get_serialNumber(x));
   const long day = 24L * 3600L;
@@ -195,7 +186,7 @@ std::string SignSmime(const std::string& text, const fs::path& cert_path, const 
   Key key = ReadKey(key_path);
   const int flags = PKCS7_DETACHED | PKCS7_TEXT | PKCS7_STREAM;
   Bio in(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
-  std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>> p7(PKCS7_sign(cert.get(), key.get(), nullptr, in.get(), flags));
+  Ptr<PKCS7> p7(PKCS7_sign(cert.get(), key.get(), nullptr, in.get(), flags));
   if (!p7) Fail("S/MIME signing with " + cert_path.string());
   Bio out(BIO_new(BIO_s_mem()));
   if (!SMIME_write_PKCS7(out.get(), p7.get(), in.get(), flags)) Fail("writing S/MIME");
@@ -233,6 +224,34 @@ std::vector<std::string> InitPki(const PkiOptions& o) {
   return made;
 }
 
+std::vector<std::string> Reissue(const fs::path& dir, const std::string& which, int valid_days, int valid_from_days) {
+  const PkiOptions o = LoadPkiOptions(dir);
+  const Authority a = LoadAuthority(dir);
+  std::vector<std::string> done;
+  for (const auto& r : Roles(o.rigs)) {
+    if (r.identity != which && r.identity.rfind(which + "/", 0) != 0) continue;
+    Issue(dir, a, r, o.domains, valid_from_days, valid_days);
+    done.push_back(r.identity);
+  }
+  if (done.empty()) {
+    throw std::runtime_error("no identity or rig '" + which + "' in " + (dir / "pki.json").string() +
+                             " (an identity like rig1/optimizer, or a rig id)");
+  }
+  return done;
+}
+
+#else
+namespace {
+[[noreturn]] void NoOpenSsl() {
+  throw std::runtime_error("this rockex was built without OpenSSL's headers (libssl-dev): run deploy/setup.sh and "
+                           "rebuild to make or check a PKI");
+}
+}  // namespace
+std::string SignSmime(const std::string&, const fs::path&, const fs::path&) { NoOpenSsl(); }
+std::vector<std::string> InitPki(const PkiOptions&) { NoOpenSsl(); }
+std::vector<std::string> Reissue(const fs::path&, const std::string&, int, int) { NoOpenSsl(); }
+#endif
+
 PkiOptions LoadPkiOptions(const fs::path& dir) {
   std::ifstream f(dir / "pki.json");
   if (!f) throw std::runtime_error("cannot read " + (dir / "pki.json").string() + ": not a PKI made by rockex security init");
@@ -249,22 +268,6 @@ PkiOptions LoadPkiOptions(const fs::path& dir) {
   } catch (const std::exception& e) {
     throw std::runtime_error((dir / "pki.json").string() + " is malformed (" + e.what() + ")");
   }
-}
-
-std::vector<std::string> Reissue(const fs::path& dir, const std::string& which, int valid_days, int valid_from_days) {
-  const PkiOptions o = LoadPkiOptions(dir);
-  const Authority a = LoadAuthority(dir);
-  std::vector<std::string> done;
-  for (const auto& r : Roles(o.rigs)) {
-    if (r.identity != which && r.identity.rfind(which + "/", 0) != 0) continue;
-    Issue(dir, a, r, o.domains, valid_from_days, valid_days);
-    done.push_back(r.identity);
-  }
-  if (done.empty()) {
-    throw std::runtime_error("no identity or rig '" + which + "' in " + (dir / "pki.json").string() +
-                             " (an identity like rig1/optimizer, or a rig id)");
-  }
-  return done;
 }
 
 }  // namespace rockex::security
