@@ -4,7 +4,7 @@ rockex_executable(NAME security_peer SOURCES security_peer.cc DEPS rockex_dds ro
 set_target_properties(security_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
 rockex_test(NAME security_system_test SOURCES security_system_test.cc
-  DEPS rockex_test_support rockex_recording rockex_idl rockex_rig nlohmann_json::nlohmann_json
+  DEPS rockex_test_support rockex_recording rockex_dds rockex_idl rockex_rig nlohmann_json::nlohmann_json
   LABELS system TIMEOUT 300)
 add_dependencies(security_system_test security_peer rockex rockex-arm_driver rockex-rig_sim rockex-mocap_bridge
   rockex-estimator rockex-optimizer rockex-model_server rockex-recorder)

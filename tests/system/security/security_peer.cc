@@ -24,6 +24,7 @@
 #include "dds/error.h"
 #include "dds/types.h"
 #include "util/cli.h"
+#include "util/logging.h"
 
 namespace {
 using namespace rockex;
@@ -157,6 +158,7 @@ int main(int argc, char** argv) {
   app.add_option("--match-timeout-s", match_s);
   app.add_option("--timeout-s", timeout_s);
   if (auto code = util::Parse(app, argc, argv)) return *code;
+  util::SetupLogging("security_peer", common.rig, common.log_level);
   try {
     dds::Participant p(common.domain, common.dds_config);
     if (mode == "command") return Command(p, common.rig, dx, match_s);
