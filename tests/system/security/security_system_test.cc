@@ -44,7 +44,7 @@ struct Result {
 };
 
 // Runs argv with extra environment to its end; stdout and stderr.
-Result Run(const std::vector<std::string>& argv, const std::vector<std::string>& env = {},
+Result Exec(const std::vector<std::string>& argv, const std::vector<std::string>& env = {},
            std::chrono::seconds timeout = 60s) {
   static int n = 0;
   const fs::path err = fs::temp_directory_path() / ("security_test_err_" + std::to_string(::getpid()) + "_" +
@@ -73,12 +73,12 @@ class SecuritySystem : public ::testing::Test {
     rig_ = "sec" + std::to_string(::getpid());
     other_ = rig_ + "b";
     pki_ = dir_ / "pki";
-    const Result init = Run({test::BinPath("rockex"), "security", "init", "--out", pki_.string(), "--rigs",
+    const Result init = Exec({test::BinPath("rockex"), "security", "init", "--out", pki_.string(), "--rigs",
                              rig_ + "," + other_, "--domain", domain_});
     ASSERT_EQ(init.rc, 0) << Describe(init);
     // A copy whose optimizer certificate expired yesterday (same CAs).
     fs::copy(pki_, dir_ / "expired", fs::copy_options::recursive);
-    const Result rot = Run({test::BinPath("rockex"), "security", "rotate", "--out", (dir_ / "expired").string(),
+    const Result rot = Exec({test::BinPath("rockex"), "security", "rotate", "--out", (dir_ / "expired").string(),
                             "--identity", rig_ + "/optimizer", "--days", "1", "--valid-from-days", "-2"});
     ASSERT_EQ(rot.rc, 0) << Describe(rot);
     // A copy whose optimizer permissions were edited after signing: it
@@ -117,14 +117,14 @@ fs::path SecuritySystem::dir_, SecuritySystem::pki_;
 std::string SecuritySystem::domain_, SecuritySystem::rig_, SecuritySystem::other_;
 
 TEST_F(SecuritySystem, PkiVerifiesWithOpensslAndKeysArePrivate) {
-  const Result gov = Run({"/usr/bin/openssl", "smime", "-verify", "-text", "-in", (pki_ / "governance.p7s").string(),
+  const Result gov = Exec({"/usr/bin/openssl", "smime", "-verify", "-text", "-in", (pki_ / "governance.p7s").string(),
                           "-CAfile", (pki_ / "permissions_ca.pem").string(), "-out", "/dev/null"});
   EXPECT_EQ(gov.rc, 0) << Describe(gov);
   const fs::path id = pki_ / "identities" / (rig_ + ".optimizer");
-  const Result perm = Run({"/usr/bin/openssl", "smime", "-verify", "-text", "-in", (id / "permissions.p7s").string(),
+  const Result perm = Exec({"/usr/bin/openssl", "smime", "-verify", "-text", "-in", (id / "permissions.p7s").string(),
                            "-CAfile", (pki_ / "permissions_ca.pem").string()});
   EXPECT_EQ(perm.rc, 0) << Describe(perm);
-  const Result subject = Run({"/usr/bin/openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in",
+  const Result subject = Exec({"/usr/bin/openssl", "x509", "-noout", "-subject", "-nameopt", "RFC2253", "-in",
                               (id / "identity.pem").string()});
   ASSERT_EQ(subject.rc, 0) << Describe(subject);
   // The permissions name exactly the certificate's subject (no spaces after commas).
@@ -137,7 +137,7 @@ TEST_F(SecuritySystem, PkiVerifiesWithOpensslAndKeysArePrivate) {
     EXPECT_EQ(st.st_mode & 0777, 0600u) << key;
   }
   // `rockex security check` agrees with Cyclone's view below: every identity ok.
-  const Result check = Run(Bin("rockex", {"security", "check", "--out", pki_.string()}));
+  const Result check = Exec(Bin("rockex", {"security", "check", "--out", pki_.string()}));
   EXPECT_EQ(check.rc, 0) << Describe(check);
 }
 
@@ -145,52 +145,52 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
   Process arm(Bin("rockex-arm_driver", {"--backend", "loopback", "--idle-state-period-s", "0.2"}, pki_), {},
               (dir_ / "arm_driver.err").string());
   ASSERT_TRUE(arm.WaitFor("ready", 30s)) << test::ReadFile((dir_ / "arm_driver.err").string());
-  const Result before = Run(Bin(Peer(), {"state"}, pki_), {As("observer")});
+  const Result before = Exec(Bin(Peer(), {"state"}, pki_), {As("observer")});
   ASSERT_EQ(before.rc, 0) << Describe(before);
 
   // A plain participant sees no rig topic; the observer identity sees them.
-  const Result plain_topics = Run(Bin("rockex", {"topics", "--json", "--wait", "2"}));
+  const Result plain_topics = Exec(Bin("rockex", {"topics", "--json", "--wait", "2"}));
   ASSERT_EQ(plain_topics.rc, 0) << Describe(plain_topics);
   EXPECT_EQ(plain_topics.out.find("rig/" + rig_), std::string::npos) << plain_topics.out;
-  const Result secure_topics = Run(Bin("rockex", {"topics", "--json", "--wait", "2"}, pki_));
+  const Result secure_topics = Exec(Bin("rockex", {"topics", "--json", "--wait", "2"}, pki_));
   ASSERT_EQ(secure_topics.rc, 0) << Describe(secure_topics);
   EXPECT_NE(secure_topics.out.find("rig/" + rig_), std::string::npos) << secure_topics.out;
 
   // A plain participant's BucketCommand writer never matches the arm's reader.
-  const Result plain = Run(Bin(Peer(), {"command", "--match-timeout-s", "3"}));
+  const Result plain = Exec(Bin(Peer(), {"command", "--match-timeout-s", "3"}));
   EXPECT_EQ(plain.rc, 0) << Describe(plain);
   EXPECT_NE(plain.out.find("matched 0"), std::string::npos) << Describe(plain);
 
   // The other rig's optimizer: a valid identity, but not rig/<rig_>'s.
-  const Result wrong_rig = Run(Bin(Peer(), {"command"}, pki_), {As(other_ + "/optimizer")});
+  const Result wrong_rig = Exec(Bin(Peer(), {"command"}, pki_), {As(other_ + "/optimizer")});
   EXPECT_EQ(wrong_rig.rc, 2) << Describe(wrong_rig);
   EXPECT_NE(wrong_rig.err.find("BucketCommand in partition 'rig/" + rig_ + "'"), std::string::npos) << wrong_rig.err;
   EXPECT_NE(wrong_rig.err.find(other_ + ".optimizer/permissions.xml"), std::string::npos) << wrong_rig.err;
 
   // An expired certificate: one line naming the file and the fix.
-  const Result expired = Run(Bin(Peer(), {"command"}, dir_ / "expired"), {As(rig_ + "/optimizer")});
+  const Result expired = Exec(Bin(Peer(), {"command"}, dir_ / "expired"), {As(rig_ + "/optimizer")});
   EXPECT_EQ(expired.rc, 2) << Describe(expired);
   EXPECT_NE(expired.err.find(rig_ + ".optimizer/identity.pem expired on"), std::string::npos) << expired.err;
   EXPECT_NE(expired.err.find("fix: `rockex security rotate"), std::string::npos) << expired.err;
   EXPECT_EQ(std::count(expired.err.begin(), expired.err.end(), '\n'), 1) << expired.err;
 
   // Permissions edited after signing.
-  const Result edited = Run(Bin(Peer(), {"command"}, dir_ / "edited"), {As(rig_ + "/optimizer")});
+  const Result edited = Exec(Bin(Peer(), {"command"}, dir_ / "edited"), {As(rig_ + "/optimizer")});
   EXPECT_EQ(edited.rc, 2) << Describe(edited);
   EXPECT_NE(edited.err.find(rig_ + ".optimizer/permissions.p7s does not verify"), std::string::npos) << edited.err;
   EXPECT_NE(edited.err.find("edited after signing"), std::string::npos) << edited.err;
 
   // The arm has not moved and completed nothing.
-  const Result after = Run(Bin(Peer(), {"state"}, pki_), {As("observer")});
+  const Result after = Exec(Bin(Peer(), {"state"}, pki_), {As("observer")});
   ASSERT_EQ(after.rc, 0) << Describe(after);
   EXPECT_EQ(after.out, before.out);
 
   // The rig's own optimizer identity does move it: the checks above could fail.
-  const Result own = Run(Bin(Peer(), {"command", "--dx", "0.03"}, pki_), {As(rig_ + "/optimizer")});
+  const Result own = Exec(Bin(Peer(), {"command", "--dx", "0.03"}, pki_), {As(rig_ + "/optimizer")});
   EXPECT_EQ(own.rc, 0) << Describe(own);
   EXPECT_NE(own.out.find("matched 1"), std::string::npos) << Describe(own);
   EXPECT_NE(own.out.find("completed 900001"), std::string::npos) << Describe(own);
-  const Result moved = Run(Bin(Peer(), {"state"}, pki_), {As("observer")});
+  const Result moved = Exec(Bin(Peer(), {"state"}, pki_), {As("observer")});
   ASSERT_EQ(moved.rc, 0) << Describe(moved);
   double x0 = 0, x1 = 0;
   ASSERT_EQ(std::sscanf(before.out.c_str(), "state %lf", &x0), 1) << before.out;
@@ -202,7 +202,7 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
 
 TEST_F(SecuritySystem, RecorderRecordsEverythingAndReadOnlyIdentitiesPublishNothing) {
   for (const std::string& who : {rig_ + "/recorder", std::string("observer")}) {
-    const Result any = Run(Bin(Peer(), {"publish-any"}, pki_), {As(who)});
+    const Result any = Exec(Bin(Peer(), {"publish-any"}, pki_), {As(who)});
     ASSERT_EQ(any.rc, 0) << Describe(any);
     EXPECT_EQ(any.out.find("allowed"), std::string::npos) << who << ":\n" << any.out;
     EXPECT_EQ(std::count(any.out.begin(), any.out.end(), '\n'), 16) << any.out;
@@ -210,7 +210,7 @@ TEST_F(SecuritySystem, RecorderRecordsEverythingAndReadOnlyIdentitiesPublishNoth
   const fs::path rec = dir_ / "recordings";
   Process recorder(Bin("rockex-recorder", {"--out", rec.string()}, pki_), {}, (dir_ / "recorder.err").string());
   ASSERT_TRUE(recorder.WaitFor("recording", 30s)) << test::ReadFile((dir_ / "recorder.err").string());
-  const Result poses = Run(Bin(Peer(), {"poses", "--count", "500"}, pki_), {As(rig_ + "/mocap_bridge")});
+  const Result poses = Exec(Bin(Peer(), {"poses", "--count", "500"}, pki_), {As(rig_ + "/mocap_bridge")});
   ASSERT_EQ(poses.rc, 0) << Describe(poses);
   ASSERT_NE(poses.out.find("acked 500"), std::string::npos) << Describe(poses);
   recorder.Signal(SIGINT);
@@ -251,7 +251,7 @@ void WriteTinyDataset(const fs::path& path) {
 
 TEST_F(SecuritySystem, SecureRigRunsACampaignTrialToAVerdict) {
   WriteTinyDataset(dir_ / "d.csv");
-  const Result train = Run({test::BinPath("rockex"), "train", "--data", (dir_ / "d.csv").string(), "--out",
+  const Result train = Exec({test::BinPath("rockex"), "train", "--data", (dir_ / "d.csv").string(), "--out",
                             (dir_ / "m.pb").string(), "--restarts", "1"},
                            {}, 120s);
   ASSERT_EQ(train.rc, 0) << Describe(train);
@@ -262,7 +262,7 @@ TEST_F(SecuritySystem, SecureRigRunsACampaignTrialToAVerdict) {
                                                  "120"},
                                       pki_);
   argv[6] = "info";  // --log-level: the services log the identity they took
-  const Result run = Run(argv, {}, 300s);
+  const Result run = Exec(argv, {}, 300s);
   ASSERT_EQ(run.rc, 0) << Describe(run);
   std::ifstream trials(camp / "trials.csv");
   std::string header, row;
@@ -273,7 +273,7 @@ TEST_F(SecuritySystem, SecureRigRunsACampaignTrialToAVerdict) {
   EXPECT_EQ(row.find("timed out"), std::string::npos) << row;
   EXPECT_EQ(row.find("no ground truth"), std::string::npos) << row;
   // Every service authenticated as its own identity.
-  for (const std::string& service : {"rig_sim", "arm_driver", "mocap_bridge", "estimator", "optimizer"}) {
+  for (const std::string service : {"rig_sim", "arm_driver", "mocap_bridge", "estimator", "optimizer"}) {
     const std::string log = test::ReadFile((camp / "logs" / (service + ".log")).string());
     EXPECT_NE(log.find("DDS Security: identity " + rig_ + "/" + service), std::string::npos) << service << ":\n"
                                                                                               << log.substr(0, 2000);
