@@ -105,8 +105,8 @@ std::optional<Phase> Measure(const BenchOptions& o, const util::CommonOptions& c
   const std::string self = cli::SelfPath().string();
   const int domain = common.domain;
   // The server of the plain phase is plain whatever ROCKEX_SECURITY says.
-  util::Process server({self, "bench", "rpc", "--serve", "--domain", std::to_string(domain), "--security",
-                        secure ? common.security : std::string()});
+  util::Process server({self, "--log-level", common.log_level, "bench", "rpc", "--serve", "--domain",
+                        std::to_string(domain), "--security", secure ? common.security : std::string()});
   if (!server.WaitFor("serving", 20s)) {
     std::cerr << "rockex bench rpc: error: server did not start\n";
     return std::nullopt;
