@@ -48,6 +48,8 @@ void RecordInvocation(const CLI::App& app, int argc, char** argv) {
   if (!parsed_options->security.empty()) {
     invocation.security_dir = std::filesystem::absolute(parsed_options->security).lexically_normal().string();
     ::setenv("ROCKEX_SECURITY", invocation.security_dir.c_str(), 1);
+  } else {
+    ::unsetenv("ROCKEX_SECURITY");  // `--security ''` turns it off for the children too
   }
   if (const char* id = std::getenv("ROCKEX_IDENTITY"); id != nullptr) {
     invocation.identity = id;
