@@ -32,3 +32,11 @@ rockex_deploy_test(deploy_netns_failover_test netns_failover_test.sh "system;dep
 # step, the rig runs its next trials with verdicts, the recorder loses
 # nothing. About 70 s.
 rockex_deploy_test(deploy_netns_fault_test netns_fault_test.sh "system;deploy" 400)
+
+# For real in containers (deploy/docker): the engine (docker, else podman set
+# up by deploy/docker/local-engine.sh on the first run), the runtime image
+# assembled from this build's binaries, compute + rig1 + rig2 with
+# docker-compose, health checks, a 2-trial campaign per rig through the
+# containers, the model server killed and brought back by `restart:`, the
+# recordings on the volumes, teardown. Run alone: ctest -L compose.
+rockex_deploy_test(deploy_compose_system_test compose_system_test.sh "system;compose" 600)

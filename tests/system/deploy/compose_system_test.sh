@@ -1,0 +1,325 @@
+#!/usr/bin/env bash
+# deploy/docker for real, in containers on this machine:
+#  1. the engine (deploy/docker/local-engine.sh: docker if it works, else
+#     podman serving the Docker API, set up on the first run) and the runtime
+#     image assembled from the binaries this build made (image.sh --prebuilt,
+#     Dockerfile target `prebuilt`: no second compile);
+#  2. docker-compose brings up compute, rig1 and rig2 (13 containers, the
+#     unchanged compose.yaml) on a leased DDS domain, a project name of its
+#     own; every container's health check passes;
+#  3. a 2-trial GP campaign on each rig at once, run inside the rig's recorder
+#     container (`rockex campaign --no-spawn`): every trial has a verdict, a
+#     lambda estimate and control steps;
+#  4. SIGKILL of the model server in the compute container: `restart:`
+#     brings the container back, its server is ready again, and one more
+#     trial on each rig gets its steps answered (the new server's
+#     requests_served grows, both trials have estimates and steps);
+#  5. the recordings on both rigs' volumes are valid MCAP files (read with
+#     `rockex mcap validate` in a container on the volume);
+#  6. teardown (EXIT trap, so also on failure): no container, network,
+#     volume or image of the run is left.
+# Exit 77 (ctest: skipped) without docker-compose, or when no engine can be
+# set up (not Debian, no root/sudo). Model: ROCKEX_DEPLOY_MODEL, else the one
+# cached in ROCKEX_TEST_TMP/model.pb (the netns tests share it), else trained
+# here on the host while the engine and the image are prepared.
+set -euo pipefail
+src=${ROCKEX_SOURCE:?ROCKEX_SOURCE not set}
+bin=${ROCKEX_BIN:?ROCKEX_BIN not set}
+dir=$src/deploy/docker
+py=/usr/bin/python3
+skip() { echo "SKIP: $*"; exit 77; }
+fail() { echo "FAIL: $*" >&2; exit 1; }
+ok() { echo "ok: $*"; }
+t_start=$SECONDS
+lap() { echo "time: $1: $((SECONDS - ${2:-t_start})) s"; }
+
+command -v docker-compose >/dev/null 2>&1 || skip "docker-compose is not installed (deploy/setup.sh installs it)"
+[ "$(id -u)" -eq 0 ] || sudo -n true 2>/dev/null || command -v docker >/dev/null 2>&1 ||
+  skip "not root, no sudo and no docker: cannot set up a container engine"
+cache=${ROCKEX_TEST_TMP:-/tmp/rockex-test}
+mkdir -p "$cache"
+tmp=$(mktemp -d "$cache/compose.XXXXXX")
+
+# A DDS domain of our own: the lease of tests/integration/support (flock on
+# /tmp/rockex-test-domain-<id>.lock, held by this shell and its children).
+lease_domain() {
+  local first=1 last=230 pool i id f fd
+  if [ -n "${ROCKEX_TEST_DOMAINS:-}" ]; then IFS=- read -r first last <<<"$ROCKEX_TEST_DOMAINS"; fi
+  pool=$((last - first + 1))
+  for ((i = 0; i < pool; i++)); do
+    id=$((first + ($$ + i) % pool)) f=/tmp/rockex-test-domain-$id.lock
+    exec {fd}<>"$f" || continue
+    chmod 0666 "$f" 2>/dev/null || true
+    if flock -n "$fd"; then domain=$id; return 0; fi
+    exec {fd}>&-
+  done
+  fail "every DDS domain id is taken"
+}
+lease_domain
+project=rockexct$$
+image=localhost/rockex-test:$project
+echo "domain $domain, compose project $project, image $image"
+
+# --- model (background: it only needs the host) ------------------------------
+model=${ROCKEX_DEPLOY_MODEL:-}
+[ -n "$model" ] || { [ -f "$cache/model.pb" ] && model=$cache/model.pb; } || true
+train_pid=""
+if [ -z "$model" ]; then
+  (
+    set -e
+    r=(--domain "$domain" --rig "train$$" --log-level warn)
+    "$bin/rockex" "${r[@]}" collect --spawn-rig --sim-small --episodes 6 --steps 20 --out "$tmp/train/rec"
+    "$bin/rockex" dataset --in "$tmp/train/rec" --out "$tmp/train/train.csv" --min-rows 50
+    "$bin/rockex" train --data "$tmp/train/train.csv" --out "$tmp/train/model.pb" --restarts 1
+  ) >"$tmp/train.log" 2>&1 &
+  train_pid=$!
+fi
+
+# --- engine --------------------------------------------------------------------
+t0=$SECONDS
+"$dir/local-engine.sh" setup >"$tmp/engine.env" 2>"$tmp/engine.log" ||
+  { cat "$tmp/engine.log"; fail "local-engine.sh setup failed"; }
+cat "$tmp/engine.log"
+# shellcheck disable=SC1091
+. "$tmp/engine.env"
+lap "engine setup" "$t0"
+cli=docker
+[ "${ROCKEX_ENGINE:-docker}" != podman ] || cli=podman
+
+compose=(docker-compose -p "$project" -f "$dir/compose.yaml")
+export ROCKEX_IMAGE=$image ROCKEX_DOMAIN=$domain ROCKEX_MODELS_DIR=$tmp/models ROCKEX_MODEL=model.pb
+export ROCKEX_SIM_ARGS=--small COMPOSE_PROFILES=compute,rig1,rig2 ROCKEX_LOG_LEVEL=info
+export COMPOSE_HTTP_TIMEOUT=120
+
+# Whatever happens, nothing of the run is left: containers, network, volumes, image.
+teardown() {
+  local rc=$?
+  set +e
+  [ -z "$train_pid" ] || kill "$train_pid" 2>/dev/null
+  if [ "$rc" -ne 0 ]; then
+    echo "--- container states and the last log lines (failure)"
+    "${compose[@]}" ps 2>&1 | tail -20
+    "${compose[@]}" logs --tail 8 --no-color 2>&1 | tail -120
+  fi
+  local t0=$SECONDS vols
+  # Every volume of the run, the anonymous ones (the image's VOLUMEs) too.
+  vols=$("$py" - "$project" <<'EOF'
+import docker, sys
+c = docker.from_env(timeout=60)
+print(" ".join(sorted({m["Name"] for x in c.containers.list(all=True, filters={"label": f"com.docker.compose.project={sys.argv[1]}"})
+                       for m in x.attrs.get("Mounts", []) if m.get("Type") == "volume"})))
+EOF
+  )
+  # rig_sim runs in its bridge's network namespace; podman removes a container
+  # only after those that share its namespace, so they go first.
+  "${compose[@]}" rm -f -s -v rig1-rig_sim rig2-rig_sim >"$tmp/down.log" 2>&1
+  "${compose[@]}" down -v --remove-orphans -t 10 >>"$tmp/down.log" 2>&1
+  "$cli" rmi -f "$image" >/dev/null 2>&1
+  local left
+  left=$("$py" - "$project" $vols <<'EOF'
+import docker, sys
+p, vols = sys.argv[1], set(sys.argv[2:])
+c = docker.from_env(timeout=60)
+left = [f"container {x.name}" for x in c.containers.list(all=True, filters={"label": f"com.docker.compose.project={p}"})]
+left += [f"network {n.name}" for n in c.networks.list() if n.name.startswith(p + "_")]
+left += [f"volume {v.name}" for v in c.volumes.list() if v.name.startswith(p + "_") or v.name in vols]
+print(" ".join(left))
+EOF
+  )
+  echo "time: teardown: $((SECONDS - t0)) s"
+  if [ -n "$left" ]; then
+    echo "FAIL: left after teardown: $left" >&2
+    rc=1
+  elif [ "$rc" -eq 0 ]; then
+    echo "ok: torn down: no container, network or volume of $project left"
+  fi
+  rm -rf "$tmp"
+  exit "$rc"
+}
+trap teardown EXIT
+
+# --- image ---------------------------------------------------------------------
+t0=$SECONDS
+"$dir/image.sh" --prebuilt "$bin" --tag "$image" 2>&1 | tail -3
+lap "image assembly" "$t0"
+
+# --- model ready ----------------------------------------------------------------
+mkdir -p "$tmp/models"
+if [ -n "$train_pid" ]; then
+  t0=$SECONDS
+  wait "$train_pid" || { tail -20 "$tmp/train.log"; train_pid=""; fail "training the model failed"; }
+  train_pid=""
+  cp "$tmp/train/model.pb" "$cache/model.pb.$$" && mv "$cache/model.pb.$$" "$cache/model.pb"  # for the next run
+  model=$cache/model.pb
+  echo "time: model trained (waited $((SECONDS - t0)) s after the image)"
+fi
+cp "$model" "$tmp/models/model.pb"
+# The containers run as user rockex: the bind-mounted directory must be readable.
+chmod 0755 "$tmp" "$tmp/models"
+chmod 0644 "$tmp/models/model.pb"
+
+# --- up, health ------------------------------------------------------------------
+t0=$SECONDS
+"${compose[@]}" up -d --no-build >"$tmp/up.log" 2>&1 || { cat "$tmp/up.log"; fail "docker-compose up failed"; }
+lap "docker-compose up -d" "$t0"
+"$py" - "$project" 240 <<'EOF' || fail "not every container became healthy"
+import docker, sys, time
+project, limit = sys.argv[1], float(sys.argv[2])
+c = docker.from_env(timeout=60)
+t0 = time.time()
+want = 13
+while True:
+    cs = c.containers.list(all=True, filters={"label": f"com.docker.compose.project={project}"})
+    state = {}
+    for x in cs:
+        st = x.attrs["State"]
+        health = (st.get("Health") or {}).get("Status", "none")
+        state[x.name] = (st.get("Status"), health)
+    healthy = [n for n, (s, h) in state.items() if s == "running" and h == "healthy"]
+    if len(cs) == want and len(healthy) == want:
+        print(f"ok: all {want} containers healthy after {time.time() - t0:.0f} s")
+        break
+    bad = {n: v for n, v in state.items() if v[1] == "unhealthy" or v[0] in ("exited", "dead")}
+    if time.time() - t0 > limit or bad:
+        print(f"FAIL: {len(healthy)}/{want} healthy after {time.time() - t0:.0f} s; "
+              f"not healthy: {sorted((n, v) for n, v in state.items() if n not in healthy)}", file=sys.stderr)
+        sys.exit(1)
+    time.sleep(1)
+EOF
+lap "up to all healthy" "$t0"
+
+# --- campaigns through the containers ----------------------------------------------
+# campaign RIG TRIALS OUT: `rockex campaign` in RIG's recorder container
+# (its volume holds the output), on the services of that rig.
+campaign() {
+  "${compose[@]}" exec -T "$1-recorder" rockex campaign --no-spawn --small --controller gp \
+    --trials "$2" --seed "$4" --trial-timeout 120 --out "/recordings/$3"
+}
+# fetch RIG NAME: the campaign's trials.csv and summary.json, out of the container.
+fetch() {
+  mkdir -p "$tmp/$1/$2"
+  local f
+  for f in trials.csv summary.json; do
+    "${compose[@]}" exec -T "$1-recorder" cat "/recordings/$2/$f" >"$tmp/$1/$2/$f" ||
+      fail "$1: /recordings/$2/$f not readable"
+  done
+}
+check_trials() {  # check_trials NAME TRIALS
+  "$py" - "$tmp" "$1" "$2" <<'EOF'
+import csv, json, math, os, sys
+tmp, name, want = sys.argv[1], sys.argv[2], int(sys.argv[3])
+errors = []
+for rig in ("rig1", "rig2"):
+    d = os.path.join(tmp, rig, name)
+    s = json.load(open(os.path.join(d, "summary.json")))
+    rows = list(csv.DictReader(open(os.path.join(d, "trials.csv"))))
+    if s.get("trials") != want or len(rows) != want:
+        errors.append(f"{rig}/{name}: {len(rows)} trials (summary {s.get('trials')}), want {want}")
+    for r in rows:
+        if r["success"] not in ("0", "1") or not r["reason"]:
+            errors.append(f"{rig}/{name}: trial {r['trial']} has no verdict: {r}")
+        if not r["length_estimate_m"] or not math.isfinite(float(r["length_estimate_m"])):
+            errors.append(f"{rig}/{name}: trial {r['trial']} has no lambda estimate (no estimator answers)")
+        if int(r["steps"]) < 1:
+            errors.append(f"{rig}/{name}: trial {r['trial']} ran no control step ({r['final_stage']}: {r['reason']})")
+    print(f"ok: {rig}/{name}: {len(rows)} trials with verdicts: " + ", ".join(
+        f"{r['rock_id']} {r['final_stage']} success={r['success']} steps={r['steps']} "
+        f"lambda={float(r['length_estimate_m']):.3f}" for r in rows if r["length_estimate_m"]))
+if errors:
+    print("\n".join("FAIL: " + e for e in errors), file=sys.stderr)
+    sys.exit(1)
+EOF
+}
+
+t0=$SECONDS
+campaign rig1 2 campaign 11 >"$tmp/rig1.campaign.log" 2>&1 & p1=$!
+campaign rig2 2 campaign 12 >"$tmp/rig2.campaign.log" 2>&1 & p2=$!
+rc1=0 rc2=0
+wait "$p1" || rc1=$?
+wait "$p2" || rc2=$?
+for r in rig1 rig2; do tail -4 "$tmp/$r.campaign.log" | sed "s/^/$r: /"; done
+[ "$rc1" -eq 0 ] || { cat "$tmp/rig1.campaign.log"; fail "rig1 campaign exited $rc1"; }
+[ "$rc2" -eq 0 ] || { cat "$tmp/rig2.campaign.log"; fail "rig2 campaign exited $rc2"; }
+lap "two 2-trial campaigns at once" "$t0"
+fetch rig1 campaign
+fetch rig2 campaign
+check_trials campaign 2
+
+# --- restart: the model server dies, `restart:` brings its container back ----------
+status_json() {  # the compute server's ModelStatus, seen from rig1's recorder container
+  "${compose[@]}" exec -T rig1-recorder rockex --log-level error echo ModelStatus --count 1 --timeout 5 2>/dev/null |
+    grep -F '"server_id":"compute"' | head -n 1
+}
+served() { sed -n 's/.*"requests_served":\([0-9]*\).*/\1/p' <<<"$1"; }
+before=$(status_json)
+[ -n "$before" ] || fail "no ModelStatus from compute before the kill"
+read -r cid pid restarts < <("$py" - "$project" <<'EOF'
+import docker, sys
+c = docker.from_env(timeout=60)
+x = c.containers.list(filters={"label": [f"com.docker.compose.project={sys.argv[1]}", "com.docker.compose.service=compute"]})[0]
+print(x.id, x.attrs["State"]["Pid"], x.attrs.get("RestartCount", 0))
+EOF
+)
+# init: true makes the server a child of the container's init; kill it, not
+# the init, as a crash would (`docker kill` counts as a manual stop).
+server_pid=$(pgrep -P "$pid" -f rockex-model_server | head -n 1 || true)
+[ -n "$server_pid" ] || server_pid=$pid
+t0=$SECONDS
+kill -KILL "$server_pid"
+"$py" - "$cid" "$restarts" 60 <<'EOF' || fail "the compute container did not come back"
+import docker, sys, time
+c = docker.from_env(timeout=60)
+cid, before, limit = sys.argv[1], int(sys.argv[2]), float(sys.argv[3])
+t0 = time.time()
+seen_down = False
+while time.time() - t0 < limit:
+    x = c.containers.get(cid)
+    st = x.attrs["State"]
+    n = x.attrs.get("RestartCount", 0)
+    if st["Status"] != "running": seen_down = True
+    if st["Status"] == "running" and (n > before or seen_down):
+        print(f"ok: compute restarted by its policy {x.attrs['HostConfig']['RestartPolicy']['Name']} "
+              f"(restart count {before} -> {n}) {time.time() - t0:.1f} s after the kill")
+        sys.exit(0)
+    time.sleep(0.2)
+print(f"FAIL: compute not running again {limit:.0f} s after the kill: {st['Status']}", file=sys.stderr)
+sys.exit(1)
+EOF
+deadline=$((SECONDS + 60)) after=""
+until [ -n "$after" ] && grep -q '"ready":true' <<<"$after"; do
+  [ $SECONDS -lt $deadline ] || fail "compute's model server not ready within 60 s of the kill"
+  after=$(status_json || true)
+done
+ok "compute's model server ready again $((SECONDS - t0)) s after the kill (served before: $(served "$before"), now: $(served "$after"))"
+[ "$(served "$after")" -lt "$(served "$before")" ] || fail "requests_served did not start over: not a new server process"
+
+t0=$SECONDS
+campaign rig1 1 after-restart 21 >"$tmp/rig1.after.log" 2>&1 & p1=$!
+campaign rig2 1 after-restart 22 >"$tmp/rig2.after.log" 2>&1 & p2=$!
+rc1=0 rc2=0
+wait "$p1" || rc1=$?
+wait "$p2" || rc2=$?
+[ "$rc1" -eq 0 ] || { cat "$tmp/rig1.after.log"; fail "rig1 campaign after the restart exited $rc1"; }
+[ "$rc2" -eq 0 ] || { cat "$tmp/rig2.after.log"; fail "rig2 campaign after the restart exited $rc2"; }
+lap "one trial per rig after the restart" "$t0"
+fetch rig1 after-restart
+fetch rig2 after-restart
+check_trials after-restart 1
+final=$(status_json)
+[ "$(served "$final")" -gt "$(served "$after")" ] ||
+  fail "the restarted server answered nothing during the trials (requests_served $(served "$after") -> $(served "$final"))"
+ok "the restarted model server answered both rigs: requests_served $(served "$after") -> $(served "$final")"
+
+# --- recordings on the volumes -------------------------------------------------------
+# Stop the recorders first so they close their last file.
+"${compose[@]}" stop -t 10 rig1-recorder rig2-recorder >/dev/null 2>&1
+for r in rig1 rig2; do
+  out=$("${compose[@]}" run --rm --no-deps -T "$r-recorder" sh -c \
+    'n=0; for f in $(find /recordings -maxdepth 1 -name "*.mcap"); do rockex mcap validate "$f" >/dev/null || { echo "invalid $f"; exit 1; }; n=$((n+1)); done; echo "$n valid"; ls /recordings/campaign' 2>&1) ||
+    { echo "$out"; fail "$r: recordings on the volume not readable"; }
+  n=$(sed -n 's/^\([0-9]*\) valid$/\1/p' <<<"$out")
+  [ "${n:-0}" -ge 3 ] || { echo "$out"; fail "$r: $n valid MCAP recordings on the volume, want one per trial (3)"; }
+  grep -qx trials.csv <<<"$out" || { echo "$out"; fail "$r: the campaign's output is not on the volume"; }
+  ok "$r: $n MCAP recordings on volume ${project}_$r-recordings, all valid; the campaign output beside them"
+done
+lap "total (teardown follows)"
