@@ -152,7 +152,15 @@ base_images() {
 # outlives the caller as a daemon would.
 daemon() {  # daemon NAME CMD...
   local name=$1; shift
-  as_root setsid nohup "$@" >>"$logdir/$name.log" 2>&1 </dev/null &
+  # $! is the daemon itself (the subshell execs it), which keeps none of the
+  # caller's descriptors (a test's DDS domain lock, ctest's pipes).
+  (
+    for fd in /proc/self/fd/*; do
+      fd=${fd##*/}
+      [ "$fd" -gt 2 ] 2>/dev/null && eval "exec $fd>&-" 2>/dev/null
+    done
+    exec "${sudo_cmd[@]}" setsid nohup "$@" >>"$logdir/$name.log" 2>&1 </dev/null
+  ) &
   echo $! | as_root tee "$state/$name.pid" >/dev/null
 }
 
@@ -175,12 +183,14 @@ health_timer() {
 }
 
 # What dockerd does for HEALTHCHECK: each running container's check every
-# Interval (first one Interval after start), at most one at a time per
+# Interval (first one Interval after start, to 2 s), at most one at a time per
 # container; podman records the result (inspect's State.Health).
 health_loop() {
   declare -A next=() interval=() busy=()
   local id now key iv
   while true; do
+    # Nothing runs (no conmon): look again later, cheaply.
+    pgrep -x conmon >/dev/null || { sleep 5; continue; }
     now=$(date +%s)
     for key in "${!busy[@]}"; do kill -0 "${busy[$key]}" 2>/dev/null || unset "busy[$key]"; done
     while read -r id started; do
@@ -204,7 +214,7 @@ health_loop() {
       busy[$key]=$!
       next[$key]=$((now + interval[$key]))
     done < <(podman ps --no-trunc --format '{{.ID}} {{.StartedAt}}' 2>/dev/null)
-    sleep 1
+    sleep 2
   done
 }
 
