@@ -5,7 +5,10 @@
 #   cd deploy/docker
 #   ROCKEX_MODELS_DIR=/abs/models ROCKEX_MODEL=m.pb docker-compose up -d --build
 #   docker-compose ps                       # health of every service
-#   docker-compose run --rm rig1-optimizer rockex campaign --no-spawn --trials 5 --out /recordings/campaign
+#   docker-compose exec rig1-recorder rockex campaign --no-spawn --trials 5 --out /recordings/campaign
+#     (in the recorder: its /recordings is the rig's volume)
+# Without Docker: deploy/docker/local-engine.sh (podman serving the Docker API);
+# deploy/README.md.
 #
 # Groups are profiles (compute, rig1, rig2; the .env beside this file enables
 # all three on a single host). Several hosts: run one group per host with the
