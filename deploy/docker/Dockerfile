@@ -51,7 +51,7 @@ RUN apt-get update \
       libeigen3-dev libnlopt-cxx-dev \
       libprotobuf-dev protobuf-compiler \
       libspdlog-dev libbox2d-dev \
-      libcli11-dev nlohmann-json3-dev \
+      libcli11-dev nlohmann-json3-dev libboost-dev \
       libgtest-dev libgmock-dev libbenchmark-dev \
       libpng-dev zlib1g-dev \
  && rm -rf /var/lib/apt/lists/*
