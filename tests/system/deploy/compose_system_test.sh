@@ -8,12 +8,13 @@
 #     unchanged compose.yaml) on a leased DDS domain, a project name of its
 #     own; every container's health check passes;
 #  3. a 2-trial GP campaign on each rig at once, run inside the rig's recorder
-#     container (`rockex campaign --no-spawn`): every trial has a verdict, a
-#     lambda estimate and control steps;
+#     container (`rockex campaign --no-spawn`): every trial has a verdict and a
+#     lambda estimate; each rig's optimizer logged control steps the model
+#     server answered (round trips >= 1);
 #  4. SIGKILL of the model server in the compute container: `restart:`
 #     brings the container back, its server is ready again, and one more
-#     trial on each rig gets its steps answered (the new server's
-#     requests_served grows, both trials have estimates and steps);
+#     trial on each rig gets its steps answered (both optimizers log answered
+#     steps again, the new server's requests_served grows);
 #  5. the recordings on both rigs' volumes are valid MCAP files (read with
 #     `rockex mcap validate` in a container on the volume);
 #  6. teardown (EXIT trap, so also on failure): no container, network,
@@ -208,6 +209,9 @@ fetch() {
       fail "$1: /recordings/$2/$f not readable"
   done
 }
+# answered RIG: the optimizer's control steps so far that a model server
+# answered (its log line per step says how many round trips the step took).
+answered() { "${compose[@]}" logs --no-color "$1-optimizer" 2>/dev/null | grep -c 'round trips [1-9]' || true; }
 check_trials() {  # check_trials NAME TRIALS
   "$py" - "$tmp" "$1" "$2" <<'EOF'
 import csv, json, math, os, sys
@@ -224,11 +228,6 @@ for rig in ("rig1", "rig2"):
             errors.append(f"{rig}/{name}: trial {r['trial']} has no verdict: {r}")
         if not r["length_estimate_m"] or not math.isfinite(float(r["length_estimate_m"])):
             errors.append(f"{rig}/{name}: trial {r['trial']} has no lambda estimate (no estimator answers)")
-    # A trial may time out on a starved machine (a verdict too); the rig's
-    # control loop must have run in at least one.
-    if not any(int(r["steps"]) >= 1 for r in rows):
-        errors.append(f"{rig}/{name}: no trial ran a control step: " +
-                      "; ".join(f"{r['final_stage']}: {r['reason']}" for r in rows))
     print(f"ok: {rig}/{name}: {len(rows)} trials with verdicts: " + ", ".join(
         f"{r['rock_id']} {r['final_stage']} success={r['success']} steps={r['steps']} "
         f"lambda={float(r['length_estimate_m']):.3f}" for r in rows if r["length_estimate_m"]))
@@ -238,6 +237,7 @@ if errors:
 EOF
 }
 
+a1=$(answered rig1) a2=$(answered rig2)
 t0=$SECONDS
 campaign rig1 2 campaign 11 >"$tmp/rig1.campaign.log" 2>&1 & p1=$!
 campaign rig2 2 campaign 12 >"$tmp/rig2.campaign.log" 2>&1 & p2=$!
@@ -251,6 +251,12 @@ lap "two 2-trial campaigns at once" "$t0"
 fetch rig1 campaign
 fetch rig2 campaign
 check_trials campaign 2
+for r in rig1 rig2; do
+  n0=$a1; [ "$r" = rig1 ] || n0=$a2
+  n=$(answered "$r")
+  [ "$n" -gt "$n0" ] || fail "$r: no control step with model answers during the campaign ($n0 -> $n)"
+  ok "$r: $((n - n0)) control steps answered by the model server during the campaign"
+done
 
 # --- restart: the model server dies, `restart:` brings its container back ----------
 status_json() {  # the compute server's ModelStatus, seen from rig1's recorder container
@@ -300,6 +306,7 @@ done
 ok "compute's model server ready again $((SECONDS - t0)) s after the kill (served before: $(served "$before"), now: $(served "$after"))"
 [ "$(served "$after")" -lt "$(served "$before")" ] || fail "requests_served did not start over: not a new server process"
 
+a1=$(answered rig1) a2=$(answered rig2)
 t0=$SECONDS
 campaign rig1 1 after-restart 21 >"$tmp/rig1.after.log" 2>&1 & p1=$!
 campaign rig2 1 after-restart 22 >"$tmp/rig2.after.log" 2>&1 & p2=$!
@@ -312,6 +319,12 @@ lap "one trial per rig after the restart" "$t0"
 fetch rig1 after-restart
 fetch rig2 after-restart
 check_trials after-restart 1
+for r in rig1 rig2; do
+  n0=$a1; [ "$r" = rig1 ] || n0=$a2
+  n=$(answered "$r")
+  [ "$n" -gt "$n0" ] || fail "$r: no control step answered after the restart ($n0 -> $n)"
+  ok "$r: $((n - n0)) control steps answered by the restarted model server"
+done
 final=$(status_json)
 [ "$(served "$final")" -gt "$(served "$after")" ] ||
   fail "the restarted server answered nothing during the trials (requests_served $(served "$after") -> $(served "$final"))"
