@@ -59,7 +59,9 @@ WORKDIR /src
 COPY . .
 # ROCKEX_NATIVE=OFF: the image must run on CPUs other than the build host's.
 # GTest and Benchmark are found by the top-level CMakeLists but not built.
-ARG BUILD_TYPE=Release
+# RelWithDebInfo (-O2, as CI and deploy/setup.sh build; stripped below):
+# Release's -O3 trips GCC 12's -Wstringop-overflow under -Werror (common/rig).
+ARG BUILD_TYPE=RelWithDebInfo
 # JOBS: parallel compile jobs (default: every core).
 ARG JOBS=
 RUN cmake -S /src -B /build -DCMAKE_BUILD_TYPE=${BUILD_TYPE} -DROCKEX_NATIVE=OFF \

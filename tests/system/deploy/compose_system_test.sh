@@ -93,9 +93,11 @@ export ROCKEX_SIM_ARGS=--small COMPOSE_PROFILES=compute,rig1,rig2 ROCKEX_LOG_LEV
 export COMPOSE_HTTP_TIMEOUT=120
 
 # Whatever happens, nothing of the run is left: containers, network, volumes, image.
+watchdog=""
 teardown() {
   local rc=$?
   set +e
+  kill "$watchdog" 2>/dev/null
   [ -z "$train_pid" ] || kill "$train_pid" 2>/dev/null
   if [ "$rc" -ne 0 ]; then
     echo "--- container states and the last log lines (failure)"
@@ -141,6 +143,13 @@ EOF
   exit "$rc"
 }
 trap teardown EXIT
+# ctest kills a test at its timeout without running traps: stop ourselves
+# first (ROCKEX_COMPOSE_DEADLINE_S, default 530 s from the start), so the
+# teardown still runs within ctest's 600 s.
+trap 'echo "FAIL: deadline reached (${deadline_s} s), tearing down" >&2; exit 1' TERM INT
+deadline_s=${ROCKEX_COMPOSE_DEADLINE_S:-530}
+( sleep $((deadline_s - SECONDS)) && kill -TERM $$ ) 2>/dev/null &
+watchdog=$!
 
 # --- image ---------------------------------------------------------------------
 t0=$SECONDS
