@@ -144,10 +144,10 @@ EOF
 }
 trap teardown EXIT
 # ctest kills a test at its timeout without running traps: stop ourselves
-# first (ROCKEX_COMPOSE_DEADLINE_S, default 530 s from the start), so the
+# first (ROCKEX_COMPOSE_DEADLINE_S, default 500 s from the start), so the
 # teardown still runs within ctest's 600 s.
 trap 'echo "FAIL: deadline reached (${deadline_s} s), tearing down" >&2; exit 1' TERM INT
-deadline_s=${ROCKEX_COMPOSE_DEADLINE_S:-530}
+deadline_s=${ROCKEX_COMPOSE_DEADLINE_S:-500}
 ( sleep $((deadline_s - SECONDS)) && kill -TERM $$ ) 2>/dev/null &
 watchdog=$!
 
