@@ -11,10 +11,11 @@
 #     container (`rockex campaign --no-spawn`): every trial has a verdict and a
 #     lambda estimate; each rig's optimizer logged control steps the model
 #     server answered (round trips >= 1);
-#  4. SIGKILL of the model server in the compute container: `restart:`
-#     brings the container back, its server is ready again, and one more
-#     trial on each rig gets its steps answered (both optimizers log answered
-#     steps again, the new server's requests_served grows);
+#  4. during those campaigns, once both rigs have answered steps, SIGKILL of
+#     the model server in the compute container: `restart:` brings the
+#     container back, its server is ready again (requests_served started
+#     over), and both rigs' next steps get answers (both optimizers log
+#     answered steps after it, the new server's requests_served grows);
 #  5. the recordings on both rigs' volumes are valid MCAP files (read with
 #     `rockex mcap validate` in a container on the volume);
 #  6. teardown (EXIT trap, so also on failure): no container, network,
@@ -246,33 +247,26 @@ if errors:
 EOF
 }
 
-a1=$(answered rig1) a2=$(answered rig2)
-t0=$SECONDS
-campaign rig1 2 campaign 11 >"$tmp/rig1.campaign.log" 2>&1 & p1=$!
-campaign rig2 2 campaign 12 >"$tmp/rig2.campaign.log" 2>&1 & p2=$!
-rc1=0 rc2=0
-wait "$p1" || rc1=$?
-wait "$p2" || rc2=$?
-for r in rig1 rig2; do tail -4 "$tmp/$r.campaign.log" | sed "s/^/$r: /"; done
-[ "$rc1" -eq 0 ] || { cat "$tmp/rig1.campaign.log"; fail "rig1 campaign exited $rc1"; }
-[ "$rc2" -eq 0 ] || { cat "$tmp/rig2.campaign.log"; fail "rig2 campaign exited $rc2"; }
-lap "two 2-trial campaigns at once" "$t0"
-fetch rig1 campaign
-fetch rig2 campaign
-check_trials campaign 2
-for r in rig1 rig2; do
-  n0=$a1; [ "$r" = rig1 ] || n0=$a2
-  n=$(answered "$r")
-  [ "$n" -gt "$n0" ] || fail "$r: no control step with model answers during the campaign ($n0 -> $n)"
-  ok "$r: $((n - n0)) control steps answered by the model server during the campaign"
-done
-
-# --- restart: the model server dies, `restart:` brings its container back ----------
 status_json() {  # the compute server's ModelStatus, seen from rig1's recorder container
   "${compose[@]}" exec -T rig1-recorder rockex --log-level error echo ModelStatus --count 1 --timeout 5 2>/dev/null |
     grep -F '"server_id":"compute"' | head -n 1
 }
 served() { sed -n 's/.*"requests_served":\([0-9]*\).*/\1/p' <<<"$1"; }
+
+# The campaigns run while the model server is killed: once both rigs'
+# optimizers have steps the server answered, SIGKILL it; `restart:` must
+# bring the container back and the rigs' next steps must get answers.
+a1=$(answered rig1) a2=$(answered rig2)
+t0=$SECONDS
+campaign rig1 2 campaign 11 >"$tmp/rig1.campaign.log" 2>&1 & p1=$!
+campaign rig2 2 campaign 12 >"$tmp/rig2.campaign.log" 2>&1 & p2=$!
+deadline=$((SECONDS + 240))
+until [ "$(answered rig1)" -gt "$a1" ] && [ "$(answered rig2)" -gt "$a2" ]; do
+  [ $SECONDS -lt $deadline ] || fail "no answered control step on both rigs within 240 s of the campaigns' start"
+  kill -0 "$p1" 2>/dev/null || kill -0 "$p2" 2>/dev/null || fail "the campaigns ended before both rigs had answered steps"
+  sleep 3
+done
+ok "both rigs' control steps answered by the model server ($(answered rig1) and $(answered rig2) so far), $((SECONDS - t0)) s into the campaigns"
 before=$(status_json)
 [ -n "$before" ] || fail "no ModelStatus from compute before the kill"
 read -r cid pid restarts < <("$py" - "$project" <<'EOF'
@@ -314,29 +308,26 @@ until [ -n "$after" ] && grep -q '"ready":true' <<<"$after"; do
 done
 ok "compute's model server ready again $((SECONDS - t0)) s after the kill (served before: $(served "$before"), now: $(served "$after"))"
 [ "$(served "$after")" -lt "$(served "$before")" ] || fail "requests_served did not start over: not a new server process"
-
-a1=$(answered rig1) a2=$(answered rig2)
-t0=$SECONDS
-campaign rig1 1 after-restart 21 >"$tmp/rig1.after.log" 2>&1 & p1=$!
-campaign rig2 1 after-restart 22 >"$tmp/rig2.after.log" 2>&1 & p2=$!
+b1=$(answered rig1) b2=$(answered rig2)
 rc1=0 rc2=0
 wait "$p1" || rc1=$?
 wait "$p2" || rc2=$?
-[ "$rc1" -eq 0 ] || { cat "$tmp/rig1.after.log"; fail "rig1 campaign after the restart exited $rc1"; }
-[ "$rc2" -eq 0 ] || { cat "$tmp/rig2.after.log"; fail "rig2 campaign after the restart exited $rc2"; }
-lap "one trial per rig after the restart" "$t0"
-fetch rig1 after-restart
-fetch rig2 after-restart
-check_trials after-restart 1
+for r in rig1 rig2; do tail -4 "$tmp/$r.campaign.log" | sed "s/^/$r: /"; done
+[ "$rc1" -eq 0 ] || { cat "$tmp/rig1.campaign.log"; fail "rig1 campaign exited $rc1"; }
+[ "$rc2" -eq 0 ] || { cat "$tmp/rig2.campaign.log"; fail "rig2 campaign exited $rc2"; }
+lap "two 2-trial campaigns at once, the model server killed and restarted during them" "$t0"
+fetch rig1 campaign
+fetch rig2 campaign
+check_trials campaign 2
 for r in rig1 rig2; do
-  n0=$a1; [ "$r" = rig1 ] || n0=$a2
+  n0=$b1; [ "$r" = rig1 ] || n0=$b2
   n=$(answered "$r")
   [ "$n" -gt "$n0" ] || fail "$r: no control step answered after the restart ($n0 -> $n)"
   ok "$r: $((n - n0)) control steps answered by the restarted model server"
 done
 final=$(status_json)
 [ "$(served "$final")" -gt "$(served "$after")" ] ||
-  fail "the restarted server answered nothing during the trials (requests_served $(served "$after") -> $(served "$final"))"
+  fail "the restarted server answered nothing (requests_served $(served "$after") -> $(served "$final"))"
 ok "the restarted model server answered both rigs: requests_served $(served "$after") -> $(served "$final")"
 
 # --- recordings on the volumes -------------------------------------------------------
@@ -347,7 +338,7 @@ for r in rig1 rig2; do
     'n=0; for f in $(find /recordings -maxdepth 1 -name "*.mcap"); do rockex mcap validate "$f" >/dev/null || { echo "invalid $f"; exit 1; }; n=$((n+1)); done; echo "$n valid"; ls /recordings/campaign' 2>&1) ||
     { echo "$out"; fail "$r: recordings on the volume not readable"; }
   n=$(sed -n 's/^\([0-9]*\) valid$/\1/p' <<<"$out")
-  [ "${n:-0}" -ge 3 ] || { echo "$out"; fail "$r: $n valid MCAP recordings on the volume, want one per trial (3)"; }
+  [ "${n:-0}" -ge 2 ] || { echo "$out"; fail "$r: $n valid MCAP recordings on the volume, want one per trial (2)"; }
   grep -qx trials.csv <<<"$out" || { echo "$out"; fail "$r: the campaign's output is not on the volume"; }
   ok "$r: $n MCAP recordings on volume ${project}_$r-recordings, all valid; the campaign output beside them"
 done
