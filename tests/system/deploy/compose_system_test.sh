@@ -98,7 +98,7 @@ watchdog=""
 teardown() {
   local rc=$?
   set +e
-  kill "$watchdog" 2>/dev/null
+  [ -z "$watchdog" ] || kill $(pgrep -P "$watchdog") "$watchdog" 2>/dev/null
   [ -z "$train_pid" ] || kill "$train_pid" 2>/dev/null
   if [ "$rc" -ne 0 ]; then
     echo "--- container states and the last log lines (failure)"
@@ -149,7 +149,8 @@ trap teardown EXIT
 # teardown still runs within ctest's 600 s.
 trap 'echo "FAIL: deadline reached (${deadline_s} s), tearing down" >&2; exit 1' TERM INT
 deadline_s=${ROCKEX_COMPOSE_DEADLINE_S:-500}
-( sleep $((deadline_s - SECONDS)) && kill -TERM $$ ) 2>/dev/null &
+# (Its output away from ctest's pipe, or ctest waits for its sleep.)
+( sleep $((deadline_s - SECONDS)) && kill -TERM $$ ) >/dev/null 2>&1 &
 watchdog=$!
 
 # --- image ---------------------------------------------------------------------
@@ -257,7 +258,7 @@ served() { sed -n 's/.*"requests_served":\([0-9]*\).*/\1/p' <<<"$1"; }
 # optimizers have steps the server answered, SIGKILL it; `restart:` must
 # bring the container back and the rigs' next steps must get answers.
 a1=$(answered rig1) a2=$(answered rig2)
-t0=$SECONDS
+tc=$SECONDS
 campaign rig1 2 campaign 11 >"$tmp/rig1.campaign.log" 2>&1 & p1=$!
 campaign rig2 2 campaign 12 >"$tmp/rig2.campaign.log" 2>&1 & p2=$!
 deadline=$((SECONDS + 240))
@@ -266,7 +267,7 @@ until [ "$(answered rig1)" -gt "$a1" ] && [ "$(answered rig2)" -gt "$a2" ]; do
   kill -0 "$p1" 2>/dev/null || kill -0 "$p2" 2>/dev/null || fail "the campaigns ended before both rigs had answered steps"
   sleep 3
 done
-ok "both rigs' control steps answered by the model server ($(answered rig1) and $(answered rig2) so far), $((SECONDS - t0)) s into the campaigns"
+ok "both rigs' control steps answered by the model server ($(answered rig1) and $(answered rig2) so far), $((SECONDS - tc)) s into the campaigns"
 before=$(status_json)
 [ -n "$before" ] || fail "no ModelStatus from compute before the kill"
 read -r cid pid restarts < <("$py" - "$project" <<'EOF'
@@ -315,7 +316,7 @@ wait "$p2" || rc2=$?
 for r in rig1 rig2; do tail -4 "$tmp/$r.campaign.log" | sed "s/^/$r: /"; done
 [ "$rc1" -eq 0 ] || { cat "$tmp/rig1.campaign.log"; fail "rig1 campaign exited $rc1"; }
 [ "$rc2" -eq 0 ] || { cat "$tmp/rig2.campaign.log"; fail "rig2 campaign exited $rc2"; }
-lap "two 2-trial campaigns at once, the model server killed and restarted during them" "$t0"
+lap "two 2-trial campaigns at once, the model server killed and restarted during them" "$tc"
 fetch rig1 campaign
 fetch rig2 campaign
 check_trials campaign 2
