@@ -53,7 +53,7 @@ RUN apt-get update \
       libspdlog-dev libbox2d-dev \
       libcli11-dev nlohmann-json3-dev libboost-dev \
       libgtest-dev libgmock-dev libbenchmark-dev \
-      libpng-dev zlib1g-dev \
+      libpng-dev zlib1g-dev libssl-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
