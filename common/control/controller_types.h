@@ -8,11 +8,13 @@
 #include <string>
 
 #include "control/optimizer.h"
+#include "rig/messages.h"
 #include "ukf/rock_state.h"
 
 namespace rockex::control {
 
-enum class Stage { kIdle, kApproach, kEngage, kScoop, kDone, kFailed };
+// The one definition is the rig message's (ControllerState.stage).
+using Stage = rig::ControllerStage;
 const char* ToString(Stage stage);
 
 enum class MoveKind {

@@ -12,6 +12,30 @@ template <std::size_t N>
 std::string Str(const char (&s)[N]) {
   return std::string(s, strnlen(s, N));
 }
+
+// The wire value `v` of an enum whose IDL enumerators are 0..last as the
+// plain enum; false with `error` ("BucketState.mode 7 is not a BucketMode
+// (0..4)") when it names none.
+template <class E, class W>
+bool EnumFromWire(W v, W last, const char* field, const char* type, E& out, std::string& error) {
+  const auto i = static_cast<long long>(v);
+  if (i < 0 || i > static_cast<long long>(last)) {
+    error = std::string(field) + " " + std::to_string(i) + " is not a " + type + " (0.." +
+            std::to_string(static_cast<long long>(last)) + ")";
+    return false;
+  }
+  out = static_cast<E>(i);
+  return true;
+}
+
+// The throwing form of a checked FromDds.
+template <class Plain, class Wire>
+Plain OrThrow(const Wire& in) {
+  std::string error;
+  auto out = FromDds(in, error);
+  if (!out) throw BadSample(error);
+  return std::move(*out);
+}
 }  // namespace
 
 void ToDds(const rig::RockPose& in, rockex_RockPose& out) {
@@ -56,8 +80,13 @@ void ToDds(const rig::BucketState& in, rockex_BucketState& out) {
   CopyString(out.reason, in.reason);
 }
 
-rig::BucketState FromDds(const rockex_BucketState& in) {
+rig::BucketState FromDds(const rockex_BucketState& in) { return OrThrow<rig::BucketState>(in); }
+
+std::optional<rig::BucketState> FromDds(const rockex_BucketState& in, std::string& error) {
   rig::BucketState out;
+  if (!EnumFromWire(in.mode, rockex_BUCKET_FAULT, "BucketState.mode", "BucketMode", out.mode, error)) {
+    return std::nullopt;
+  }
   out.stamp_ns = in.stamp_ns;
   out.x_m = in.x_m;
   out.z_m = in.z_m;
@@ -65,7 +94,6 @@ rig::BucketState FromDds(const rockex_BucketState& in) {
   out.vx_mps = in.vx_mps;
   out.vz_mps = in.vz_mps;
   out.omega_radps = in.omega_radps;
-  out.mode = static_cast<rig::BucketMode>(in.mode);
   out.active_command_id = in.active_command_id;
   out.last_completed_command_id = in.last_completed_command_id;
   out.last_rejected_command_id = in.last_rejected_command_id;
@@ -84,10 +112,14 @@ void ToDds(const rig::BucketCommand& in, rockex_BucketCommand& out) {
   CopyString(out.source, in.source);
 }
 
-rig::BucketCommand FromDds(const rockex_BucketCommand& in) {
+rig::BucketCommand FromDds(const rockex_BucketCommand& in) { return OrThrow<rig::BucketCommand>(in); }
+
+std::optional<rig::BucketCommand> FromDds(const rockex_BucketCommand& in, std::string& error) {
   rig::BucketCommand out;
+  if (!EnumFromWire(in.kind, rockex_COMMAND_CLEAR_FAULT, "BucketCommand.kind", "CommandKind", out.kind, error)) {
+    return std::nullopt;
+  }
   out.command_id = in.command_id;
-  out.kind = static_cast<rig::CommandKind>(in.kind);
   out.dx_m = in.dx_m;
   out.dz_m = in.dz_m;
   out.dtheta_rad = in.dtheta_rad;
@@ -99,7 +131,7 @@ rig::BucketCommand FromDds(const rockex_BucketCommand& in) {
 
 void ToDds(const rig::EpisodeEvent& in, rockex_EpisodeEvent& out) {
   out.episode = in.episode;
-  out.kind = in.kind == rig::EpisodeEventKind::kBegin ? rockex_EPISODE_BEGIN : rockex_EPISODE_END;
+  out.kind = static_cast<rockex_EpisodeEventKind>(in.kind);
   out.stamp_ns = in.stamp_ns;
   CopyString(out.scenario, in.scenario);
   CopyString(out.rock_id, in.rock_id);
@@ -108,10 +140,14 @@ void ToDds(const rig::EpisodeEvent& in, rockex_EpisodeEvent& out) {
   CopyString(out.outcome, in.outcome);
 }
 
-rig::EpisodeEvent FromDds(const rockex_EpisodeEvent& in) {
+rig::EpisodeEvent FromDds(const rockex_EpisodeEvent& in) { return OrThrow<rig::EpisodeEvent>(in); }
+
+std::optional<rig::EpisodeEvent> FromDds(const rockex_EpisodeEvent& in, std::string& error) {
   rig::EpisodeEvent out;
+  if (!EnumFromWire(in.kind, rockex_EPISODE_END, "EpisodeEvent.kind", "EpisodeEventKind", out.kind, error)) {
+    return std::nullopt;
+  }
   out.episode = in.episode;
-  out.kind = in.kind == rockex_EPISODE_BEGIN ? rig::EpisodeEventKind::kBegin : rig::EpisodeEventKind::kEnd;
   out.stamp_ns = in.stamp_ns;
   out.scenario = Str(in.scenario);
   out.rock_id = Str(in.rock_id);
@@ -140,8 +176,13 @@ void ToDds(const rig::RockEstimate& in, rockex_RockEstimate& out) {
   out.command_seen = in.command_seen;
 }
 
-rig::RockEstimate FromDds(const rockex_RockEstimate& in) {
+rig::RockEstimate FromDds(const rockex_RockEstimate& in) { return OrThrow<rig::RockEstimate>(in); }
+
+std::optional<rig::RockEstimate> FromDds(const rockex_RockEstimate& in, std::string& error) {
   rig::RockEstimate out;
+  if (!EnumFromWire(in.note, rockex_ESTIMATE_UPDATE_FAILED, "RockEstimate.note", "EstimateNote", out.note, error)) {
+    return std::nullopt;
+  }
   out.stamp_ns = in.stamp_ns;
   out.step = in.step;
   out.command_id = in.command_id;
@@ -156,9 +197,53 @@ rig::RockEstimate FromDds(const rockex_RockEstimate& in) {
   out.model_server_id = Str(in.model_server_id);
   out.model_version = in.model_version;
   out.reason = Str(in.reason);
-  out.note = in.note <= rockex_ESTIMATE_UPDATE_FAILED ? static_cast<rig::EstimateNote>(in.note)
-                                                      : rig::EstimateNote::kUpdated;
   out.command_seen = in.command_seen;
+  return out;
+}
+
+void ToDds(const rig::ControllerState& in, rockex_ControllerState& out) {
+  out.stamp_ns = in.stamp_ns;
+  out.episode = in.episode;
+  out.stage = static_cast<rockex_ControllerStage>(in.stage);
+  out.step = in.step;
+  out.command_id = in.command_id;
+  out.phi_rad = in.phi_rad;
+  out.dl_m = in.dl_m;
+  out.dtheta_rad = in.dtheta_rad;
+  for (int i = 0; i < 3; ++i) {
+    out.predicted_mean[i] = in.predicted_mean(i);
+    out.predicted_variance[i] = in.predicted_variance(i);
+  }
+  out.cost = in.cost;
+  out.r_r_m = in.r_r_m;
+  out.round_trips = in.round_trips;
+  CopyString(out.reason, in.reason);
+  out.note = static_cast<rockex_DecisionNote>(in.note);
+}
+
+rig::ControllerState FromDds(const rockex_ControllerState& in) { return OrThrow<rig::ControllerState>(in); }
+
+std::optional<rig::ControllerState> FromDds(const rockex_ControllerState& in, std::string& error) {
+  rig::ControllerState out;
+  if (!EnumFromWire(in.stage, rockex_STAGE_FAILED, "ControllerState.stage", "ControllerStage", out.stage, error) ||
+      !EnumFromWire(in.note, rockex_DECISION_EPISODE_END, "ControllerState.note", "DecisionNote", out.note, error)) {
+    return std::nullopt;
+  }
+  out.stamp_ns = in.stamp_ns;
+  out.episode = in.episode;
+  out.step = in.step;
+  out.command_id = in.command_id;
+  out.phi_rad = in.phi_rad;
+  out.dl_m = in.dl_m;
+  out.dtheta_rad = in.dtheta_rad;
+  for (int i = 0; i < 3; ++i) {
+    out.predicted_mean(i) = in.predicted_mean[i];
+    out.predicted_variance(i) = in.predicted_variance[i];
+  }
+  out.cost = in.cost;
+  out.r_r_m = in.r_r_m;
+  out.round_trips = in.round_trips;
+  out.reason = Str(in.reason);
   return out;
 }
 

@@ -114,4 +114,28 @@ struct RockEstimate {
   bool command_seen = true;  // false: u came from the measured bucket motion
 };
 
+// ControllerStage (estimation.idl): the capture controller's stage (Fig. 3);
+// control::Stage is this enum.
+enum class ControllerStage { kIdle, kApproach, kEngage, kScoop, kDone, kFailed };
+
+// DecisionNote (estimation.idl).
+enum class DecisionNote { kController, kSync, kStaleEstimate, kNoEstimate, kBucketSilent, kArmFault, kEpisodeEnd };
+
+// ControllerState (estimation.idl): one per optimizer decision.
+struct ControllerState {
+  int64_t stamp_ns = 0;  // rig clock (the bucket state the decision used)
+  uint32_t episode = 0;
+  ControllerStage stage = ControllerStage::kIdle;
+  uint32_t step = 0;
+  uint64_t command_id = 0;  // the command issued with this decision (0: none)
+  double phi_rad = 0.0, dl_m = 0.0, dtheta_rad = 0.0;
+  Eigen::Vector3d predicted_mean = Eigen::Vector3d::Zero();
+  Eigen::Vector3d predicted_variance = Eigen::Vector3d::Zero();
+  double cost = 0.0;
+  double r_r_m = 0.0;
+  uint32_t round_trips = 0;
+  std::string reason;
+  DecisionNote note = DecisionNote::kController;
+};
+
 }  // namespace rockex::rig

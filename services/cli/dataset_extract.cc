@@ -12,6 +12,7 @@
 
 #include "dds/json.h"
 #include "dds/raw.h"
+#include "dds/rig_convert.h"
 #include "dds/sample.h"
 #include "dds/types.h"
 #include "recording/mcap_reader.h"
@@ -52,7 +53,11 @@ void DatasetExtractor::Add(std::string_view dds_topic, std::span<const uint8_t> 
       ++counts_.undecodable;
       return;
     }
-    poses_.push_back(Pose{segment_, p->stamp_ns, p->x_m, p->z_m, p->theta_rad, p->tracking_valid});
+    // A frame stamped before the current BEGIN is the last scene's, whenever
+    // it was recorded (rig/episode_tracker.h).
+    const bool previous = episodes_.has_episode() && !episodes_.InEpisode(p->stamp_ns) && segment_ > 0;
+    poses_.push_back(
+        Pose{previous ? segment_ - 1 : segment_, p->stamp_ns, p->x_m, p->z_m, p->theta_rad, p->tracking_valid});
   } else if (dds_topic == "BucketState") {
     dds::Owned<rockex_BucketState> s;
     if (!dds::DecodeCdr(cdr, s, &why)) {
@@ -78,7 +83,14 @@ void DatasetExtractor::Add(std::string_view dds_topic, std::span<const uint8_t> 
       ++counts_.undecodable;
       return;
     }
-    if (e->kind == rockex_EPISODE_BEGIN) {
+    const auto event = dds::FromDds(*e, why);
+    if (!event) {
+      ++counts_.undecodable;
+      return;
+    }
+    // Only a BEGIN that begins an episode starts a segment: not a repeat,
+    // not a BEGIN whose END came first.
+    if (episodes_.OnEvent(*event) == rig::EpisodeChange::kBegun) {
       ++segment_;
       episode_ = e->episode;
       rock_id_ = e->rock_id;

@@ -11,9 +11,12 @@
 //  - rock: the step-boundary pose at t0 and at t1 (rig/step_sampler.h, the
 //    estimator's rule: the tracked frame nearest within max_pose_gap_s, 5 ms),
 //    among those recorded in the same episode as the command (after the same
-//    EpisodeEvent BEGIN): a reset advances the rig clock by only 1 ms (a
-//    real rig's clock need not advance at all), so the previous episode's
-//    last frame is within max_pose_gap_s of the new episode's first step.
+//    EpisodeEvent BEGIN, by the rules of rig/episode_tracker.h: a repeated
+//    BEGIN or one whose END came first starts none; a frame stamped before
+//    the BEGIN is the previous episode's, wherever it was recorded): a
+//    reset advances the rig clock by only 1 ms (a real rig's clock need not
+//    advance at all), so the previous episode's last frame is within
+//    max_pose_gap_s of the new episode's first step.
 //  - xi = [x_rb, z_rb, theta_r, theta_b, lambda_r, phi, dL_b, dtheta_b] with
 //    x_rb = x_rock(t0) - x_bucket(t0), z_rb likewise, theta_r = theta_rock(t0),
 //    theta_b = theta_bucket(t0), lambda_r the episode's rock length (the
@@ -45,6 +48,7 @@
 #include <vector>
 
 #include "rig/dataset.h"
+#include "rig/episode_tracker.h"
 #include "rig/step_sampler.h"
 
 namespace rockex::cli {
@@ -93,7 +97,7 @@ class DatasetExtractor {
     uint64_t active, completed, rejected;
   };
   struct Pose {
-    int64_t segment;  // EpisodeEvent BEGINs seen before it (a reset keeps the rig clock: stamps repeat)
+    int64_t segment;  // episodes begun before it (a reset keeps the rig clock: stamps repeat)
     int64_t stamp_ns;
     double x, z, theta;
     bool valid;
@@ -112,6 +116,7 @@ class DatasetExtractor {
   std::vector<State> states_;
   std::vector<Pose> poses_;
   std::vector<Command> commands_;
+  rig::EpisodeTracker episodes_;
   int64_t episode_ = -1;
   int64_t segment_ = 0;
   std::string rock_id_;

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "dds/json.h"
+#include "dds/rig_convert.h"
 #include "dds/waitset.h"
 
 namespace rockex::cli {
@@ -74,7 +75,8 @@ bool RigSession::Poll(std::chrono::milliseconds wait) {
   }
   if (episodes_) {
     for (auto& e : episodes_->TakeValid(16)) {
-      if (e->kind == rockex_EPISODE_BEGIN) begin_ns_[e->episode] = e->stamp_ns;
+      std::string why;
+      if (const auto event = dds::FromDds(*e, why)) episodes_seen_.OnEvent(*event);
     }
   }
   return got;
@@ -128,9 +130,8 @@ bool RigSession::AwaitScene(uint32_t episode, std::chrono::nanoseconds timeout) 
   const auto until = Clock::now() + timeout;
   while (Clock::now() < until && !dds::Shutdown::Requested()) {
     Poll(50ms);
-    auto it = begin_ns_.find(episode);
-    if (it == begin_ns_.end()) continue;
-    scene_ns_ = it->second;
+    if (!episodes_seen_.has_episode() || episodes_seen_.episode() != episode) continue;
+    scene_ns_ = episodes_seen_.begin_stamp_ns();
     if (rock_ && (*rock_)->stamp_ns < scene_ns_) rock_.reset();
     if (state_ && (*state_)->stamp_ns >= scene_ns_ && rock_) return true;
   }

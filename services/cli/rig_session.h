@@ -10,8 +10,9 @@
 //   timeout, or on SIGINT/SIGTERM.
 // - Reset(spec): the SimReset rpc. rig_sim then publishes BEGIN, a truth,
 //   the bucket's new pose and a frame, all stamped t_B; AwaitScene(episode)
-//   waits until the BEGIN has come and both a BucketState and a rock pose
-//   stamped >= t_B have (the three streams interleave in any order).
+//   waits until the BEGIN has begun that episode (rig/episode_tracker.h) and
+//   both a BucketState and a rock pose stamped >= t_B have come (the three
+//   streams interleave in any order).
 // - BeginEpisode/EndEpisode write EpisodeEvent (rig_sim writes its own BEGIN
 //   on a reset: only an operator's reset needs BeginEpisode).
 // - Quiesce(episode): before a reset the rig must be at rest: END (which the
@@ -24,13 +25,13 @@
 #include <chrono>
 #include <cstdint>
 #include <limits>
-#include <map>
 #include <optional>
 #include <string>
 
 #include "dds/endpoint.h"
-#include "dds/rpc.h"
+#include "dds/rpc_client.h"
 #include "dds/types.h"
+#include "rig/episode_tracker.h"
 
 namespace rockex::cli {
 
@@ -121,7 +122,7 @@ class RigSession {
   uint64_t next_command_id_;
   std::optional<dds::Owned<rockex_BucketState>> state_;
   std::optional<dds::Owned<rockex_RockPose>> rock_;
-  std::map<uint32_t, int64_t> begin_ns_;  // rig_sim's BEGIN stamps
+  rig::EpisodeTracker episodes_seen_;  // the rig's EpisodeEvents (rig_sim's BEGINs, every END)
   int64_t scene_ns_ = std::numeric_limits<int64_t>::min();
 };
 

@@ -183,23 +183,23 @@ void EstimatorCore::OnRockPose(const rig::RockPose& pose, int64_t now_ns) {
   TryResolve(now_ns, false);
 }
 
-void EstimatorCore::OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t /*now_ns*/) {
-  if (!event.begin()) return;
-  if (have_episode_ && event.episode == episode_) return;  // a repeat (transient-local) of the current one
-  have_episode_ = true;
-  episode_ = event.episode;
+rig::EpisodeChange EstimatorCore::OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t /*now_ns*/) {
+  // rig/episode_tracker.h decides: only a BEGIN of a new episode restarts
+  // the filter (not a repeat, not a BEGIN whose END came first).
+  const rig::EpisodeChange change = episodes_.OnEvent(event);
+  if (change != rig::EpisodeChange::kBegun) return change;
   initialized_ = false;
   pending_.reset();
   // The rig's first frame of the new episode (stamped at the reset, like the
   // BEGIN) may have arrived before the BEGIN did: it comes by another path
   // (mocap bridge). It is kept; everything older belongs to the last episode.
-  episode_begin_ns_ = event.stamp_ns;
   if (event.stamp_ns > 0) {
     poses_.DropBefore(event.stamp_ns);
   } else {
     poses_.Clear();
   }
   step_ = 0;
+  return change;
 }
 
 void EstimatorCore::Poll(int64_t now_ns) { TryResolve(now_ns, false); }
@@ -271,11 +271,11 @@ void EstimatorCore::Resolve(const PendingStep& step, const PoseSelection& sel) {
     // scoop's end, high above the soil) while the nearest frame is the new
     // rock. That pair is no pose of either scene; wait for a state of this
     // episode (the controller syncs again on a stale estimate).
-    if (end.stamp_ns < episode_begin_ns_) {
+    if (episodes_.has_episode() && !episodes_.InEpisode(end.stamp_ns)) {
       Emit(step, rig::EstimateNote::kBeforeBegin, stamp, false, true, no_innovation, 0.0,
            Fmt("not initialised: the bucket state that ended step %llu (rig %.3f s) predates the episode's BEGIN "
                "(%.3f s)",
-               static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episode_begin_ns_ * 1e-9));
+               static_cast<unsigned long long>(step.command_id), end.stamp_ns * 1e-9, episodes_.begin_stamp_ns() * 1e-9));
       return;
     }
     Anchor(*z, end.theta_rad, std::clamp(config_.initial_length_m, domain_->min_length_m, domain_->max_length_m),
@@ -373,7 +373,7 @@ void EstimatorCore::Emit(const PendingStep& step, rig::EstimateNote note, int64_
   e.stamp_ns = stamp_ns;
   e.step = step_;
   e.command_id = step.command_id;
-  e.episode = episode_;
+  e.episode = episodes_.episode();
   if (ukf_.initialized()) {
     e.mean = ukf_.mean();
     e.covariance = ukf_.covariance();

@@ -58,8 +58,11 @@
 //    input) is ignored and counted (rejected_samples()): a step's command is
 //    then unseen, its completion comes with the next bucket state (they
 //    repeat), a frame is one of many.
-//  - OnEpisodeEvent BEGIN (a new episode number): back to not initialised,
-//    pose buffer and pending step dropped, step counter 0.
+//  - OnEpisodeEvent: the episode rules of rig/episode_tracker.h. A BEGIN
+//    that begins an episode there (not a repeat, not one whose END came
+//    first): back to not initialised, poses stamped before the BEGIN and the
+//    pending step dropped, step counter 0. A step whose completion state is
+//    stamped before the current BEGIN does not initialise (kBeforeBegin).
 #pragma once
 
 #include <cstdint>
@@ -73,6 +76,7 @@
 
 #include "estimator/pose_selector.h"
 #include "gp/predictor.h"
+#include "rig/episode_tracker.h"
 #include "rig/messages.h"
 #include "rig/step_sampler.h"
 #include "ukf/gp_ukf.h"
@@ -171,7 +175,8 @@ class EstimatorCore {
   void OnCommand(const rig::BucketCommand& command, int64_t now_ns);
   void OnBucketState(const rig::BucketState& state, int64_t now_ns);
   void OnRockPose(const rig::RockPose& pose, int64_t now_ns);
-  void OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns);
+  // What the event did (rig/episode_tracker.h); kBegun restarted the filter.
+  rig::EpisodeChange OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns);
   // Resolves a pending step whose pose wait has timed out.
   void Poll(int64_t now_ns);
   // Resolves a pending step now with the poses at hand (end of a recording).
@@ -185,7 +190,8 @@ class EstimatorCore {
   uint64_t rejected_samples() const { return rejected_samples_; }
   bool step_pending() const { return pending_.has_value(); }
   uint64_t step() const { return step_; }
-  uint32_t episode() const { return episode_; }
+  uint32_t episode() const { return episodes_.episode(); }
+  const rig::EpisodeCounts& episode_counts() const { return episodes_.counts(); }
   const EstimatorConfig& config() const { return config_; }
 
  private:
@@ -221,15 +227,13 @@ class EstimatorCore {
   std::optional<ModelDomain> domain_;
   PoseBuffer poses_;
   std::map<uint64_t, rig::BucketCommand> commands_;
-  int64_t episode_begin_ns_ = 0;  // rig stamp of the current episode's BEGIN (0: none)
+  rig::EpisodeTracker episodes_;
   std::deque<rig::BucketState> states_;
   std::optional<Pose> last_end_;
   uint64_t last_completed_seen_ = 0;
   bool seen_bucket_ = false;
   std::optional<PendingStep> pending_;
   bool initialized_ = false;
-  bool have_episode_ = false;
-  uint32_t episode_ = 0;
   uint64_t step_ = 0;
   uint64_t rejected_samples_ = 0;
   std::vector<rig::RockEstimate> out_;

@@ -148,21 +148,35 @@ int Run(const Options& o, const util::CommonOptions& common) {
 
   uint64_t published = 0;
   uint64_t rejected = 0;
+  // A sample whose enum names no IDL value is refused, counted, logged once.
+  uint64_t refused_samples = 0;
+  auto checked = [&](const auto& sample) {
+    std::string error;
+    auto plain = dds::FromDds(sample, error);
+    if (!plain && refused_samples++ == 0) spdlog::warn("refused a sample (logged once, counted): {}", error);
+    return plain;
+  };
   while (!dds::Shutdown::Requested()) {
     ws.Wait(core.step_pending() ? 5ms : 50ms);
     follow_domain();
     // Commands before states, so a step's command is known at its completion.
-    for (auto& c : commands.TakeValid()) core.OnCommand(dds::FromDds(*c), MonotonicNs());
+    for (auto& c : commands.TakeValid()) {
+      if (const auto command = checked(*c)) core.OnCommand(*command, MonotonicNs());
+    }
     for (auto& e : episodes.TakeValid()) {
-      const auto ev = dds::FromDds(*e);
-      const uint32_t before = core.episode();
-      core.OnEpisodeEvent(ev, MonotonicNs());
-      if (ev.begin() && (core.episode() != before || !core.initialized())) {
-        spdlog::info("episode {} begins: estimator re-initialises", ev.episode);
+      const auto ev = checked(*e);
+      if (!ev) continue;
+      const rig::EpisodeChange change = core.OnEpisodeEvent(*ev, MonotonicNs());
+      if (change == rig::EpisodeChange::kBegun) {
+        spdlog::info("episode {} begins: estimator re-initialises", ev->episode);
+      } else if (change == rig::EpisodeChange::kLateBegin) {
+        spdlog::info("BEGIN of episode {} after its END: ignored", ev->episode);
       }
     }
     for (auto& r : poses.TakeValid(256)) core.OnRockPose(dds::FromDds(*r), MonotonicNs());
-    for (auto& b : buckets.TakeValid()) core.OnBucketState(dds::FromDds(*b), MonotonicNs());
+    for (auto& b : buckets.TakeValid()) {
+      if (const auto state = checked(*b)) core.OnBucketState(*state, MonotonicNs());
+    }
     core.Poll(MonotonicNs());
     if (core.rejected_samples() != rejected) {
       spdlog::warn("{} rig sample(s) with a non-finite number ignored ({} so far)", core.rejected_samples() - rejected,
@@ -185,7 +199,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
                   e.stale ? " [STALE]" : "", e.reason.empty() ? "" : ": ", e.reason);
     }
   }
-  spdlog::info("stopped after {} estimates{}", published,
+  spdlog::info("stopped after {} estimates, {} samples refused{}", published, refused_samples,
                remote ? fmt::format(" ({} model round trips)", remote->round_trips()) : std::string());
   return 0;
 }

@@ -59,6 +59,7 @@ OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core
     const int64_t now = static_cast<int64_t>(m.log_time_ns);
     ++stats.messages;
     bool ok = true;
+    std::string why;
     switch (it->second) {
       case Kind::kPose: {
         dds::Owned<rockex_RockPose> s;
@@ -67,21 +68,26 @@ OfflineStats EstimateRecording(const std::string& mcap_path, EstimatorCore& core
       }
       case Kind::kBucket: {
         dds::Owned<rockex_BucketState> s;
-        if ((ok = Decode(m.data, s))) core.OnBucketState(dds::FromDds(*s), now);
+        if ((ok = Decode(m.data, s))) {
+          const auto state = dds::FromDds(*s, why);
+          if ((ok = state.has_value())) core.OnBucketState(*state, now);
+        }
         break;
       }
       case Kind::kCommand: {
         dds::Owned<rockex_BucketCommand> s;
-        if ((ok = Decode(m.data, s))) core.OnCommand(dds::FromDds(*s), now);
+        if ((ok = Decode(m.data, s))) {
+          const auto command = dds::FromDds(*s, why);
+          if ((ok = command.has_value())) core.OnCommand(*command, now);
+        }
         break;
       }
       case Kind::kEpisode: {
         dds::Owned<rockex_EpisodeEvent> s;
         if ((ok = Decode(m.data, s))) {
-          core.OnEpisodeEvent(dds::FromDds(*s), now);
-          if (s->kind == rockex_EPISODE_BEGIN &&
-              (stats.episodes.empty() || stats.episodes.back().episode != s->episode)) {
-            stats.episodes.push_back({s->episode, s->rock_id, s->rock_length_m, s->scenario});
+          const auto ev = dds::FromDds(*s, why);
+          if ((ok = ev.has_value()) && core.OnEpisodeEvent(*ev, now) == rig::EpisodeChange::kBegun) {
+            stats.episodes.push_back({ev->episode, ev->rock_id, ev->rock_length_m, ev->scenario});
           }
         }
         break;

@@ -24,10 +24,11 @@ struct RecordedEpisode {
 
 struct OfflineStats {
   uint64_t messages = 0;      // rig messages fed to the core
-  uint64_t undecodable = 0;   // skipped: the bytes do not decode as their type (dds::DecodeCdr)
+  uint64_t undecodable = 0;   // skipped: the bytes do not decode as their type (dds::DecodeCdr), or an enum
+                              // field names no IDL value (dds::FromDds)
   uint64_t estimates = 0;
   uint64_t stale = 0;
-  std::vector<RecordedEpisode> episodes;  // BEGIN events, in log order, repeats of the same episode dropped
+  std::vector<RecordedEpisode> episodes;  // BEGINs that began an episode (rig/episode_tracker.h), in log order
 };
 
 // Samples are decoded by Cyclone's own CDR validation (dds::DecodeCdr, XCDR1

@@ -75,26 +75,6 @@ int64_t MonotonicNs() {
       .count();
 }
 
-void ToDds(const optimizer::ControllerReport& r, rockex_ControllerState& m) {
-  m.stamp_ns = r.stamp_ns;
-  m.episode = r.episode;
-  m.stage = static_cast<rockex_ControllerStage>(r.stage);
-  m.step = r.step;
-  m.command_id = r.command_id;
-  m.phi_rad = r.phi_rad;
-  m.dl_m = r.dl_m;
-  m.dtheta_rad = r.dtheta_rad;
-  for (int i = 0; i < 3; ++i) {
-    m.predicted_mean[i] = r.predicted_mean(i);
-    m.predicted_variance[i] = r.predicted_variance(i);
-  }
-  m.cost = r.cost;
-  m.r_r_m = r.r_r_m;
-  m.round_trips = r.round_trips;
-  dds::CopyString(m.reason, r.reason);
-  m.note = static_cast<rockex_DecisionNote>(r.note);
-}
-
 int Run(Options& o, const util::CommonOptions& common) {
   dds::Participant p(common.domain, common.dds_config);
   model_client::RemotePredictorOptions ro;
@@ -150,24 +130,39 @@ int Run(Options& o, const util::CommonOptions& common) {
   }
   util::AnnounceReady("optimizer");
 
+  // A sample whose enum names no IDL value is refused, counted, logged once.
+  uint64_t refused_samples = 0;
+  auto checked = [&](const auto& sample) {
+    std::string error;
+    auto plain = dds::FromDds(sample, error);
+    if (!plain && refused_samples++ == 0) spdlog::warn("refused a sample (logged once, counted): {}", error);
+    return plain;
+  };
   bool pending_start = o.start;
   bool was_active = false;
   while (!dds::Shutdown::Requested()) {
     ws.Wait(20ms);
     const int64_t now = MonotonicNs();
     for (auto& e : episodes.TakeValid()) {
-      const auto ev = dds::FromDds(*e);
-      if (ev.begin()) spdlog::info("EpisodeEvent BEGIN episode {}", ev.episode);
-      core.OnEpisodeEvent(ev, now);
+      const auto ev = checked(*e);
+      if (!ev) continue;
+      const rig::EpisodeChange change = core.OnEpisodeEvent(*ev, now);
+      if (ev->begin() || change != rig::EpisodeChange::kEnded) {
+        spdlog::info("EpisodeEvent {} episode {}: {}", ev->begin() ? "BEGIN" : "END", ev->episode, rig::ToString(change));
+      }
     }
-    for (auto& b : buckets.TakeValid()) core.OnBucketState(dds::FromDds(*b), now);
+    for (auto& b : buckets.TakeValid()) {
+      if (const auto state = checked(*b)) core.OnBucketState(*state, now);
+    }
     // --start: once an arm driver listens (a command to nobody is lost).
     if (pending_start && commands.MatchedReaders() > 0) {
       pending_start = false;
       core.StartEpisode(o.episode, now);
     }
     if (domain) domain->Update(model.last_server());
-    for (auto& e : estimates.TakeValid()) core.OnEstimate(dds::FromDds(*e), MonotonicNs());
+    for (auto& e : estimates.TakeValid()) {
+      if (const auto estimate = checked(*e)) core.OnEstimate(*estimate, MonotonicNs());
+    }
     core.Poll(MonotonicNs());
     for (auto& c : core.TakeCommands()) {
       c.source = "optimizer";
@@ -179,7 +174,7 @@ int Run(Options& o, const util::CommonOptions& common) {
     }
     for (const auto& r : core.TakeReports()) {
       dds::Owned<rockex_ControllerState> m;
-      ToDds(r, *m);
+      dds::ToDds(r, *m);
       states.Write(*m);
       const bool bad = r.stage == control::Stage::kFailed || r.reason.find("stale") != std::string::npos;
       spdlog::log(bad ? spdlog::level::warn : spdlog::level::info,
@@ -194,7 +189,7 @@ int Run(Options& o, const util::CommonOptions& common) {
     }
     was_active = core.active();
   }
-  spdlog::info("stopped ({} model round trips)", model.round_trips());
+  spdlog::info("stopped ({} model round trips, {} samples refused)", model.round_trips(), refused_samples);
   return 0;
 }
 

@@ -35,44 +35,36 @@ OptimizerCore::OptimizerCore(std::unique_ptr<control::CaptureController> control
   }
 }
 
-void OptimizerCore::StartEpisode(uint32_t episode, int64_t /*now_ns*/, int64_t begin_stamp_ns) {
-  // One writer (the rig) sends the BEGINs in order: once one starts, an
-  // earlier episode's late BEGIN cannot follow, and episode numbers may be
-  // reused by the next campaign.
-  ended_early_.clear();
+void OptimizerCore::StartEpisode(uint32_t episode, int64_t now_ns, int64_t begin_stamp_ns) {
+  episodes_.Start(episode, begin_stamp_ns);
+  Begin(now_ns);
+}
+
+void OptimizerCore::Begin(int64_t /*now_ns*/) {
   controller_->Reset();
   active_ = true;
-  started_any_ = true;
-  episode_ = episode;
   in_flight_ = 0;
   estimate_.reset();
   sync_pending_ = true;
-  begin_stamp_ns_ = begin_stamp_ns;
   if (BucketOfThisScene()) IssueSync();
 }
 
-void OptimizerCore::OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns) {
-  if (event.begin()) {
-    if (ended_early_.count(event.episode) != 0) return;  // ended before it began here
-    if (!started_any_ || event.episode != episode_) StartEpisode(event.episode, now_ns, event.stamp_ns);
-    return;
-  }
-  const bool current = started_any_ && event.episode == episode_;
-  if (!current) {  // an END before (or without) its BEGIN
-    ended_early_.insert(event.episode);
-    while (ended_early_.size() > 64) ended_early_.erase(ended_early_.begin());
-    return;
-  }
-  if (!active_) return;
+rig::EpisodeChange OptimizerCore::OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns) {
+  const rig::EpisodeChange change = episodes_.OnEvent(event);
+  if (change == rig::EpisodeChange::kBegun) Begin(now_ns);
+  // Otherwise only the END of the current episode acts: a repeat, a late
+  // BEGIN, an END of another episode change nothing (rig/episode_tracker.h).
+  if (change != rig::EpisodeChange::kEnded || !active_) return change;
   active_ = false;
   in_flight_ = 0;
-  ControllerReport r;
+  ControllerState r;
   r.stamp_ns = RigNow();
-  r.episode = episode_;
+  r.episode = episode();
   r.stage = controller_->stage();
   r.reason = "episode ended by EpisodeEvent END";
   r.note = DecisionNote::kEpisodeEnd;
   reports_.push_back(r);
+  return change;
 }
 
 void OptimizerCore::IssueSync() {
@@ -80,9 +72,9 @@ void OptimizerCore::IssueSync() {
   control::BucketMove stop;
   stop.kind = control::MoveKind::kStop;
   const uint64_t id = Issue(CommandKind::kStop, stop);
-  ControllerReport r;
+  ControllerState r;
   r.stamp_ns = RigNow();
-  r.episode = episode_;
+  r.episode = episode();
   r.stage = controller_->stage();
   r.command_id = id;
   r.reason = "episode start: sync step for a fresh estimate";
@@ -188,9 +180,9 @@ void OptimizerCore::Decide(int64_t now_ns, const std::string& why_no_estimate) {
     case control::MoveKind::kStop: id = Issue(CommandKind::kStop, d.command); break;
     case control::MoveKind::kNone: break;
   }
-  ControllerReport r;
+  ControllerState r;
   r.stamp_ns = RigNow();
-  r.episode = episode_;
+  r.episode = episode();
   r.stage = d.stage;
   r.step = static_cast<uint32_t>(d.step);
   r.command_id = id;
@@ -221,9 +213,9 @@ void OptimizerCore::Fail(const std::string& reason) {
   control::BucketMove stop;
   stop.kind = control::MoveKind::kStop;
   const uint64_t id = Issue(CommandKind::kStop, stop);
-  ControllerReport r;
+  ControllerState r;
   r.stamp_ns = RigNow();
-  r.episode = episode_;
+  r.episode = episode();
   r.stage = control::Stage::kFailed;
   r.command_id = id;
   r.reason = reason;
@@ -256,8 +248,8 @@ std::vector<rig::BucketCommand> OptimizerCore::TakeCommands() {
   return out;
 }
 
-std::vector<ControllerReport> OptimizerCore::TakeReports() {
-  std::vector<ControllerReport> out;
+std::vector<ControllerState> OptimizerCore::TakeReports() {
+  std::vector<ControllerState> out;
   out.swap(reports_);
   return out;
 }

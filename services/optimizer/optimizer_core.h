@@ -3,8 +3,8 @@
 // command in flight at a time (ARCHITECTURE.md "How they talk").
 //
 // Event protocol:
-//  - StartEpisode (EpisodeEvent BEGIN of a new episode, or --start): the
-//    controller is reset and a STOP is issued as a sync step (a no-op move
+//  - StartEpisode (an EpisodeEvent BEGIN that begins an episode by the
+//    rules of rig/episode_tracker.h, or --start): the controller is reset and a STOP is issued as a sync step (a no-op move
 //    the arm completes at once), so the estimator publishes an estimate
 //    stamped now for a command of ours: the controller never starts from an
 //    estimate of unknown age. The sync waits for a BucketState stamped at or
@@ -32,17 +32,19 @@
 //    stale bucket. (The step timeout once ran from the command's issue: a
 //    long approach move on a simulator slowed by a busy machine outran it.)
 //  - DONE / FAILED end the episode (final ControllerState); EpisodeEvent
-//    END ends it too. Nothing is issued outside an episode.
+//    END ends it too. Nothing is issued outside an episode. A BEGIN whose
+//    END came first (a campaign's END overtaking rig_sim's BEGIN) does not
+//    start it: the optimizer would move the arm while the campaign resets.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "control/controller_types.h"
+#include "rig/episode_tracker.h"
 #include "rig/messages.h"
 
 namespace rockex::optimizer {
@@ -54,25 +56,9 @@ struct OptimizerCoreConfig {
   uint64_t first_command_id = 1;       // > 0; ids increase strictly from here
 };
 
-// = rockex_DecisionNote order (idl/estimation.idl says what each means).
-enum class DecisionNote { kController, kSync, kStaleEstimate, kNoEstimate, kBucketSilent, kArmFault, kEpisodeEnd };
-
-// ControllerState (idl/estimation.idl) without DDS.
-struct ControllerReport {
-  int64_t stamp_ns = 0;  // rig clock (the bucket state the decision used)
-  uint32_t episode = 0;
-  control::Stage stage = control::Stage::kIdle;
-  uint32_t step = 0;
-  uint64_t command_id = 0;  // the command issued with this decision (0: none)
-  double phi_rad = 0.0, dl_m = 0.0, dtheta_rad = 0.0;
-  Eigen::Vector3d predicted_mean = Eigen::Vector3d::Zero();
-  Eigen::Vector3d predicted_variance = Eigen::Vector3d::Zero();
-  double cost = 0.0;
-  double r_r_m = 0.0;
-  uint32_t round_trips = 0;
-  std::string reason;
-  DecisionNote note = DecisionNote::kController;
-};
+// ControllerState and DecisionNote are the rig messages (rig/messages.h).
+using rig::ControllerState;
+using rig::DecisionNote;
 
 class OptimizerCore {
  public:
@@ -82,41 +68,38 @@ class OptimizerCore {
   // now_ns: the caller's monotonic clock.
   // begin_stamp_ns: the BEGIN's rig stamp (0: --start, no reset behind it).
   void StartEpisode(uint32_t episode, int64_t now_ns, int64_t begin_stamp_ns = 0);
-  void OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns);
+  // What the event did (rig/episode_tracker.h).
+  rig::EpisodeChange OnEpisodeEvent(const rig::EpisodeEvent& event, int64_t now_ns);
   void OnBucketState(const rig::BucketState& state, int64_t now_ns);
   void OnEstimate(const rig::RockEstimate& estimate, int64_t now_ns);
   void Poll(int64_t now_ns);
 
   // Produced since the last call, in issue order.
   std::vector<rig::BucketCommand> TakeCommands();
-  std::vector<ControllerReport> TakeReports();
+  std::vector<ControllerState> TakeReports();
 
   bool active() const { return active_; }
   uint64_t in_flight() const { return in_flight_; }  // 0: none
   control::Stage stage() const { return controller_->stage(); }
-  uint32_t episode() const { return episode_; }
+  uint32_t episode() const { return episodes_.episode(); }
+  const rig::EpisodeCounts& episode_counts() const { return episodes_.counts(); }
 
  private:
+  void Begin(int64_t now_ns);  // the tracker's current episode starts here
   void TryDecide(int64_t now_ns);
   void Decide(int64_t now_ns, const std::string& why_no_estimate);
   void Fail(const std::string& reason);
   uint64_t Issue(rig::CommandKind kind, const control::BucketMove& move);
   void IssueSync();
   // The bucket state is of the current scene (see StartEpisode).
-  bool BucketOfThisScene() const { return bucket_ && bucket_->stamp_ns >= begin_stamp_ns_; }
+  bool BucketOfThisScene() const { return bucket_ && episodes_.InEpisode(bucket_->stamp_ns); }
   int64_t RigNow() const { return bucket_ ? bucket_->stamp_ns : 0; }
 
   std::unique_ptr<control::CaptureController> controller_;
   OptimizerCoreConfig config_;
   bool active_ = false;
-  bool started_any_ = false;
   bool sync_pending_ = false;
-  int64_t begin_stamp_ns_ = 0;
-  uint32_t episode_ = 0;
-  // Episodes whose END came before (or without) their BEGIN: EpisodeEvents
-  // from different writers (rig_sim's BEGIN, a campaign's END) may arrive
-  // in either order, and a late BEGIN of an ended episode must not start it.
-  std::set<uint32_t> ended_early_;
+  rig::EpisodeTracker episodes_;
   uint64_t next_id_;
   uint64_t in_flight_ = 0;
   std::optional<int64_t> completed_rx_ns_;  // caller's clock when command in_flight_ was seen completed
@@ -124,7 +107,7 @@ class OptimizerCore {
   int64_t bucket_rx_ns_ = 0;
   std::optional<rig::RockEstimate> estimate_;  // for in_flight_
   std::vector<rig::BucketCommand> commands_;
-  std::vector<ControllerReport> reports_;
+  std::vector<ControllerState> reports_;
 };
 
 }  // namespace rockex::optimizer

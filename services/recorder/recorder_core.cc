@@ -24,16 +24,16 @@ const char* ToString(RotateMode mode) {
   return "?";
 }
 
-RotationAction RotationDecision(RotateMode mode, const EpisodeMark& mark, std::optional<uint32_t> file_episode,
-                                bool file_ended) {
+RotationAction RotationDecision(RotateMode mode, const rig::EpisodeEvent& event, rig::EpisodeChange change,
+                                std::optional<uint32_t> file_episode, bool file_ended) {
   RotationAction a;
-  if (mark.kind == EpisodeMark::Kind::kEnd) {
+  if (!event.begin()) {
     a.flush_after = true;
     return a;
   }
-  if (mode == RotateMode::kPerEpisode && file_episode.has_value()) {
-    const bool same_open_episode = *file_episode == mark.episode && !file_ended;
-    a.rotate_before = !same_open_episode;
+  if (mode == RotateMode::kPerEpisode && file_episode.has_value() && change == rig::EpisodeChange::kBegun) {
+    const bool opened_for_it = *file_episode == event.episode && !file_ended;
+    a.rotate_before = !opened_for_it;
   }
   return a;
 }
@@ -42,6 +42,20 @@ void OrderRound(std::vector<RecordedSample>& round) {
   std::stable_sort(round.begin(), round.end(), [](const RecordedSample& a, const RecordedSample& b) {
     return a.source_timestamp_ns < b.source_timestamp_ns;
   });
+}
+
+bool DrainRound(std::size_t readers, std::optional<std::size_t> episode_reader,
+                const std::function<bool(std::size_t, std::vector<RecordedSample>&)>& take,
+                std::vector<RecordedSample>& round) {
+  round.clear();
+  bool any = false;
+  if (episode_reader) any |= take(*episode_reader, round);
+  for (std::size_t i = 0; i < readers; ++i) {
+    if (i != episode_reader) any |= take(i, round);
+  }
+  if (episode_reader) any |= take(*episode_reader, round);
+  OrderRound(round);
+  return any;
 }
 
 std::string RecorderCore::ChannelTopic(const std::string& rig, const std::string& dds_topic) {
@@ -104,11 +118,13 @@ void RecorderCore::Record(const RecordedSample& sample) {
   if (sample.topic_index >= topics_.size()) throw std::invalid_argument("recorder: unknown topic index");
   RotationAction action;
   if (sample.episode) {
-    const EpisodeMark& mark = *sample.episode;
+    const rig::EpisodeEvent& event = *sample.episode;
+    const rig::EpisodeChange change = episodes_.OnEvent(event);
+    stats_.episode_events = episodes_.counts();
     const bool open = writer_->current_path().has_value();
-    action = RotationDecision(config_.mode, mark, open ? file_episode_ : std::nullopt, file_ended_);
-    if (mark.kind == EpisodeMark::Kind::kBegin) {
-      episode_ = mark.episode;
+    action = RotationDecision(config_.mode, event, change, open ? file_episode_ : std::nullopt, file_ended_);
+    if (change == rig::EpisodeChange::kBegun) {
+      episode_ = event.episode;
       ++stats_.episodes_begun;
     }
     if (action.rotate_before) writer_->Rotate();
@@ -119,7 +135,7 @@ void RecorderCore::Record(const RecordedSample& sample) {
   ++stats_.messages;
   stats_.bytes += sample.cdr.size();
   ++stats_.per_topic[sample.topic_index];
-  if (sample.episode && sample.episode->kind == EpisodeMark::Kind::kEnd) {
+  if (sample.episode && !sample.episode->begin()) {
     file_ended_ = true;
     ++stats_.episodes_ended;
   }

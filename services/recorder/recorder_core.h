@@ -12,8 +12,9 @@
 // (ns; clamped at 0), sequence = 1, 2, ... per channel over the whole
 // recording (continuing across files, so a gap means a lost message).
 //
-// Rotation (RotationDecision below): an EpisodeEvent BEGIN opens a new file
-// (per-episode mode) named RecordingFileName(dir, rig, open time, episode,
+// Rotation (RotationDecision below): an EpisodeEvent BEGIN that begins an
+// episode (rig/episode_tracker.h: not a repeat, not a BEGIN whose END came
+// first) opens a new file (per-episode mode) named RecordingFileName(dir, rig, open time, episode,
 // part); part counts size/time rotations inside one episode; an
 // EpisodeEvent END flushes the file (closes its chunk: recoverable to there
 // without salvaging) in every mode. The BEGIN message is the first message
@@ -33,6 +34,8 @@
 #include <vector>
 
 #include "recording/rotating_writer.h"
+#include "rig/episode_tracker.h"
+#include "rig/messages.h"
 #include "rig_schema/rig_schema.h"
 
 namespace rockex::recorder {
@@ -42,23 +45,21 @@ enum class RotateMode { kPerEpisode, kSize, kNone };
 RotateMode ParseRotateMode(const std::string& text);
 const char* ToString(RotateMode mode);
 
-// An EpisodeEvent as far as the recorder cares.
-struct EpisodeMark {
-  enum class Kind { kBegin, kEnd } kind = Kind::kBegin;
-  uint32_t episode = 0;
-};
-
 // What to do with the file around one EpisodeEvent sample.
 struct RotationAction {
   bool rotate_before = false;  // close the open file first; the event opens the next one
   bool flush_after = false;    // flush once the event is written
 };
+// `change`: what the event did to the recorder's EpisodeTracker;
 // `file_episode`: the episode the open file was named for (nullopt: no file
-// open); `file_ended`: that file has seen its episode's END. A repeated
-// BEGIN of the open episode (two publishers announcing the same reset) does
-// not rotate.
-RotationAction RotationDecision(RotateMode mode, const EpisodeMark& mark, std::optional<uint32_t> file_episode,
-                                bool file_ended);
+// open); `file_ended`: that file has seen its episode's END. Only a BEGIN
+// that began an episode rotates (a repeat from a second publisher or from
+// transient-local history, or a BEGIN whose END came first, does not), and
+// not when the open file was opened for that episode before its BEGIN came
+// (a file named for episode 0 at start-up, before rig_sim's BEGIN 0). Every
+// END flushes.
+RotationAction RotationDecision(RotateMode mode, const rig::EpisodeEvent& event, rig::EpisodeChange change,
+                                std::optional<uint32_t> file_episode, bool file_ended);
 
 // One recorded topic (the rig's schema source, shared with the live view).
 using rig_schema::TopicSpec;
@@ -68,7 +69,7 @@ struct RecordedSample {
   std::vector<uint8_t> cdr;          // encapsulation header + payload
   int64_t source_timestamp_ns = 0;
   int64_t receive_time_ns = 0;       // since the Unix epoch
-  std::optional<EpisodeMark> episode;  // set for EpisodeEvent samples that decoded
+  std::optional<rig::EpisodeEvent> episode;  // set for EpisodeEvent samples that decoded
 };
 
 // Puts the samples taken from every reader in one drain round into source
@@ -81,6 +82,16 @@ struct RecordedSample {
 // the BEGIN first. A topic's own samples keep their order when its writer's
 // stamps increase (one writer per rig and topic).
 void OrderRound(std::vector<RecordedSample>& round);
+
+// One drain round of the recorder's readers, in the order OrderRound needs:
+// clears `round`, then take(i, round) for the EpisodeEvent reader
+// (`episode_reader`; nullopt: none), every other reader in index order and
+// the EpisodeEvent reader again, then OrderRound. take appends the samples
+// reader i holds now and returns whether it had any; DrainRound returns
+// whether any take had (the caller repeats rounds until one has none).
+bool DrainRound(std::size_t readers, std::optional<std::size_t> episode_reader,
+                const std::function<bool(std::size_t, std::vector<RecordedSample>&)>& take,
+                std::vector<RecordedSample>& round);
 
 struct RecorderConfig {
   std::string out_dir;       // must exist
@@ -96,8 +107,9 @@ struct RecorderStats {
   uint64_t messages = 0;
   uint64_t bytes = 0;                  // message payload bytes
   std::vector<uint64_t> per_topic;     // messages per TopicSpec
-  uint64_t episodes_begun = 0;
-  uint64_t episodes_ended = 0;
+  uint64_t episodes_begun = 0;          // BEGINs that began an episode
+  uint64_t episodes_ended = 0;          // END samples
+  rig::EpisodeCounts episode_events;    // the tracker's counts (repeats, late BEGINs, ...)
 };
 
 class RecorderCore {
@@ -133,6 +145,7 @@ class RecorderCore {
   std::vector<uint32_t> sequences_;
   std::unique_ptr<recording::RotatingMcapWriter> writer_;
   RecorderStats stats_;
+  rig::EpisodeTracker episodes_;
   uint32_t episode_ = 0;                  // what the next file is named for
   std::optional<uint32_t> file_episode_;  // the open file's
   bool file_ended_ = false;

@@ -18,8 +18,8 @@ namespace rockex::recorder {
 using rig_schema::RigTopicEntries;
 using rig_schema::ToTopicSpecs;
 
-// The episode mark of EpisodeEvent CDR bytes; nullopt when they do not
-// decode (the sample is still recorded, it just does not rotate).
-std::optional<EpisodeMark> ParseEpisodeMark(std::span<const uint8_t> cdr);
+// The EpisodeEvent of CDR bytes; nullopt when they do not decode or name no
+// kind (the sample is still recorded, it just does not rotate).
+std::optional<rig::EpisodeEvent> ParseEpisodeEvent(std::span<const uint8_t> cdr);
 
 }  // namespace rockex::recorder

@@ -69,10 +69,11 @@ class SyntheticRecording {
     dds::CopyString(c.source, "collect");
     Put("BucketCommand", c);
   }
-  void Begin(uint32_t episode, const char* rock, double length) {
+  void Begin(uint32_t episode, const char* rock, double length, int64_t stamp_ns = 0) {
     rockex_EpisodeEvent e{};
     e.episode = episode;
     e.kind = rockex_EPISODE_BEGIN;
+    e.stamp_ns = stamp_ns;
     dds::CopyString(e.rock_id, rock);
     e.rock_length_m = length;
     Put("EpisodeEvent", e);
@@ -332,6 +333,39 @@ TEST(DatasetExtract, StepBoundaryPosesFollowTheEstimatorsRule) {
       EXPECT_NEAR(x.dataset.outputs(0, 0), (0.51 - 0.22) - 0.30, 1e-12);
     }
   }
+}
+
+// Episodes by the rules of rig/episode_tracker.h: a repeated BEGIN (a
+// second publisher, transient-local history) does not split an episode, and
+// a frame of the old scene recorded after the new BEGIN (stamped before it)
+// is not the new episode's. Before, each BEGIN sample started a segment (the
+// step after the repeat found no start pose) and a frame went by when it was
+// recorded (the old scene's last frame, 1 ms before the reset, was nearer
+// the new episode's first step than the new scene's frame 3 ms after).
+TEST(DatasetExtract, EpisodesFollowTheEpisodeTracker) {
+  const fs::path path = fs::temp_directory_path() / ("dataset_extract_episodes_" + std::to_string(::getpid()) + ".mcap");
+  const int64_t reset_ns = 10 * kS;
+  {
+    SyntheticRecording r(path.string());
+    r.Begin(1, "train_small", 0.10, 1 * kS);
+    r.State(1 * kS, 0.20, 0.10, 0.00, 0, 0, 0);
+    r.Begin(2, "train_large", 0.20, reset_ns);
+    r.Pose(reset_ns - 1'000'000, 0.90, 0.10, 0.0);  // the old scene's last frame, recorded late
+    r.Pose(reset_ns + 3'000'000, 0.50, 0.12, 0.10);
+    r.State(reset_ns, 0.20, 0.10, 0.00, 0, 0, 0);
+    r.Begin(2, "train_large", 0.20, reset_ns);  // a repeat
+    r.Command(10, rockex_COMMAND_RELATIVE, 0.02, 0.0, 0.0);
+    r.State(reset_ns, 0.20, 0.10, 0.00, 10, 0, 0);
+    r.State(reset_ns + kS, 0.22, 0.10, 0.00, 0, 10, 0);
+    r.Pose(reset_ns + kS, 0.51, 0.12, 0.10);
+    r.Close();
+  }
+  const ExtractResult x = ExtractDataset({path.string()});
+  fs::remove(path);
+  ASSERT_EQ(x.counts.rows, 1u);
+  EXPECT_EQ(x.dataset.episode[0], 2);
+  EXPECT_NEAR(x.dataset.inputs(0, 0), 0.30, 1e-12) << "x_rb from the new scene's frame";
+  EXPECT_NEAR(x.dataset.inputs(0, 4), 0.20, 1e-12);
 }
 
 }  // namespace

@@ -177,10 +177,93 @@ TEST(RigConvertTest, RockEstimateRoundTripForEveryNote) {
   }
 }
 
-TEST(RigConvertTest, RockEstimateWithAnUnknownNoteReadsAsUpdated) {
-  Owned<rockex_RockEstimate> m;
-  m->note = static_cast<rockex_EstimateNote>(rockex_ESTIMATE_UPDATE_FAILED + 1);
-  EXPECT_EQ(FromDds(*m).note, rig::EstimateNote::kUpdated);
+TEST(RigConvertTest, ControllerStateRoundTripForEveryStageAndNote) {
+  for (int k = 0; k <= static_cast<int>(rig::DecisionNote::kEpisodeEnd); ++k) {
+    rig::ControllerState in;
+    in.stamp_ns = 7'000'000'000 + k;
+    in.episode = 4;
+    in.stage = static_cast<rig::ControllerStage>(k % 6);
+    in.step = 12;
+    in.command_id = 99;
+    in.phi_rad = -0.3;
+    in.dl_m = 0.02;
+    in.dtheta_rad = 0.01;
+    in.predicted_mean = Eigen::Vector3d(1e-3, 2e-3, -3e-3);
+    in.predicted_variance = Eigen::Vector3d(1e-6, 2e-6, 3e-6);
+    in.cost = 0.5;
+    in.r_r_m = 0.04;
+    in.round_trips = 8;
+    in.reason = "engage";
+    in.note = static_cast<rig::DecisionNote>(k);
+    Owned<rockex_ControllerState> m;
+    ToDds(in, *m);
+    const char* const stages[] = {"IDLE", "APPROACH", "ENGAGE", "SCOOP", "DONE", "FAILED"};  // in order
+    EXPECT_TRUE(EndsWith(ToString(m->stage), stages[k % 6])) << ToString(m->stage);
+    EXPECT_EQ(static_cast<int>(m->note), k);
+    const rig::ControllerState out = FromDds(*m);
+    EXPECT_EQ(out.stamp_ns, in.stamp_ns);
+    EXPECT_EQ(out.episode, in.episode);
+    EXPECT_EQ(out.stage, in.stage);
+    EXPECT_EQ(out.step, in.step);
+    EXPECT_EQ(out.command_id, in.command_id);
+    EXPECT_EQ(out.phi_rad, in.phi_rad);
+    EXPECT_EQ(out.dl_m, in.dl_m);
+    EXPECT_EQ(out.dtheta_rad, in.dtheta_rad);
+    EXPECT_EQ(out.predicted_mean, in.predicted_mean);
+    EXPECT_EQ(out.predicted_variance, in.predicted_variance);
+    EXPECT_EQ(out.cost, in.cost);
+    EXPECT_EQ(out.r_r_m, in.r_r_m);
+    EXPECT_EQ(out.round_trips, in.round_trips);
+    EXPECT_EQ(out.reason, in.reason);
+    EXPECT_EQ(out.note, in.note);
+  }
+}
+
+// An enum value from the wire that the IDL does not name (a peer built from
+// another IDL, a corrupt sample) is an error the caller can count, never an
+// unnamed enumerator: before, a BucketCommand of kind 4 read as an unnamed
+// CommandKind, which the arm driver would have executed as an ABSOLUTE move.
+TEST(RigConvertTest, AnEnumValueTheIdlDoesNotNameIsAnError) {
+  std::string error;
+  Owned<rockex_BucketCommand> c;
+  c->kind = static_cast<rockex_CommandKind>(rockex_COMMAND_CLEAR_FAULT + 1);
+  EXPECT_FALSE(FromDds(*c, error).has_value());
+  EXPECT_EQ(error, "BucketCommand.kind 4 is not a CommandKind (0..3)");
+  EXPECT_THROW(FromDds(*c), BadSample);
+  c->kind = static_cast<rockex_CommandKind>(-1);
+  EXPECT_FALSE(FromDds(*c, error).has_value());
+
+  Owned<rockex_BucketState> b;
+  b->mode = static_cast<rockex_BucketMode>(rockex_BUCKET_FAULT + 1);
+  EXPECT_FALSE(FromDds(*b, error).has_value());
+  EXPECT_EQ(error, "BucketState.mode 5 is not a BucketMode (0..4)");
+  EXPECT_THROW(FromDds(*b), BadSample);
+
+  Owned<rockex_EpisodeEvent> e;
+  e->kind = static_cast<rockex_EpisodeEventKind>(2);  // was read as END
+  EXPECT_FALSE(FromDds(*e, error).has_value());
+  EXPECT_NE(error.find("EpisodeEvent.kind 2"), std::string::npos) << error;
+
+  Owned<rockex_RockEstimate> r;
+  r->note = static_cast<rockex_EstimateNote>(rockex_ESTIMATE_UPDATE_FAILED + 1);  // was read as UPDATED
+  EXPECT_FALSE(FromDds(*r, error).has_value());
+  EXPECT_NE(error.find("RockEstimate.note"), std::string::npos) << error;
+
+  Owned<rockex_ControllerState> s;
+  s->stage = static_cast<rockex_ControllerStage>(rockex_STAGE_FAILED + 1);
+  EXPECT_FALSE(FromDds(*s, error).has_value());
+  EXPECT_NE(error.find("ControllerState.stage"), std::string::npos) << error;
+  s->stage = rockex_STAGE_DONE;
+  s->note = static_cast<rockex_DecisionNote>(rockex_DECISION_EPISODE_END + 1);
+  EXPECT_FALSE(FromDds(*s, error).has_value());
+  EXPECT_NE(error.find("ControllerState.note"), std::string::npos) << error;
+
+  // The highest named value of each still converts.
+  c->kind = rockex_COMMAND_CLEAR_FAULT;
+  ASSERT_TRUE(FromDds(*c, error).has_value());
+  EXPECT_EQ(FromDds(*c, error)->kind, rig::CommandKind::kClearFault);
+  b->mode = rockex_BUCKET_FAULT;
+  EXPECT_EQ(FromDds(*b).mode, rig::BucketMode::kFault);
 }
 
 }  // namespace

@@ -16,6 +16,7 @@ namespace {
 rig::EpisodeEvent Begin(uint32_t episode, int64_t stamp_ns) {
   return {episode, rig::EpisodeEventKind::kBegin, stamp_ns, "", "", 0.0, 0, ""};
 }
+rig::EpisodeEvent End(uint32_t episode) { return {episode, rig::EpisodeEventKind::kEnd, 0, "", "", 0.0, 0, ""}; }
 
 constexpr int64_t kMs = 1'000'000;
 
@@ -329,6 +330,27 @@ TEST_F(EstimatorCoreTest, NewEpisodeReinitialises) {
   EXPECT_NEAR(es[0].mean(0), 0.6, 1e-12);
   EXPECT_NEAR(es[0].mean(2), -0.2, 1e-12);
   EXPECT_NEAR(es[0].mean(4), 0.15, 1e-12);
+}
+
+// A campaign's END of episode 3 overtook rig_sim's BEGIN of 3 (two writers):
+// the late BEGIN starts nothing (rig/episode_tracker.h). The old rule (any
+// BEGIN of another number restarts) threw away the running filter and the
+// poses older than the late BEGIN, and numbered the estimates 3.
+TEST_F(EstimatorCoreTest, ABeginAfterItsEndDoesNotRestartTheFilter) {
+  core_.OnEpisodeEvent(Begin(2, 0), now_);
+  Initialise();
+  core_.OnEpisodeEvent(End(3), now_);
+  core_.OnEpisodeEvent(Begin(3, 1500 * kMs), now_);
+  EXPECT_TRUE(core_.initialized());
+  EXPECT_EQ(core_.episode(), 2u);
+  EXPECT_EQ(core_.episode_counts().late_begins, 1u);
+  Step(rig::CommandKind::kRelative, 0.02, 0.0, 0.0, 2000 * kMs);
+  Pose(2000 * kMs);
+  const auto es = core_.TakeEstimates();
+  ASSERT_EQ(es.size(), 1u);
+  EXPECT_EQ(es[0].step, 1u);
+  EXPECT_EQ(es[0].episode, 2u);
+  EXPECT_TRUE(es[0].updated) << es[0].reason;
 }
 
 // The reset's mocap frame (stamped at the reset, as the BEGIN is) can reach

@@ -90,7 +90,7 @@ TEST_F(OptimizerCoreTest, RunsAnEpisodeToDoneWithOneCommandInFlightAndOrderedRep
   EXPECT_EQ(sync.command_id, 1u);
   EXPECT_EQ(sync.issued_ns, rig_ns_);
   std::vector<rig::BucketCommand> issued{sync};
-  std::vector<ControllerReport> reports = core_.TakeReports();
+  std::vector<ControllerState> reports = core_.TakeReports();
   rig::BucketCommand in_flight = sync;
   for (int i = 0; i < 40 && core_.active(); ++i) {
     Execute(in_flight);
@@ -151,7 +151,7 @@ class OptimizerCoreLookaheadTest : public OptimizerCoreTest {
 // look-ahead chose, and its round trips include the look-ahead's one.
 TEST_F(OptimizerCoreLookaheadTest, LooksAheadInEngageOnlyAndSaysSo) {
   rig::BucketCommand in_flight = Start();
-  std::vector<ControllerReport> reports = core_.TakeReports();
+  std::vector<ControllerState> reports = core_.TakeReports();
   for (int i = 0; i < 40 && core_.active(); ++i) {
     Execute(in_flight);
     core_.OnEstimate(TrueEstimate(in_flight.command_id), now_);

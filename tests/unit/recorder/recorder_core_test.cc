@@ -15,7 +15,7 @@ namespace rockex::recorder {
 namespace {
 
 namespace fs = std::filesystem;
-using Kind = EpisodeMark::Kind;
+enum class Kind { kBegin, kEnd };
 
 class RecorderCoreTest : public ::testing::Test {
  protected:
@@ -55,25 +55,40 @@ class RecorderCoreTest : public ::testing::Test {
     s.cdr = {0, 1, 0, 0, static_cast<uint8_t>(episode), 0, 0, 0};
     s.source_timestamp_ns = t;
     s.receive_time_ns = t;
-    s.episode = EpisodeMark{k, episode};
+    rig::EpisodeEvent e;
+    e.episode = episode;
+    e.kind = k == Kind::kBegin ? rig::EpisodeEventKind::kBegin : rig::EpisodeEventKind::kEnd;
+    e.stamp_ns = t;
+    s.episode = e;
     return s;
   }
   fs::path dir_;
 };
 
 TEST(RotationDecisionTest, Table) {
-  const EpisodeMark b3{Kind::kBegin, 3}, e3{Kind::kEnd, 3};
-  // per-episode: BEGIN of a new episode rotates; a repeated BEGIN of the open one does not; after END it does.
-  EXPECT_TRUE(RotationDecision(RotateMode::kPerEpisode, b3, 2u, false).rotate_before);
-  EXPECT_FALSE(RotationDecision(RotateMode::kPerEpisode, b3, 3u, false).rotate_before);
-  EXPECT_TRUE(RotationDecision(RotateMode::kPerEpisode, b3, 3u, true).rotate_before);
-  EXPECT_FALSE(RotationDecision(RotateMode::kPerEpisode, b3, std::nullopt, false).rotate_before);
-  EXPECT_FALSE(RotationDecision(RotateMode::kSize, b3, 2u, false).rotate_before);
-  EXPECT_FALSE(RotationDecision(RotateMode::kNone, b3, 2u, false).rotate_before);
+  rig::EpisodeEvent b3, e3;
+  b3.episode = e3.episode = 3;
+  e3.kind = rig::EpisodeEventKind::kEnd;
+  using C = rig::EpisodeChange;
+  const auto P = RotateMode::kPerEpisode;
+  // per-episode: a BEGIN that began an episode rotates (also a number reused after its END).
+  EXPECT_TRUE(RotationDecision(P, b3, C::kBegun, 2u, false).rotate_before);
+  EXPECT_TRUE(RotationDecision(P, b3, C::kBegun, 3u, true).rotate_before);
+  // ... not into the file opened for it before its BEGIN came, nor with no file open.
+  EXPECT_FALSE(RotationDecision(P, b3, C::kBegun, 3u, false).rotate_before);
+  EXPECT_FALSE(RotationDecision(P, b3, C::kBegun, std::nullopt, false).rotate_before);
+  // A repeat (second publisher, history) or a BEGIN whose END came first does not rotate.
+  EXPECT_FALSE(RotationDecision(P, b3, C::kRepeat, 3u, false).rotate_before);
+  EXPECT_FALSE(RotationDecision(P, b3, C::kRepeat, 3u, true).rotate_before);
+  EXPECT_FALSE(RotationDecision(P, b3, C::kLateBegin, 2u, false).rotate_before);
+  EXPECT_FALSE(RotationDecision(RotateMode::kSize, b3, C::kBegun, 2u, false).rotate_before);
+  EXPECT_FALSE(RotationDecision(RotateMode::kNone, b3, C::kBegun, 2u, false).rotate_before);
   // END flushes in every mode and never rotates.
   for (auto m : {RotateMode::kPerEpisode, RotateMode::kSize, RotateMode::kNone}) {
-    EXPECT_TRUE(RotationDecision(m, e3, 3u, false).flush_after);
-    EXPECT_FALSE(RotationDecision(m, e3, 3u, false).rotate_before);
+    for (auto c : {C::kEnded, C::kRepeat, C::kEndBeforeBegin}) {
+      EXPECT_TRUE(RotationDecision(m, e3, c, 3u, false).flush_after);
+      EXPECT_FALSE(RotationDecision(m, e3, c, 3u, false).rotate_before);
+    }
   }
   EXPECT_EQ(ParseRotateMode("size"), RotateMode::kSize);
   EXPECT_THROW(ParseRotateMode("daily"), std::invalid_argument);
@@ -114,6 +129,44 @@ TEST_F(RecorderCoreTest, ARoundInSourceTimeOrderPutsAnEpisodesFirstPosesInItsFil
   for (std::size_t i = 1; i < msgs.size(); ++i) EXPECT_EQ(msgs[i].data[4], i + 1) << i;
 }
 
+// The recorder's drain round: the EpisodeEvent reader is taken first and
+// again last, so a BEGIN that reaches it while the pose reader is taken (the
+// pose written just after the BEGIN, taken first) is in the same round and
+// sorted ahead of the pose.
+TEST_F(RecorderCoreTest, ADrainRoundTakesTheEpisodeReaderFirstAndLast) {
+  std::vector<std::size_t> order;
+  bool begin_arrived = false;
+  int poses_left = 1;
+  auto take = [&](std::size_t i, std::vector<RecordedSample>& out) {
+    order.push_back(i);
+    if (i == 0 && poses_left > 0) {
+      --poses_left;
+      out.push_back(Pose(1010, 2));  // source 1005: written after the BEGIN
+      begin_arrived = true;          // ... which reaches its reader meanwhile
+      return true;
+    }
+    if (i == 1 && begin_arrived) {
+      out.push_back(Event(1001, Kind::kBegin, 1));
+      begin_arrived = false;
+      return true;
+    }
+    return false;
+  };
+  std::vector<RecordedSample> round{Pose(1, 9)};  // a previous round's leftover: cleared
+  EXPECT_TRUE(DrainRound(3, 1, take, round));
+  EXPECT_EQ(order, (std::vector<std::size_t>{1, 0, 2, 1}));
+  ASSERT_EQ(round.size(), 2u);
+  EXPECT_TRUE(round[0].episode.has_value());
+  EXPECT_EQ(round[1].cdr[4], 2);
+  order.clear();
+  EXPECT_FALSE(DrainRound(3, 1, take, round));  // nothing left
+  EXPECT_TRUE(round.empty());
+  order.clear();
+  poses_left = 1;
+  EXPECT_TRUE(DrainRound(2, std::nullopt, take, round));  // no EpisodeEvent reader: each once
+  EXPECT_EQ(order, (std::vector<std::size_t>{0, 1}));
+}
+
 TEST_F(RecorderCoreTest, PerEpisodeFilesWithBeginFirstAndContinuousSequences) {
   std::vector<std::string> files;
   {
@@ -129,7 +182,8 @@ TEST_F(RecorderCoreTest, PerEpisodeFilesWithBeginFirstAndContinuousSequences) {
     files = core.files();
     EXPECT_EQ(core.stats().messages, 7u);
     EXPECT_EQ(core.stats().per_topic, (std::vector<uint64_t>{3, 4}));
-    EXPECT_EQ(core.stats().episodes_begun, 3u);
+    EXPECT_EQ(core.stats().episodes_begun, 2u);
+    EXPECT_EQ(core.stats().episode_events.repeats, 1u);
     EXPECT_EQ(core.stats().episodes_ended, 1u);
   }
   ASSERT_EQ(files.size(), 3u);
@@ -164,6 +218,22 @@ TEST_F(RecorderCoreTest, PerEpisodeFilesWithBeginFirstAndContinuousSequences) {
   // Every file carries every channel, so each is readable alone.
   recording::McapReader ep2(files[2]);
   EXPECT_EQ(ep2.channels().size(), 2u);
+}
+
+// A campaign's END of 2 overtook rig_sim's BEGIN of 2: the late BEGIN is
+// recorded where it lands and opens no file of an episode that is over.
+TEST_F(RecorderCoreTest, ALateBeginOpensNoFile) {
+  RecorderCore core(Config(RotateMode::kPerEpisode), Topics());
+  core.Record(Event(1000, Kind::kBegin, 1));
+  core.Record(Event(2000, Kind::kEnd, 2));
+  core.Record(Event(2001, Kind::kBegin, 2));
+  core.Record(Pose(2500, 1));
+  core.Record(Event(3000, Kind::kBegin, 3));
+  core.Close();
+  ASSERT_EQ(core.files().size(), 2u);
+  EXPECT_EQ(core.files()[1], (dir_ / "rigA_20210102-030405_ep0003.mcap").string());
+  EXPECT_EQ(recording::McapReader(core.files()[0]).statistics().message_count, 4u);
+  EXPECT_EQ(core.stats().episode_events.late_begins, 1u);
 }
 
 TEST_F(RecorderCoreTest, SizeLimitSplitsAnEpisodeIntoParts) {
