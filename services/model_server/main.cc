@@ -15,6 +15,7 @@
 #include "dds/error.h"
 #include "dds/rpc_server.h"
 #include "dds/waitset.h"
+#include "model_server/predict_dds.h"
 #include "model_server/predict_service.h"
 #include "util/cli.h"
 #include "util/logging.h"
@@ -57,7 +58,7 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
   dds::RpcServer<rockex_PredictRequest, rockex_PredictReply> predict(
       p, dds::kModelPartition, server_id,
       [&](const rockex_PredictRequest& rq, rockex_PredictReply& rp) {
-        model_server::HandlePredict(holder, limits, rq, rp);
+        model_server::ToDds(model_server::HandlePredict(holder, limits, model_server::QueryOf(rq)), rp);
         ++served_requests;
         if (rp.status != rockex_RPC_OK) {
           // One line per refusal is fine: a refusal means a client bug.

@@ -1,15 +1,18 @@
 // The model server's logic without DDS: holds the current model (hot
-// swappable while requests are answered) and turns a PredictRequest into a
-// PredictReply, refusing bad requests with a reason.
+// swappable while requests are answered) and answers a prediction query,
+// refusing bad ones with a reason. Plain types in and out; the DDS glue
+// (predict_dds.h) turns a PredictRequest into a PredictQuery and a
+// PredictAnswer into a PredictReply (it allocates the reply's sequences).
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <mutex>
+#include <span>
 #include <string>
 
-#include "dds/types.h"
 #include "gp/model_file.h"
+#include "gp/predictor.h"
 
 namespace rockex::model_server {
 
@@ -36,11 +39,27 @@ struct PredictLimits {
   uint32_t max_batch = 4096;  // points per request
 };
 
-// Fills `reply` (mean, variance, gradients when asked, model id/version;
-// status RPC_OK) or sets reply.status to the PREDICT_* code (idl/model.idl)
-// with the reason: no model, n_points = 0 or above the limit, inputs length
-// != 8 * n_points, non-finite input, the model's numerical failure.
-void HandlePredict(const ModelHolder& holder, const PredictLimits& limits, const rockex_PredictRequest& request,
-                   rockex_PredictReply& reply);
+// A PredictRequest's content (idl/model.idl).
+struct PredictQuery {
+  uint32_t n_points = 0;
+  std::span<const double> inputs;  // row-major: point i is inputs[8 i, 8 i + 8)
+  bool want_gradient = false;
+};
+
+// A PredictReply's content. status: RPC_OK (rpc_status.idl) or a
+// PREDICT_* code (model.idl), with `error` saying why.
+struct PredictAnswer {
+  int32_t status = 0;
+  std::string error;
+  uint32_t n_points = 0;          // the query's
+  std::string model_id;           // empty when no model is loaded
+  uint32_t model_version = 0;
+  gp::BatchPrediction prediction;  // RPC_OK only; gradients only when asked for
+};
+
+// The answer to `query`: the model's batch prediction, or a refusal: no
+// model, n_points = 0 or above the limit, inputs length != 8 * n_points, a
+// non-finite input, the model's numerical failure.
+PredictAnswer HandlePredict(const ModelHolder& holder, const PredictLimits& limits, const PredictQuery& query);
 
 }  // namespace rockex::model_server

@@ -7,7 +7,9 @@
 // recoverable (`rockex mcap recover`), every written message in it.
 //
 // stdout (for scripts and tests): "recording <n> topics on <partition> into <dir>"
-// once the readers exist, "file <path>" per file begun, and at exit
+// once the readers exist, "file <path>" per file begun, with --report-written
+// "written <n> <topic>=<n> ..." (messages in the file, total and per topic)
+// after each batch the writer thread wrote (a test's readiness signal), and at exit
 // "summary messages=<n> bytes=<n> dropped=<n> lost=<n> files=<n> first_ns=<t> last_ns=<t>".
 #include <dds/dds.h>
 
@@ -52,6 +54,7 @@ struct Options {
   double stats_interval_s = 10.0;
   std::vector<std::string> topics;
   bool with_scene = false;
+  bool report_written = false;
 };
 
 int64_t NowNs() {
@@ -136,6 +139,17 @@ int Run(const Options& o, const util::CommonOptions& common) {
           if (first_ns.load() == 0) first_ns = t;
           last_ns = t;
         }
+        if (o.report_written && n > 0) {
+          // Written through to the file: a SIGKILL from here on keeps them.
+          std::string line = "written " + std::to_string(core->stats().messages);
+          for (std::size_t i = 0; i < specs.size(); ++i) {
+            if (core->stats().per_topic[i] > 0) {
+              line += " " + specs[i].dds_topic + "=" + std::to_string(core->stats().per_topic[i]);
+            }
+          }
+          std::printf("%s\n", line.c_str());
+          std::fflush(stdout);
+        }
         const auto files = core->files();
         for (; files_seen < files.size(); ++files_seen) {
           spdlog::info("file {}", files[files_seen]);
@@ -151,12 +165,12 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
   });
 
-  // One round: the EpisodeEvent reader, every other reader, the EpisodeEvent
-  // reader again; then the round in source time order (OrderRound), so that
-  // an episode's first samples go to its own file.
+  // Drain rounds (DrainRound: the order that puts an episode's first
+  // samples in its own file).
   std::vector<RecordedSample> round;
   std::vector<scene::SceneMessage> scene_out;
-  auto take = [&](std::size_t i, int64_t now) {
+  int64_t now = 0;  // the round's receive time
+  auto take = [&](std::size_t i, std::vector<RecordedSample>& out) {
     auto samples = readers[i]->Take(256);
     for (auto& s : samples) {
       if (!s.valid_data) continue;
@@ -164,37 +178,31 @@ int Run(const Options& o, const util::CommonOptions& common) {
       r.topic_index = static_cast<uint32_t>(i);
       r.source_timestamp_ns = s.source_timestamp_ns;
       r.receive_time_ns = now;
-      if (static_cast<int>(i) == episode_index) r.episode = ParseEpisodeMark(s.cdr);
+      if (static_cast<int>(i) == episode_index) r.episode = ParseEpisodeEvent(s.cdr);
       if (scene_stream) {
         scene_out.clear();
         scene_stream->Feed(entries[i]->topic, s.cdr, scene_out);
       }
       r.cdr = std::move(s.cdr);
-      round.push_back(std::move(r));
+      out.push_back(std::move(r));
       for (auto& m : scene_out) {
         RecordedSample d;
         d.topic_index = scene_index + (m.channel == scene::SceneMessage::Channel::kScene ? 0 : 1);
         d.source_timestamp_ns = s.source_timestamp_ns;  // the sample it was drawn from
         d.receive_time_ns = now;
         d.cdr.assign(m.json.begin(), m.json.end());
-        round.push_back(std::move(d));
+        out.push_back(std::move(d));
       }
       scene_out.clear();
     }
     return !samples.empty();
   };
+  const std::optional<std::size_t> episode_reader =
+      episode_index >= 0 ? std::optional<std::size_t>(static_cast<std::size_t>(episode_index)) : std::nullopt;
   auto drain = [&] {
-    bool any = true;
-    while (any) {
-      any = false;
-      round.clear();
-      const int64_t now = NowNs();
-      if (episode_index >= 0) any |= take(static_cast<std::size_t>(episode_index), now);
-      for (std::size_t i = 0; i < readers.size(); ++i) {
-        if (static_cast<int>(i) != episode_index) any |= take(i, now);
-      }
-      if (episode_index >= 0) any |= take(static_cast<std::size_t>(episode_index), now);
-      OrderRound(round);
+    for (bool any = true; any;) {
+      now = NowNs();
+      any = DrainRound(readers.size(), episode_reader, take, round);
       for (auto& r : round) queue.TryPush(std::move(r));
     }
   };
@@ -272,6 +280,8 @@ int main(int argc, char** argv) {
   app.add_flag("--with-scene", o.with_scene,
                "also record the derived 3-D scene (/<rig>/scene, /<rig>/tf: foxglove.SceneUpdate and "
                "FrameTransform as JSON), as the Foxglove bridge serves it");
+  app.add_flag("--report-written", o.report_written,
+               "print 'written <n> <topic>=<n> ...' on stdout after each batch written to the file");
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("recorder", common.rig, common.log_level);
   try {
