@@ -3,11 +3,17 @@ set(ROCKEX_IDL_FILES
   ${CMAKE_CURRENT_SOURCE_DIR}/rig.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/estimation.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/model.idl
-  ${CMAKE_CURRENT_SOURCE_DIR}/rpc_test.idl
   ${CMAKE_CURRENT_SOURCE_DIR}/rpc_status.idl)
 
 idlc_generate(TARGET rockex_idl FILES ${ROCKEX_IDL_FILES} WARNINGS no-implicit-extensibility)
 target_link_libraries(rockex_idl INTERFACE CycloneDDS::ddsc)
+
+# Test-only types (EchoRequest/EchoReply: the rpc tests, `rockex bench-rpc`)
+# in a target of their own, so that no service links them (dds/echo_types.h).
+idlc_generate(TARGET rockex_idl_test FILES ${CMAKE_CURRENT_SOURCE_DIR}/rpc_test.idl
+  WARNINGS no-implicit-extensibility)
+target_link_libraries(rockex_idl_test INTERFACE CycloneDDS::ddsc)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/rpc_test.idl)
 
 # The IDL text itself, compiled in, so a recording carries its own schema.
 set(_idl_text_cc ${CMAKE_CURRENT_BINARY_DIR}/idl_text.cc)

@@ -4,6 +4,7 @@
 
 namespace rockex::idl {
 // `file` is the base name without extension ("rig", "estimation", "model",
-// "rpc_test"); returns an empty view for an unknown name.
+// "rpc_status"; not the test-only rpc_test); returns an empty view for an
+// unknown name.
 std::string_view IdlFileText(std::string_view file);
 }  // namespace rockex::idl

@@ -193,16 +193,6 @@ json ToJson(const rockex_ModelReloadReply& s) {
   F(client_id); F(seq); S(server_id); F(status); S(error); S(model_id); F(model_version); F(training_size);
   return j;
 }
-json ToJson(const rockex_EchoRequest& s) {
-  json j;
-  F(client_id); F(seq); S(target_server); F(value); Q(payload);
-  return j;
-}
-json ToJson(const rockex_EchoReply& s) {
-  json j;
-  F(client_id); F(seq); S(server_id); F(status); S(error); F(value); Q(payload);
-  return j;
-}
 
 #undef F
 #undef S

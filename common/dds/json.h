@@ -25,8 +25,6 @@ nlohmann::json ToJson(const rockex_PredictRequest& s);
 nlohmann::json ToJson(const rockex_PredictReply& s);
 nlohmann::json ToJson(const rockex_ModelReloadRequest& s);
 nlohmann::json ToJson(const rockex_ModelReloadReply& s);
-nlohmann::json ToJson(const rockex_EchoRequest& s);
-nlohmann::json ToJson(const rockex_EchoReply& s);
 
 const char* ToString(rockex_BucketMode v);
 const char* ToString(rockex_CommandKind v);

@@ -11,7 +11,6 @@
 #include "model.h"
 #include "rig.h"
 #include "rpc_status.h"
-#include "rpc_test.h"
 
 namespace rockex::dds {
 
@@ -41,9 +40,7 @@ ROCKEX_TOPIC(PredictRequest, "rq/Predict")
 ROCKEX_TOPIC(PredictReply, "rr/Predict")
 ROCKEX_TOPIC(ModelReloadRequest, "rq/ModelReload")
 ROCKEX_TOPIC(ModelReloadReply, "rr/ModelReload")
-// Tests and benchmarks.
-ROCKEX_TOPIC(EchoRequest, "rq/Echo")
-ROCKEX_TOPIC(EchoReply, "rr/Echo")
+// The test-only Echo pair: dds/echo_types.h.
 
 #undef ROCKEX_TOPIC
 

@@ -40,7 +40,7 @@ foreach(_cmd ${_all_cmds})
   endif()
 endforeach()
 set(_libs rockex_util rockex_cli_rig)
-foreach(_lib rockex_dds rockex_gp rockex_rig rockex_ukf rockex_control rockex_natnet
+foreach(_lib rockex_dds rockex_dds_echo rockex_gp rockex_rig rockex_ukf rockex_control rockex_natnet
              rockex_recording rockex_sim rockex_proto rockex_model_client rockex_idl_text rockex_campaign
              rockex_pipeline rockex_cli_core rockex_estimator_offline rockex_estimator_options)
   if(TARGET ${_lib})

@@ -13,7 +13,7 @@
 #include "cli/rig_stack.h"
 #include "dds/endpoint.h"
 #include "dds/json.h"
-#include "dds/rpc.h"
+#include "dds/rpc_client.h"
 #include "dds/waitset.h"
 
 namespace rockex::cli {
@@ -434,7 +434,7 @@ bool CampaignRunner::SwapModel(const std::string& model_path, uint32_t& version,
     why = "reload request: " + rep.error;
     return false;
   }
-  if (rep.reply->status != 0) {
+  if (rep.reply->status != rockex_RPC_OK) {
     why = std::string(rep.reply->error, strnlen(rep.reply->error, sizeof rep.reply->error));
     return false;
   }

@@ -1,4 +1,4 @@
-// rockex-cli-requires: rockex_dds
+// rockex-cli-requires: rockex_dds rockex_dds_echo
 // `rockex bench rpc`: round-trip latency (p50/p99) and calls/s of a small
 // request/reply between two processes, next to `ddsperf ping/pong` measured
 // in the same run on the same machine, as a ratio.
@@ -19,7 +19,9 @@
 #include "util/percentile.h"
 #include "cli/command.h"
 #include "cli/self_path.h"
-#include "dds/rpc.h"
+#include "dds/echo_types.h"
+#include "dds/rpc_client.h"
+#include "dds/rpc_server.h"
 #include "dds/waitset.h"
 #include "util/process.h"
 

@@ -31,7 +31,6 @@
 #include "cli/command.h"
 #include "cli/rig_session.h"
 #include "cli/rig_stack.h"
-#include "dds/rpc.h"
 #include "dds/types.h"
 #include "dds/waitset.h"
 

@@ -1,6 +1,6 @@
 # DDS layer integration tests: real processes over DDS on loopback.
 add_library(rockex_dds_patterns STATIC patterns.cc)
-target_link_libraries(rockex_dds_patterns PUBLIC rockex_dds)
+target_link_libraries(rockex_dds_patterns PUBLIC rockex_dds rockex_dds_echo)
 target_include_directories(rockex_dds_patterns PUBLIC ${CMAKE_SOURCE_DIR}/common ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(rockex_dds_patterns PRIVATE ${ROCKEX_WARNINGS})
 

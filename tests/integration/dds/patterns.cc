@@ -5,6 +5,7 @@
 #include <chrono>
 #include <memory>
 
+#include "dds/echo_types.h"
 #include "dds/endpoint.h"
 #include "dds/json.h"
 

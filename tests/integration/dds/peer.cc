@@ -19,7 +19,9 @@
 
 #include "dds/endpoint.h"
 #include "dds/json.h"
-#include "dds/rpc.h"
+#include "dds/echo_types.h"
+#include "dds/rpc_client.h"
+#include "dds/rpc_server.h"
 #include "dds/waitset.h"
 #include "patterns.h"
 #include "util/cli.h"

@@ -16,8 +16,12 @@
 
 #include <nlohmann/json.hpp>
 
+#include "dds/catalog.h"
+#include "dds/error.h"
 #include "dds/endpoint.h"
+#include "dds/raw.h"
 #include "dds/types.h"
+#include "dds/waitset.h"
 #include "process.h"
 #include "rig/dataset.h"
 
@@ -45,6 +49,18 @@ void WriteTinyDataset(const fs::path& path) {
     for (double v : xi) f << v << ",";
     f << 0.5 * xi[6] * std::cos(xi[5]) << "," << 0.3 * xi[6] * std::sin(xi[5]) << "," << 0.2 * xi[7] << "\n";
   }
+}
+
+// The QoS every rockex writer of a topic with this profile uses.
+dds::Qos WriterQos(dds::WriterProfile w) {
+  switch (w) {
+    case dds::WriterProfile::kSensor: return dds::profile::Sensor();
+    case dds::WriterProfile::kCommand: return dds::profile::Command();
+    case dds::WriterProfile::kStatus: return dds::profile::Status();
+    case dds::WriterProfile::kRpcRequest: return dds::profile::RpcRequest();
+    case dds::WriterProfile::kRpcReply: return dds::profile::RpcReply();
+  }
+  return dds::profile::Sensor();
 }
 
 class EchoSystem : public ::testing::Test {
@@ -95,7 +111,18 @@ TEST_F(EchoSystem, EveryTopicOfACollectRunAndAModelServerGivesASample) {
                                         "rr/SimReset",  "ModelStatus"};
   std::map<std::string, std::unique_ptr<Process>> echoes;
   for (const auto& t : topics) echoes[t] = Echo(t, "30");
-  std::this_thread::sleep_for(1500ms);  // the echo readers exist before the rig writes
+  // The echo readers exist before the rig writes: each matches a writer
+  // with its topic's production QoS (which then goes, having written nothing).
+  {
+    dds::Participant p(test::TestDomain());
+    for (const auto& t : topics) {
+      const dds::TopicEntry* e = dds::FindTopic(t);
+      ASSERT_NE(e, nullptr) << t;
+      dds::RawWriter probe(p, e->descriptor, e->topic, e->model_partition ? dds::kModelPartition : dds::RigPartition(rig_),
+                           WriterQos(e->writer_profile));
+      ASSERT_TRUE(dds::detail::WaitForMatches(probe.get(), true, 1, 30s)) << "no echo reader of " << t;
+    }
+  }
 
   Process collect({rockex_, "--domain", domain_, "--rig", rig_, "--log-level", "warn", "collect", "--spawn-rig",
                    "--sim-small", "--episodes", "1", "--steps", "3", "--out", (dir_ / "rec").string()},
@@ -125,7 +152,19 @@ TEST_F(EchoSystem, AWriterThatCannotMatchIsNamedWithThePolicy) {
   dds::Participant p(test::TestDomain());
   dds::Writer<rockex_EpisodeEvent> writer(p, dds::RigPartition(rig_), dds::profile::Sensor());
   auto echo = Echo("EpisodeEvent", "6");
-  std::this_thread::sleep_for(1s);
+  // Echo's reader exists once our writer sees it and cannot match it.
+  dds::Check(dds_set_status_mask(writer.get(), DDS_OFFERED_INCOMPATIBLE_QOS_STATUS), "status mask");
+  {
+    dds::WaitSet ws(p);
+    ws.Attach(writer.get(), 1);
+    const auto until = std::chrono::steady_clock::now() + 30s;
+    dds_offered_incompatible_qos_status_t st{};
+    while (dds_get_offered_incompatible_qos_status(writer.get(), &st) == DDS_RETCODE_OK && st.total_count == 0 &&
+           std::chrono::steady_clock::now() < until) {
+      ws.Wait(until - std::chrono::steady_clock::now());
+    }
+    ASSERT_GT(st.total_count, 0u) << "echo's reader never appeared";
+  }
   Process topics({rockex_, "--domain", domain_, "topics", "--wait", "2"}, {}, (dir_ / "topics.err").string());
   const auto listing = topics.ReadAll(20s);
   EXPECT_EQ(topics.Wait(10s), 0) << ReadText(dir_ / "topics.err");

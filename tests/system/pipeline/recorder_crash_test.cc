@@ -6,10 +6,11 @@
 //
 // A DDS acknowledgement means "in the reader's history cache", not "in the
 // file": the recorder's reader thread, queue and writer thread come after
-// it. So the kill waits until a recovery of the live file shows the
-// acknowledged messages (the test fails if they never arrive) instead of
-// sleeping a fixed time, which lost 55 of 1000 under a loaded CI run. The
-// acknowledgement-to-file latency is printed.
+// it. So the kill waits for the recorder's own word that the acknowledged
+// messages are in the file (--report-written: "written <n> RockPose=<n>"
+// once its writer thread has written them through; the test fails if that
+// never comes) instead of sleeping a fixed time, which lost 55 of 1000
+// under a loaded CI run. The acknowledgement-to-file latency is printed.
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -17,7 +18,6 @@
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
-#include <thread>
 
 #include "dds/raw.h"
 #include "dds/sample.h"
@@ -76,7 +76,7 @@ TEST(RecorderCrash, SigkillMidEpisodeLosesNothingAcknowledged) {
   fs::create_directories(dir);
   const std::string rig = "crash" + std::to_string(::getpid());
   test::Process recorder({test::BinPath("rockex-recorder"), "--domain", std::to_string(domain), "--rig", rig, "--out",
-                          dir.string(), "--log-level", "warn"});
+                          dir.string(), "--log-level", "warn", "--report-written"});
   ASSERT_TRUE(recorder.WaitFor("recording", 20s));
   test::Process publisher({test::TestBinPath("pipeline_pose_publisher"), "--domain", std::to_string(domain), "--rig",
                            rig, "--bursts", "1000", "--burst", "250", "--pause-ms", "400", "--log-level", "warn"});
@@ -89,27 +89,22 @@ TEST(RecorderCrash, SigkillMidEpisodeLosesNothingAcknowledged) {
     acked = std::stoull(line->substr(6));
   }
   const auto acked_at = std::chrono::steady_clock::now();
-  // Kill once the live file holds every acknowledged message.
-  const fs::path probe = dir / "probe.mcap.tmp";
-  fs::path open_file;
-  std::size_t in_file = 0;
-  while (std::chrono::steady_clock::now() - acked_at < 20s) {
-    open_file = NewestFile(dir);
-    if (!open_file.empty()) {
-      try {
-        recording::Recover(open_file.string(), probe.string());
-        in_file = ReadPoses(probe, rig).frames.size();
-      } catch (const std::exception&) {
-        in_file = 0;  // the file has no complete header yet
-      }
-      if (in_file >= acked) break;
-    }
-    std::this_thread::sleep_for(5ms);
+  // Kill once the recorder says the file holds every acknowledged message.
+  uint64_t in_file = 0;
+  const auto deadline = acked_at + 20s;
+  while (in_file < acked) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left <= 0ms) break;
+    const auto line = recorder.WaitFor("written ", left);
+    if (!line) break;
+    const auto at = line->find(" RockPose=");
+    if (at != std::string::npos) in_file = std::stoull(line->substr(at + 10));
   }
+  const fs::path open_file = NewestFile(dir);
   const double latency_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - acked_at).count();
-  std::printf("acknowledged %llu, in the file after %.1f ms (%zu messages)\n", static_cast<unsigned long long>(acked),
-              latency_ms, in_file);
+  std::printf("acknowledged %llu, in the file after %.1f ms (%llu messages)\n", static_cast<unsigned long long>(acked),
+              latency_ms, static_cast<unsigned long long>(in_file));
   ASSERT_GE(in_file, acked) << "acknowledged messages did not reach the file within 20 s";
   recorder.Signal(SIGKILL);
   ASSERT_EQ(recorder.Wait(10s), 128 + SIGKILL);

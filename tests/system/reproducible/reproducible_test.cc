@@ -21,6 +21,8 @@
 #include <sstream>
 #include <thread>
 
+#include "dds/endpoint.h"
+#include "dds/types.h"
 #include "process.h"
 #include "recording/mcap_reader.h"
 
@@ -218,10 +220,22 @@ TEST_F(Reproducible, D_AServiceKilledMidTrialAbortsThatTrialAndTheCampaignGoesOn
   ASSERT_TRUE(fs::exists(dir_ / "m.pb"));
   const std::string name = "camp_kill";
   const std::string rig = name + std::to_string(::getpid());
+  // The controller's decisions, to kill the estimator a moment into trial 2.
+  dds::Participant dp(test::TestDomain());
+  dds::Reader<rockex_ControllerState> decisions(dp, dds::RigPartition(rig), dds::profile::Recorder(4096));
   const std::string all = Campaign(name, "scripted", 3, [&](test::Process& p) {
-    // Trial 2 starts after trial 1's line; kill the estimator a moment into it.
     ASSERT_TRUE(p.WaitFor("trial 1/3", 600s));
-    std::this_thread::sleep_for(1500ms);
+    // Trial 2 starts after trial 1's line: its first controller decision
+    // after the sync step (the episodes so far: 0, the start-up, and 1).
+    bool into_trial_2 = false;
+    const auto until = std::chrono::steady_clock::now() + 300s;
+    while (!into_trial_2 && std::chrono::steady_clock::now() < until) {
+      decisions.WaitForData(1s);
+      for (auto& d : decisions.TakeValid()) {
+        into_trial_2 = into_trial_2 || (d->episode >= 2 && d->note == rockex_DECISION_CONTROLLER);
+      }
+    }
+    ASSERT_TRUE(into_trial_2) << "no decision of trial 2";
     int rc = -1;
     RunCommand({"/usr/bin/pkill", "-KILL", "-f", "rockex-estimator .*--rig " + rig}, 10s, rc);
     ASSERT_EQ(rc, 0) << "no estimator of rig " << rig << " to kill";
@@ -316,6 +330,11 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
   ASSERT_TRUE(model->WaitFor("ready", 60s));
   auto estimator = service("estimator", {"--predict-timeout-ms", "5000", "--wait-for-server-s", "10"});
   ASSERT_TRUE(estimator->WaitFor("ready", 60s));
+  const auto est_a = Messages(live, "", {"RockEstimate"});
+  ASSERT_GT(est_a.size(), 3u);
+  dds::Participant dp(std::stoi(domain));
+  dds::Reader<rockex_RockEstimate> replayed(dp, dds::RigPartition(rig), dds::profile::Recorder(4096));
+  ASSERT_TRUE(replayed.WaitForWriters(1, 30s));
   for (const auto& f : files) {
     int rc = -1;
     const auto out = RunCommand({test::BinPath("rockex"), "--domain", domain, "--rig", rig, "replay", f.string(),
@@ -323,7 +342,15 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
                                 600s, rc);
     ASSERT_EQ(rc, 0) << Join(out);
   }
-  std::this_thread::sleep_for(1s);  // the last estimate, then the recorder's last samples
+  // The estimator's last estimate (as many as it gave live; the recorder
+  // takes them from the same writer), then stop.
+  std::size_t estimates = 0;
+  for (const auto until = std::chrono::steady_clock::now() + 60s;
+       estimates < est_a.size() && std::chrono::steady_clock::now() < until;) {
+    replayed.WaitForData(1s);
+    estimates += replayed.TakeValid(4096).size();
+  }
+  EXPECT_EQ(estimates, est_a.size()) << "replayed estimates seen by the test";
   estimator->Signal(SIGTERM);
   estimator->Wait(10s);
   recorder->Signal(SIGTERM);
@@ -339,8 +366,7 @@ TEST_F(Reproducible, E_ReplayThroughTheEstimatorGivesTheRecordedEstimates) {
     EXPECT_EQ(by_a[t].size(), by_b[t].size()) << t;
     EXPECT_TRUE(by_a[t] == by_b[t]) << t << ": replayed samples differ from the recorded ones";
   }
-  const auto est_a = Messages(live, "", {"RockEstimate"}), est_b = Messages(again, "", {"RockEstimate"});
-  ASSERT_GT(est_a.size(), 3u);
+  const auto est_b = Messages(again, "", {"RockEstimate"});
   ASSERT_EQ(est_a.size(), est_b.size());
   for (std::size_t i = 0; i < est_a.size(); ++i) {
     EXPECT_EQ(est_a[i].second, est_b[i].second) << "estimate " << i << " differs from the live one";

@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "dds/echo_types.h"
 #include "dds/endpoint.h"
 #include "dds/types.h"
 #include "process.h"

@@ -9,7 +9,9 @@
 #include <map>
 #include <thread>
 
-#include "dds/rpc.h"
+#include "dds/echo_types.h"
+#include "dds/rpc_client.h"
+#include "dds/rpc_server.h"
 #include "process.h"
 
 namespace rockex::dds {
