@@ -113,11 +113,14 @@ TEST_F(EchoSystem, EveryTopicOfACollectRunAndAModelServerGivesASample) {
   for (const auto& t : topics) echoes[t] = Echo(t, "30");
   // The echo readers exist before the rig writes: each matches a writer
   // with its topic's production QoS (which then goes, having written nothing).
+  // Not ModelStatus: its server already runs, so that echo may have its
+  // sample and be gone.
   {
     dds::Participant p(test::TestDomain());
     for (const auto& t : topics) {
       const dds::TopicEntry* e = dds::FindTopic(t);
       ASSERT_NE(e, nullptr) << t;
+      if (e->model_partition) continue;
       dds::RawWriter probe(p, e->descriptor, e->topic, e->model_partition ? dds::kModelPartition : dds::RigPartition(rig_),
                            WriterQos(e->writer_profile));
       ASSERT_TRUE(dds::detail::WaitForMatches(probe.get(), true, 1, 30s)) << "no echo reader of " << t;
