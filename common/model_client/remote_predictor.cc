@@ -100,7 +100,7 @@ gp::PredictStatus RemotePredictor::Predict(const Eigen::MatrixXd& inputs, bool w
     if (attempt > 0 && left <= std::chrono::nanoseconds::zero()) break;
     ++round_trips_;
     // The retry goes to the preferred server, which after a timeout is no
-    // longer the one that failed (it is marked suspect, rpc.h); a busy one
+    // longer the one that failed (it is marked suspect, rpc_client.h); a busy one
     // may still be preferred, so then another live one.
     std::string target = options_.server;
     if (attempt > 0) {

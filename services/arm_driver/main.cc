@@ -9,6 +9,7 @@
 #include <iostream>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 
 #include <spdlog/spdlog.h>
@@ -43,10 +44,13 @@ struct Options {
   DriverConfig config;
 };
 
-// The command as the core takes it: the one rig::BucketCommand and its writer.
-Command FromDds(const rockex_BucketCommand& m, uint64_t writer) {
-  const rig::BucketCommand c = dds::FromDds(m);
-  return Command{c.command_id, writer, c.kind, c.dx_m, c.dz_m, c.dtheta_rad, c.duration_s, c.issued_ns, c.source};
+// The command as the core takes it: the one rig::BucketCommand and its
+// writer; nullopt (with `error` set) for a kind the IDL does not name.
+std::optional<Command> FromDds(const rockex_BucketCommand& m, uint64_t writer, std::string& error) {
+  const std::optional<rig::BucketCommand> c = dds::FromDds(m, error);
+  if (!c) return std::nullopt;
+  return Command{c->command_id, writer, c->kind, c->dx_m, c->dz_m, c->dtheta_rad, c->duration_s, c->issued_ns,
+                 c->source};
 }
 
 // The arm's state as the one rig::BucketState (its converter is dds::ToDds).
@@ -134,6 +138,7 @@ int Run(const Options& o, const util::CommonOptions& common) {
   bool announced = false;
   Clock::time_point shutdown_deadline;
   const auto t_start = Clock::now();
+  uint64_t refused_samples = 0;  // commands with an enum the IDL does not name
   while (true) {
     const auto now = Clock::now();
     if (dds::Shutdown::Requested()) {
@@ -150,7 +155,13 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
     for (auto& r : commands.Take()) {
       if (!r.valid()) continue;
-      const Command c = FromDds(*r, r.info.publication_handle);
+      std::string error;
+      const std::optional<Command> checked = FromDds(*r, r.info.publication_handle, error);
+      if (!checked) {  // a peer's bad enum: refused, counted, logged once; never executed
+        if (refused_samples++ == 0) spdlog::warn("refused a command (logged once, counted): {}", error);
+        continue;
+      }
+      const Command& c = *checked;
       const SubmitResult res = loop.Submit(c);
       if (res.outcome == SubmitOutcome::kRejected) {
         spdlog::warn("rejected command {} ({} from '{}'): {}", c.command_id, rig::ToString(c.kind), c.source,

@@ -19,7 +19,7 @@ using namespace std::chrono_literals;
 int Domain() { return test::TestDomain(); }  // tests/integration/support: locked, never shared
 std::string Partition() { return "rig/catalog" + std::to_string(getpid()); }
 
-// The QoS each topic's writers are created with (services' mains, rpc.h);
+// The QoS each topic's writers are created with (services' mains, rpc_client.h, rpc_server.h);
 // where several writers differ only in depth, one stands for them.
 Qos WriterQosOf(const std::string& topic) {
   static const std::map<std::string, Qos> qos = {
