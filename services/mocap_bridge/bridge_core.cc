@@ -151,7 +151,11 @@ std::optional<rig::RockPose> BridgeCore::ProcessDatagram(std::span<const uint8_t
     sample.stamp_ns = frame_ns;
   } else {
     const uint64_t hz = server_info_ ? server_info_->clock_frequency_hz : 0;
-    if (hz > 0 && frame_.transmit_ticks >= frame_.camera_mid_exposure_ticks) {
+    // A clock rate or tick count from the network that would overflow the
+    // nanosecond arithmetic (a garbage server info) falls back to the frame's
+    // own stamp: hz at most 1e10, ticks below 9e9 s.
+    const bool plausible = hz > 0 && hz <= 10'000'000'000ull && frame_.transmit_ticks / hz < 9'000'000'000ull;
+    if (plausible && frame_.transmit_ticks >= frame_.camera_mid_exposure_ticks) {
       auto ns = [hz](uint64_t ticks) {
         return static_cast<int64_t>(ticks / hz) * 1'000'000'000 +
                static_cast<int64_t>((ticks % hz) * 1'000'000'000ull / hz);

@@ -94,7 +94,9 @@ TEST(MocapMotive, UnicastFindsTheRockByNameForEveryVersion) {
 }
 
 TEST(MocapMotive, MulticastFramesWithCommandChannelReplies) {
-  const uint16_t port = static_cast<uint16_t>(20000 + getpid() % 20000);
+  // A port inside the leased domain's own Cyclone block (7400 + 250 d),
+  // above the few ports this test's participants use: no other test's.
+  const uint16_t port = static_cast<uint16_t>(7400 + 250 * TestDomain() + 200);
   GeneratedMotive motive({natnet::NatNetVersion{4, 1}, "239.255.42.99", port});
   const std::string err = Tmp("multicast.err");
   const auto got = RunBridge(motive, {"--multicast-group", "239.255.42.99", "--port", std::to_string(port)}, err, 20, 15s,

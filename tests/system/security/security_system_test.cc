@@ -152,7 +152,9 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
   const Result plain_topics = Exec(Bin("rockex", {"topics", "--json", "--wait", "2"}));
   ASSERT_EQ(plain_topics.rc, 0) << Describe(plain_topics);
   EXPECT_EQ(plain_topics.out.find("rig/" + rig_), std::string::npos) << plain_topics.out;
-  const Result secure_topics = Exec(Bin("rockex", {"topics", "--json", "--wait", "2"}, pki_));
+  // (The observer must also finish the authentication handshake: more time
+  // than the plain one's 2 s on a loaded machine.)
+  const Result secure_topics = Exec(Bin("rockex", {"topics", "--json", "--wait", "10"}, pki_));
   ASSERT_EQ(secure_topics.rc, 0) << Describe(secure_topics);
   EXPECT_NE(secure_topics.out.find("rig/" + rig_), std::string::npos) << secure_topics.out;
 
