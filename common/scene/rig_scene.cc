@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "dds/raw.h"
+#include "dds/rig_convert.h"
 #include "dds/sample.h"
 #include "sim/bucket.h"
 #include "sim/rock.h"
@@ -142,7 +143,12 @@ RigScene::FeedResult RigScene::Feed(std::string_view topic, std::span<const uint
     rockex_EpisodeEvent v{};
     if (!Decode(cdr, v)) return bad();
     r.stamp_ns = v.stamp_ns;
-    if (v.kind == rockex_EPISODE_BEGIN) {
+    std::string error;
+    const std::optional<rig::EpisodeEvent> event = dds::FromDds(v, error);
+    if (!event) return bad();
+    // Only a BEGIN that begins an episode by the one set of rules (not a
+    // repeat from transient-local history, not a BEGIN whose END came first).
+    if (episodes_.OnEvent(*event) == rig::EpisodeChange::kBegun) {
       rock_id_ = std::string(v.rock_id, strnlen(v.rock_id, sizeof v.rock_id));
       rock_polygon_m_ = RockShape(rock_id_, v.seed, v.rock_length_m);
       // A new scenario: what the last episode estimated and decided is void.

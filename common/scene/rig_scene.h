@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "dds/types.h"
+#include "rig/episode_tracker.h"
 #include "sim/polygon.h"
 
 namespace rockex::scene {
@@ -90,6 +91,7 @@ class RigScene {
   std::optional<rockex_RockEstimate> estimate_;
   std::optional<rockex_ControllerState> controller_;
   std::optional<double> soil_z_m_;
+  rig::EpisodeTracker episodes_;  // which BEGIN starts a new scene
   sim::Polygon2 rock_polygon_m_;
   std::string rock_id_;
   uint64_t malformed_ = 0;

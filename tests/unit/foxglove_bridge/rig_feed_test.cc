@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "unit/recorder/test_cdr.h"
@@ -200,6 +201,48 @@ TEST_F(RigFeedTest, TheSceneShowsRockPredictionEllipseCommandAndStage) {
   EXPECT_NE(text.find("ENGAGE"), std::string::npos);
   EXPECT_NE(text.find("step 4"), std::string::npos);
   EXPECT_EQ(scene.dump().find("null"), std::string::npos);  // no NaN became null
+}
+
+// The scene follows the one episode tracker: a repeated BEGIN of the current
+// episode (transient-local history, a second publisher) keeps what the
+// controller chose; the next episode's BEGIN clears it.
+TEST_F(RigFeedTest, OnlyABeginThatBeginsAnEpisodeClearsTheScene) {
+  rockex_EpisodeEvent ev{};
+  ev.kind = rockex_EPISODE_BEGIN;
+  ev.episode = 3;
+  ev.stamp_ns = 1'000'000'000;
+  std::strcpy(ev.rock_id, "train_small");
+  ev.rock_length_m = 0.10;
+  Feed("EpisodeEvent", ev);
+  rockex_ControllerState cs{};
+  cs.stamp_ns = 1'000'000'000;
+  cs.stage = rockex_STAGE_ENGAGE;
+  cs.note = rockex_DECISION_CONTROLLER;
+  cs.step = 4;
+  cs.dl_m = 0.02;
+  cs.r_r_m = 0.25;
+  Feed("ControllerState", cs);
+  int64_t t = 1'000'000'000;
+  auto entities = [&] {
+    now_ += std::chrono::milliseconds(100);
+    t += 10'000'000;
+    Feed("BucketState", Bucket(t, 0.20, 0.05, 0.0));
+    const auto frames = Frames();
+    std::set<std::string> ids;
+    const auto it = frames.find(feed_->scene_channel());
+    if (it == frames.end() || it->second.empty()) return ids;
+
+    const json scene = json::parse(it->second.back().payload);
+    for (const auto& e : scene["entities"]) ids.insert(e["id"].get<std::string>());
+    return ids;
+  };
+  EXPECT_TRUE(entities().count("command"));
+  Feed("EpisodeEvent", ev);  // the same BEGIN again
+  EXPECT_TRUE(entities().count("command")) << "a repeated BEGIN cleared the scene";
+  ev.episode = 4;
+  ev.stamp_ns = 2'000'000'000;
+  Feed("EpisodeEvent", ev);
+  EXPECT_FALSE(entities().count("command")) << "the next episode's BEGIN must clear the last one's command";
 }
 
 TEST_F(RigFeedTest, UndecodableBytesAreForwardedCountedAndDrawNothing) {
