@@ -199,8 +199,9 @@ int Run(const Options& o, const util::CommonOptions& common) {
                   e.stale ? " [STALE]" : "", e.reason.empty() ? "" : ": ", e.reason);
     }
   }
-  spdlog::info("stopped after {} estimates, {} samples refused{}", published, refused_samples,
-               remote ? fmt::format(" ({} model round trips)", remote->round_trips()) : std::string());
+  // (deploy tests parse "stopped after N estimates (K model round trips)".)
+  spdlog::info("stopped after {} estimates{}, {} samples refused", published,
+               remote ? fmt::format(" ({} model round trips)", remote->round_trips()) : std::string(), refused_samples);
   return 0;
 }
 
