@@ -47,6 +47,13 @@ std::vector<TrialOutcome> ParseTrialsCsv(std::string_view text, const std::strin
     t.success = s == "1";
     t.aborted = !cells[col["aborted"]].empty();
     t.reason = cells[col["reason"]];
+    if (col.count("steps") && !cells[col["steps"]].empty()) {
+      try {
+        t.steps = std::stoi(cells[col["steps"]]);
+      } catch (const std::exception&) {
+        fail("steps '" + cells[col["steps"]] + "' is not a number");
+      }
+    }
     out.push_back(std::move(t));
   }
   return out;
@@ -86,6 +93,28 @@ std::string FormatCell(const CellSummary& cell) {
   std::snprintf(b, sizeof b, "%.2f (%d/%d) [%.2f, %.2f]", cell.rate(), cell.successes, cell.trials, cell.wilson.low,
                 cell.wilson.high);
   return b;
+}
+
+std::vector<TrialDifference> DifferingTrials(const std::vector<TrialOutcome>& a, const std::vector<TrialOutcome>& b) {
+  std::map<int, const TrialOutcome*> by_trial;
+  for (const auto& t : b) {
+    if (!t.aborted) by_trial[t.trial] = &t;
+  }
+  std::map<int, TrialDifference> out;
+  for (const auto& t : a) {
+    if (t.aborted) continue;
+    const auto it = by_trial.find(t.trial);
+    if (it != by_trial.end() && it->second->success != t.success) out[t.trial] = {t, *it->second};
+  }
+  std::vector<TrialDifference> v;
+  for (auto& [trial, d] : out) v.push_back(std::move(d));
+  return v;
+}
+
+std::string FormatVerdict(const TrialOutcome& t) {
+  std::string s = t.success ? "S" : t.reason;
+  if (t.steps >= 0) s += " (" + std::to_string(t.steps) + " steps)";
+  return s;
 }
 
 double PaperRate(Condition c) {

@@ -19,10 +19,11 @@ struct TrialOutcome {
   bool success = false;
   bool aborted = false;  // a service died: not judged, not in the rate
   std::string reason;    // the verdict's reason ("captured", "rock not in the bucket; ...")
+  int steps = -1;        // control steps the trial took (-1: no 'steps' column)
 };
 
 // Parses a campaign's trials.csv text (columns by header name: trial,
-// rock_id, success, aborted, reason). Throws std::invalid_argument naming
+// rock_id, success, aborted, reason; steps when present). Throws std::invalid_argument naming
 // `source` and the line for a missing column, a short row or a success cell
 // that is not 0 or 1.
 std::vector<TrialOutcome> ParseTrialsCsv(std::string_view text, const std::string& source);
@@ -52,6 +53,19 @@ CellSummary Summarize(const std::vector<TrialOutcome>& trials);
 
 // "0.80 (16/20) [0.58, 0.92]"; "-" when no trial was judged.
 std::string FormatCell(const CellSummary& cell);
+
+// A trial (same index, so the same seeded scenario) judged in two cells
+// with different verdicts.
+struct TrialDifference {
+  TrialOutcome a, b;
+};
+// Every trial judged (not aborted) in both `a` and `b` whose success
+// differs, by trial index. Trials only one cell has are not compared.
+std::vector<TrialDifference> DifferingTrials(const std::vector<TrialOutcome>& a, const std::vector<TrialOutcome>& b);
+
+// "S (12 steps)" for a success, else the reason: "rock not in the bucket;
+// scoop complete (17 steps)" (no steps part when unknown).
+std::string FormatVerdict(const TrialOutcome& t);
 
 // The paper's Table II success rate of its GP controller for a condition
 // (Sotiropoulos & Asada 2020): 1.00, 0.90, 0.85.

@@ -185,8 +185,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
     }
   }
   const double wall_s = std::chrono::duration<double>(Clock::now() - t_start).count();
-  spdlog::info("stopped: {} setpoints in {:.1f} s, {} duplicate commands ignored", loop.setpoints(), wall_s,
-               core.ignored_commands());
+  spdlog::info("stopped: {} setpoints in {:.1f} s, {} duplicate commands ignored, {} refused (a kind the IDL does not name)",
+               loop.setpoints(), wall_s, core.ignored_commands(), refused_samples);
   return 0;
 }
 

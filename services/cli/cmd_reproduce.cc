@@ -284,6 +284,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
   // 2. Every cell.
   nlohmann::json cells = nlohmann::json::array();
   std::map<std::pair<std::string, std::string>, campaign::CellSummary> table;
+  std::map<std::pair<std::string, std::string>, std::vector<campaign::TrialOutcome>> outcomes;
   for (const auto& v : variants) {
     for (const auto c : conditions) {
       const std::string cname = campaign::ToString(c);
@@ -316,12 +317,21 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       }
       campaign::CellSummary cell;
       try {
-        cell = campaign::Summarize(campaign::ParseTrialsCsv(ReadFile(dir / "trials.csv"), (dir / "trials.csv").string()));
+        outcomes[{v.name, cname}] = campaign::ParseTrialsCsv(ReadFile(dir / "trials.csv"), (dir / "trials.csv").string());
+        cell = campaign::Summarize(outcomes[{v.name, cname}]);
       } catch (const std::exception& e) {
         std::fprintf(stderr, "rockex reproduce: error: %s\n", e.what());
         return 1;
       }
       table[{v.name, cname}] = cell;
+      // Same seed, same scenarios: the trials whose verdict differs from the paper's row.
+      nlohmann::json differ = nlohmann::json::array();
+      if (v.name != "paper") {
+        for (const auto& d : campaign::DifferingTrials(outcomes[{"paper", cname}], outcomes[{v.name, cname}])) {
+          differ.push_back({{"trial", d.a.trial}, {"rock_id", d.a.rock_id}, {"paper", campaign::FormatVerdict(d.a)},
+                            {v.name, campaign::FormatVerdict(d.b)}});
+        }
+      }
       nlohmann::json failures = nlohmann::json::object(), rocks = nlohmann::json::object();
       for (const auto& [why, n] : cell.failures) failures[why] = n;
       for (const auto& [rock, r] : cell.per_rock) {
@@ -340,6 +350,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
                        {"paper_rate", campaign::PaperRate(c)},
                        {"seed", o.seed},
                        {"model_hash", variant_model_hash[v.name]},
+                       {"differs_from_paper", differ},
                        {"dir", dir.string()}});
     }
   }
@@ -396,6 +407,25 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       md << "\n";
     }
   }
+  md << "\nTrials that differ from the paper's row (same seed, so the same scenario; S = captured):\n\n```\n";
+  for (const auto& v : variants) {
+    if (v.name == "paper") continue;
+    for (const auto c : conditions) {
+      const std::string cname = campaign::ToString(c);
+      const auto diffs = campaign::DifferingTrials(outcomes[{"paper", cname}], outcomes[{v.name, cname}]);
+      int paper_only = 0;
+      for (const auto& d : diffs) paper_only += d.a.success ? 1 : 0;
+      md << "== " << cname << ": paper " << table[{"paper", cname}].successes << "/" << table[{"paper", cname}].trials
+         << "  " << v.name << " " << table[{v.name, cname}].successes << "/" << table[{v.name, cname}].trials
+         << "; differ in " << diffs.size() << ": paper only " << paper_only << ", " << v.name << " only "
+         << diffs.size() - paper_only << "\n";
+      for (const auto& d : diffs) {
+        md << "  trial " << d.a.trial << " " << d.a.rock_id << ": paper: " << campaign::FormatVerdict(d.a) << " | "
+           << v.name << ": " << campaign::FormatVerdict(d.b) << "\n";
+      }
+    }
+  }
+  md << "```\n";
   std::ofstream(out / "table.md") << md.str();
   std::printf("\n%s\nwrote %s/table.md and %s/table.json\n", md.str().c_str(), o.out.c_str(), o.out.c_str());
   if (cli::RunPlotScript("reproduce", "table2_plot.py", {o.out})) {

@@ -74,6 +74,35 @@ TEST(Table, MalformedFilesAreRejectedWithTheLine) {
   EXPECT_THROW(ParseTrialsCsv("trial,rock_id,success,aborted,reason\nx,a,1,,r\n", "t.csv"), std::invalid_argument);
 }
 
+TEST(Table, DifferingTrialsCompareTheSameScenarioOnly) {
+  const auto a = ParseTrialsCsv(kCsv, "a.csv");
+  EXPECT_EQ(a[0].steps, 12);
+  EXPECT_EQ(a[3].steps, 0);
+  // b: trial 0 fails, 1 succeeds, 2 fails as in a, 3 is judged but aborted in a, 4 absent, 9 only in b.
+  const char* kB =
+      "trial,rock_id,success,aborted,reason,steps\n"
+      "1,other_large,1,,captured,14\n"
+      "0,other_small,0,,rock not in the bucket; scoop complete,17\n"
+      "2,other_small,0,,controller did not finish the scoop,80\n"
+      "3,other_large,1,,captured,13\n"
+      "9,other_small,1,,captured,12\n";
+  const auto b = ParseTrialsCsv(kB, "b.csv");
+  const auto d = DifferingTrials(a, b);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[0].a.trial, 0);
+  EXPECT_TRUE(d[0].a.success);
+  EXPECT_FALSE(d[0].b.success);
+  EXPECT_EQ(d[1].a.trial, 1);
+  EXPECT_EQ(FormatVerdict(d[0].a), "S (12 steps)");
+  EXPECT_EQ(FormatVerdict(d[0].b), "rock not in the bucket; scoop complete (17 steps)");
+  EXPECT_TRUE(DifferingTrials(a, a).empty());
+  TrialOutcome no_steps;
+  no_steps.reason = "rock too far";
+  EXPECT_EQ(FormatVerdict(no_steps), "rock too far");
+  EXPECT_THROW(ParseTrialsCsv("trial,rock_id,success,aborted,reason,steps\n0,a,1,,x,many\n", "t.csv"),
+               std::invalid_argument);
+}
+
 TEST(Table, ThePapersRates) {
   EXPECT_DOUBLE_EQ(PaperRate(Condition::kTrainRocksFlat), 1.00);
   EXPECT_DOUBLE_EQ(PaperRate(Condition::kOtherRocksFlat), 0.90);
