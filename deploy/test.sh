@@ -6,7 +6,6 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$here/deploy/setup.sh"
 cd "$here/build"
 # Tests that start DDS participants use their own domain ids; run two at a time.
-# The compose system test (label compose) runs on its own, `deploy/test.sh -L compose`:
-# its restart phase can miss a rig whose campaign ended first (issue 18).
-if [ $# -eq 0 ]; then set -- -LE compose; fi
+# Every test by default, the containers too (label compose; `deploy/test.sh -L compose`
+# runs that one alone; it sets the container engine up on its first run).
 ctest --output-on-failure --timeout 600 -j 2 "$@"

@@ -250,6 +250,8 @@ setup() {
   [ "$(uname -s)" = Linux ] && [ -f /etc/debian_version ] || die "no working docker, and not Debian: install Docker or podman yourself"
   local t0=$SECONDS
   as_root mkdir -p "$state" "$logdir"
+  # The logs are written by this shell's redirections (debootstrap, the daemons).
+  [ "$(id -u)" -eq 0 ] || as_root chown "$(id -u):$(id -g)" "$logdir"
   step packages install_packages
   step config write_conf
   step "base images" base_images

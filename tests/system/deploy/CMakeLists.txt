@@ -34,9 +34,14 @@ rockex_deploy_test(deploy_netns_failover_test netns_failover_test.sh "system;dep
 rockex_deploy_test(deploy_netns_fault_test netns_fault_test.sh "system;deploy" 400)
 
 # For real in containers (deploy/docker): the engine (docker, else podman set
-# up by deploy/docker/local-engine.sh on the first run), the runtime image
-# assembled from this build's binaries, compute + rig1 + rig2 with
-# docker-compose, health checks, a 2-trial campaign per rig through the
-# containers, the model server killed and brought back by `restart:`, the
-# recordings on the volumes, teardown. Run alone: ctest -L compose.
+# up by deploy/docker/local-engine.sh on the first run, about 80 s more), the
+# runtime image assembled from this build's binaries, compute + rig1 + rig2
+# with docker-compose, health checks, a 2-trial campaign per rig through the
+# containers, the model server killed mid-trial and brought back by
+# `restart:` (each rig's steps answered by the new server, one more trial on
+# a rig whose campaign ended before it was back), the recordings on the
+# volumes, teardown. About 100 s. Alone: ctest -L compose.
 rockex_deploy_test(deploy_compose_system_test compose_system_test.sh "system;compose" 600)
+# One of the longest tests: started first under ctest -j on a fresh build
+# (no cost data to order by yet), so it does not lengthen the run's tail.
+set_tests_properties(deploy_compose_system_test PROPERTIES COST 200)

@@ -11,11 +11,16 @@
 #     container (`rockex campaign --no-spawn`): every trial has a verdict and a
 #     lambda estimate; each rig's optimizer logged control steps the model
 #     server answered (round trips >= 1);
-#  4. during those campaigns, once both rigs have answered steps, SIGKILL of
-#     the model server in the compute container: `restart:` brings the
-#     container back, its server is ready again (requests_served started
-#     over), and both rigs' next steps get answers (both optimizers log
-#     answered steps after it, the new server's requests_served grows);
+#  4. during those campaigns, once both rigs are in a trial with steps the
+#     model server answered, SIGKILL of the model server in the compute
+#     container: `restart:` brings the container back, a new server is ready
+#     (a ModelStatus stamped after the kill, a second "serving" start in the
+#     container's log), and each rig runs control steps the new server
+#     answers (optimizer log lines after the new server's start, with round
+#     trips). A rig whose campaign had no such step (its last trial ended
+#     while the server was still down) runs one more trial after the
+#     restart, whose steps must be answered and which must have a verdict:
+#     the check never depends on a campaign still running by luck;
 #  5. the recordings on both rigs' volumes are valid MCAP files (read with
 #     `rockex mcap validate` in a container on the volume);
 #  6. teardown (EXIT trap, so also on failure): no container, network,
@@ -220,15 +225,80 @@ fetch() {
       fail "$1: /recordings/$2/$f not readable"
   done
 }
-# answered RIG: the optimizer's control steps so far that a model server
-# answered (its log line per step says how many round trips the step took).
-answered() { "${compose[@]}" logs --no-color "$1-optimizer" 2>/dev/null | grep -c 'round trips [1-9]' || true; }
-check_trials() {  # check_trials NAME TRIALS
-  "$py" - "$tmp" "$1" "$2" <<'EOF'
+# The logs of the optimizers and of the model server, read through the engine
+# API (one process per question: docker-compose logs takes seconds each).
+# Timestamps are the services' own (spdlog, the same clock and zone in every
+# container of the image), so lines of different containers compare.
+#   logq.py episode RIG               the last EpisodeEvent BEGIN episode the optimizer saw (-1: none)
+#   logq.py in-trial BASE1 BASE2 LIMIT PID...
+#                                     wait (LIMIT s) until both rigs' optimizers are in an
+#                                     episode after BASE1/BASE2 (a campaign's trial), each with
+#                                     a step the model server answered and not ended; fails
+#                                     when the PIDs (the campaigns) are all gone first
+#   logq.py serving                   how many times the model server started serving, and when last
+#   logq.py answered RIG SINCE        the optimizer's steps a model server answered after SINCE
+cat >"$tmp/logq.py" <<'EOF'
+import docker, os, re, sys, time
+project = os.environ["ROCKEX_COMPOSE_PROJECT"]
+c = docker.from_env(timeout=60)
+line_re = re.compile(r"^\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d+)\] (.*)$")
+def lines(service):
+    x = c.containers.list(all=True, filters={"label": [f"com.docker.compose.project={project}",
+                                                       f"com.docker.compose.service={service}"]})
+    if not x: return []
+    out = []
+    for raw in x[0].logs(stdout=True, stderr=True).decode("utf-8", "replace").splitlines():
+        m = line_re.match(raw)
+        if m: out.append((m.group(1), m.group(2)))
+    return out
+begin_re = re.compile(r"EpisodeEvent BEGIN episode (\d+)")
+step_re = re.compile(r"\] episode (\d+) step \d+ \w+: .* round trips ([1-9]\d*):")
+ended_re = re.compile(r"\] episode (\d+) ended in ")
+def last_episode(rig):
+    eps = [int(m.group(1)) for _, t in lines(f"{rig}-optimizer") if (m := begin_re.search(t))]
+    return max(eps, default=-1)
+def trial_state(rig, base):
+    """(episode, answered steps in it) when the optimizer is in an episode after base that has not ended."""
+    ep, answered, ended = None, 0, False
+    for _, t in lines(f"{rig}-optimizer"):
+        if (m := begin_re.search(t)) and int(m.group(1)) > base:
+            if int(m.group(1)) != ep: ep, answered, ended = int(m.group(1)), 0, False
+        elif ep is not None and (m := step_re.search(t)) and int(m.group(1)) == ep:
+            answered += 1
+        elif ep is not None and (m := ended_re.search(t)) and int(m.group(1)) == ep:
+            ended = True
+    return (ep, answered) if ep is not None and not ended else (None, 0)
+cmd = sys.argv[1]
+if cmd == "episode":
+    print(last_episode(sys.argv[2]))
+elif cmd == "in-trial":
+    bases, limit, pids = (int(sys.argv[2]), int(sys.argv[3])), float(sys.argv[4]), [int(p) for p in sys.argv[5:]]
+    t0 = time.time()
+    while True:
+        states = [trial_state(r, b) for r, b in zip(("rig1", "rig2"), bases)]
+        if all(ep is not None and n > 0 for ep, n in states):
+            print(" ".join(f"{r} in episode {ep} with {n} answered steps" for r, (ep, n) in zip(("rig1", "rig2"), states)))
+            sys.exit(0)
+        alive = [p for p in pids if os.path.exists(f"/proc/{p}")]
+        if not alive or time.time() - t0 > limit:
+            print(f"rigs not both in a trial with answered steps ({'campaigns ended' if not alive else f'{limit:.0f} s'}): "
+                  f"{dict(zip(('rig1', 'rig2'), states))}", file=sys.stderr)
+            sys.exit(1)
+        time.sleep(0.5)
+elif cmd == "serving":
+    starts = [ts for ts, t in lines("compute") if "] serving Predict as " in t]
+    print(len(starts), starts[-1] if starts else "-")
+elif cmd == "answered":
+    rig, since = sys.argv[2], sys.argv[3]
+    print(sum(1 for ts, t in lines(f"{rig}-optimizer") if ts > since and step_re.search(t)))
+EOF
+logq() { ROCKEX_COMPOSE_PROJECT=$project "$py" "$tmp/logq.py" "$@"; }
+check_trials() {  # check_trials NAME TRIALS RIG...
+  "$py" - "$tmp" "$@" <<'EOF'
 import csv, json, math, os, sys
-tmp, name, want = sys.argv[1], sys.argv[2], int(sys.argv[3])
+tmp, name, want, rigs = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4:]
 errors = []
-for rig in ("rig1", "rig2"):
+for rig in rigs:
     d = os.path.join(tmp, rig, name)
     s = json.load(open(os.path.join(d, "summary.json")))
     rows = list(csv.DictReader(open(os.path.join(d, "trials.csv"))))
@@ -248,28 +318,41 @@ if errors:
 EOF
 }
 
-status_json() {  # the compute server's ModelStatus, seen from rig1's recorder container
+# The compute server's ModelStatus, seen from rig1's recorder container.
+status_json() {
   "${compose[@]}" exec -T rig1-recorder rockex --log-level error echo ModelStatus --count 1 --timeout 5 2>/dev/null |
     grep -F '"server_id":"compute"' | head -n 1
 }
-served() { sed -n 's/.*"requests_served":\([0-9]*\).*/\1/p' <<<"$1"; }
+json_field() { sed -n "s/.*\"$1\":\([0-9]*\).*/\1/p" <<<"$2"; }
 
-# The campaigns run while the model server is killed: once both rigs'
-# optimizers have steps the server answered, SIGKILL it; `restart:` must
-# bring the container back and the rigs' next steps must get answers.
-a1=$(answered rig1) a2=$(answered rig2)
+# The campaigns run while the model server is killed: once both rigs are in
+# a trial of their campaign with steps the server answered, SIGKILL it.
+# `restart:` must bring the container back, a new server must be ready, and
+# each rig must then run control steps the new server answers. A rig whose
+# campaign had no such step after the restart (its trials all ended while
+# the server was down: a slow restart) runs one more trial, which must.
+# ROCKEX_COMPOSE_KILL_LATE=1 kills only after the campaigns ended, to run
+# that path.
+e1=$(logq episode rig1) e2=$(logq episode rig2)
 tc=$SECONDS
 campaign rig1 2 campaign 11 >"$tmp/rig1.campaign.log" 2>&1 & p1=$!
 campaign rig2 2 campaign 12 >"$tmp/rig2.campaign.log" 2>&1 & p2=$!
-deadline=$((SECONDS + 240))
-until [ "$(answered rig1)" -gt "$a1" ] && [ "$(answered rig2)" -gt "$a2" ]; do
-  [ $SECONDS -lt $deadline ] || fail "no answered control step on both rigs within 240 s of the campaigns' start"
-  kill -0 "$p1" 2>/dev/null || kill -0 "$p2" 2>/dev/null || fail "the campaigns ended before both rigs had answered steps"
-  sleep 3
-done
-ok "both rigs' control steps answered by the model server ($(answered rig1) and $(answered rig2) so far), $((SECONDS - tc)) s into the campaigns"
-before=$(status_json)
-[ -n "$before" ] || fail "no ModelStatus from compute before the kill"
+wait_campaigns() {
+  local rc1=0 rc2=0
+  wait "$p1" || rc1=$?
+  wait "$p2" || rc2=$?
+  for r in rig1 rig2; do tail -4 "$tmp/$r.campaign.log" | sed "s/^/$r: /"; done
+  [ "$rc1" -eq 0 ] || { cat "$tmp/rig1.campaign.log"; fail "rig1 campaign exited $rc1"; }
+  [ "$rc2" -eq 0 ] || { cat "$tmp/rig2.campaign.log"; fail "rig2 campaign exited $rc2"; }
+}
+if [ "${ROCKEX_COMPOSE_KILL_LATE:-0}" = 1 ]; then
+  wait_campaigns
+  ok "campaigns ended before the kill (ROCKEX_COMPOSE_KILL_LATE)"
+else
+  where=$(logq in-trial "$e1" "$e2" 240 "$p1" "$p2") || fail "both rigs not in a campaign trial with answered steps"
+  ok "$where, $((SECONDS - tc)) s into the campaigns"
+fi
+read -r starts0 _ < <(logq serving)
 read -r cid pid restarts < <("$py" - "$project" <<'EOF'
 import docker, sys
 c = docker.from_env(timeout=60)
@@ -282,6 +365,7 @@ EOF
 server_pid=$(pgrep -P "$pid" -f rockex-model_server | head -n 1 || true)
 [ -n "$server_pid" ] || server_pid=$pid
 t0=$SECONDS
+kill_ns=$(date +%s%N)
 kill -KILL "$server_pid"
 "$py" - "$cid" "$restarts" 60 <<'EOF' || fail "the compute container did not come back"
 import docker, sys, time
@@ -302,34 +386,44 @@ while time.time() - t0 < limit:
 print(f"FAIL: compute not running again {limit:.0f} s after the kill: {st['Status']}", file=sys.stderr)
 sys.exit(1)
 EOF
+# Ready: a ModelStatus of the new server (stamped after the kill) says so.
 deadline=$((SECONDS + 60)) after=""
-until [ -n "$after" ] && grep -q '"ready":true' <<<"$after"; do
-  [ $SECONDS -lt $deadline ] || fail "compute's model server not ready within 60 s of the kill"
+until [ -n "$after" ] && grep -q '"ready":true' <<<"$after" && [ "$(json_field stamp_ns "$after")" -gt "$kill_ns" ]; do
+  [ $SECONDS -lt $deadline ] || fail "compute's model server not ready within 60 s of the kill (last status: ${after:-none})"
   after=$(status_json || true)
 done
-ok "compute's model server ready again $((SECONDS - t0)) s after the kill (served before: $(served "$before"), now: $(served "$after"))"
-[ "$(served "$after")" -lt "$(served "$before")" ] || fail "requests_served did not start over: not a new server process"
-b1=$(answered rig1) b2=$(answered rig2)
-rc1=0 rc2=0
-wait "$p1" || rc1=$?
-wait "$p2" || rc2=$?
-for r in rig1 rig2; do tail -4 "$tmp/$r.campaign.log" | sed "s/^/$r: /"; done
-[ "$rc1" -eq 0 ] || { cat "$tmp/rig1.campaign.log"; fail "rig1 campaign exited $rc1"; }
-[ "$rc2" -eq 0 ] || { cat "$tmp/rig2.campaign.log"; fail "rig2 campaign exited $rc2"; }
+read -r starts since < <(logq serving)
+[ "$starts" -gt "$starts0" ] || fail "the model server did not start serving again (started $starts0 -> $starts times)"
+ok "compute's model server ready again $((SECONDS - t0)) s after the kill (serving since $since, requests_served $(json_field requests_served "$after"))"
+[ "${ROCKEX_COMPOSE_KILL_LATE:-0}" = 1 ] || wait_campaigns
 lap "two 2-trial campaigns at once, the model server killed and restarted during them" "$tc"
 fetch rig1 campaign
 fetch rig2 campaign
-check_trials campaign 2
+check_trials campaign 2 rig1 rig2
+# Each rig's control steps after the restart, answered by the new server.
+again=()
 for r in rig1 rig2; do
-  n0=$b1; [ "$r" = rig1 ] || n0=$b2
-  n=$(answered "$r")
-  [ "$n" -gt "$n0" ] || fail "$r: no control step answered after the restart ($n0 -> $n)"
-  ok "$r: $((n - n0)) control steps answered by the restarted model server"
+  n=$(logq answered "$r" "$since")
+  if [ "$n" -gt 0 ]; then ok "$r: $n control steps answered by the restarted model server during its campaign"
+  else again+=("$r"); echo "$r: its campaign had no step after the restart; one more trial"; fi
 done
-final=$(status_json)
-[ "$(served "$final")" -gt "$(served "$after")" ] ||
-  fail "the restarted server answered nothing (requests_served $(served "$after") -> $(served "$final"))"
-ok "the restarted model server answered both rigs: requests_served $(served "$after") -> $(served "$final")"
+if [ ${#again[@]} -gt 0 ]; then
+  t1=$SECONDS pids=()
+  for r in "${again[@]}"; do
+    campaign "$r" 1 after 13 >"$tmp/$r.after.log" 2>&1 & pids+=($!)
+  done
+  for i in "${!again[@]}"; do
+    wait "${pids[$i]}" || { cat "$tmp/${again[$i]}.after.log"; fail "${again[$i]}: the trial after the restart exited non-zero"; }
+    fetch "${again[$i]}" after
+  done
+  check_trials after 1 "${again[@]}"
+  for r in "${again[@]}"; do
+    n=$(logq answered "$r" "$since")
+    [ "$n" -gt 0 ] || fail "$r: no control step answered after the restart (its trial after the restart ran without the model server)"
+    ok "$r: $n control steps of its trial after the restart answered by the restarted model server"
+  done
+  lap "one trial after the restart on ${again[*]}" "$t1"
+fi
 
 # --- recordings on the volumes -------------------------------------------------------
 # Stop the recorders first so they close their last file.
