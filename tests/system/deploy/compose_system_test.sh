@@ -268,6 +268,9 @@ def trial_state(rig, base):
         elif ep is not None and (m := ended_re.search(t)) and int(m.group(1)) == ep:
             ended = True
     return (ep, answered) if ep is not None and not ended else (None, 0)
+def running(pid):  # not gone, and not a zombie its parent (the test's shell) has yet to wait for
+    try: return open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[0] != "Z"
+    except OSError: return False
 cmd = sys.argv[1]
 if cmd == "episode":
     print(last_episode(sys.argv[2]))
@@ -279,7 +282,7 @@ elif cmd == "in-trial":
         if all(ep is not None and n > 0 for ep, n in states):
             print(" ".join(f"{r} in episode {ep} with {n} answered steps" for r, (ep, n) in zip(("rig1", "rig2"), states)))
             sys.exit(0)
-        alive = [p for p in pids if os.path.exists(f"/proc/{p}")]
+        alive = [p for p in pids if running(p)]
         if not alive or time.time() - t0 > limit:
             print(f"rigs not both in a trial with answered steps ({'campaigns ended' if not alive else f'{limit:.0f} s'}): "
                   f"{dict(zip(('rig1', 'rig2'), states))}", file=sys.stderr)
@@ -352,7 +355,7 @@ else
   where=$(logq in-trial "$e1" "$e2" 240 "$p1" "$p2") || fail "both rigs not in a campaign trial with answered steps"
   ok "$where, $((SECONDS - tc)) s into the campaigns"
 fi
-read -r starts0 _ < <(logq serving)
+read -r starts0 _ < <(logq serving) || fail "no model server log from compute"
 read -r cid pid restarts < <("$py" - "$project" <<'EOF'
 import docker, sys
 c = docker.from_env(timeout=60)
@@ -388,9 +391,11 @@ sys.exit(1)
 EOF
 # Ready: a ModelStatus of the new server (stamped after the kill) says so.
 deadline=$((SECONDS + 60)) after=""
-until [ -n "$after" ] && grep -q '"ready":true' <<<"$after" && [ "$(json_field stamp_ns "$after")" -gt "$kill_ns" ]; do
+stamp=0
+until grep -q '"ready":true' <<<"$after" && [ "$stamp" -gt "$kill_ns" ]; do
   [ $SECONDS -lt $deadline ] || fail "compute's model server not ready within 60 s of the kill (last status: ${after:-none})"
   after=$(status_json || true)
+  stamp=$(json_field stamp_ns "$after") stamp=${stamp:-0}
 done
 read -r starts since < <(logq serving)
 [ "$starts" -gt "$starts0" ] || fail "the model server did not start serving again (started $starts0 -> $starts times)"
