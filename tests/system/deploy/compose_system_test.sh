@@ -335,8 +335,9 @@ json_field() { sed -n "s/.*\"$1\":\([0-9]*\).*/\1/p" <<<"$2"; }
 # campaign had no such step after the restart (its trials all ended while
 # the server was down: a slow restart) runs one more trial, which must.
 # ROCKEX_COMPOSE_KILL_LATE=1 kills only after the campaigns ended, to run
-# that path.
-e1=$(logq episode rig1) e2=$(logq episode rig2)
+# that path. (Whether the steps were answered at all before the kill: the
+# in-trial wait, and every trial's lambda estimate.)
+e1=$(logq episode rig1) && e2=$(logq episode rig2) || fail "the optimizers' logs are not readable"
 tc=$SECONDS
 campaign rig1 2 campaign 11 >"$tmp/rig1.campaign.log" 2>&1 & p1=$!
 campaign rig2 2 campaign 12 >"$tmp/rig2.campaign.log" 2>&1 & p2=$!
@@ -352,8 +353,10 @@ if [ "${ROCKEX_COMPOSE_KILL_LATE:-0}" = 1 ]; then
   wait_campaigns
   ok "campaigns ended before the kill (ROCKEX_COMPOSE_KILL_LATE)"
 else
-  where=$(logq in-trial "$e1" "$e2" 240 "$p1" "$p2") || fail "both rigs not in a campaign trial with answered steps"
-  ok "$where, $((SECONDS - tc)) s into the campaigns"
+  # The moment only: were the rigs never both in a trial at once, the kill
+  # comes after the campaigns and each rig runs one more trial (below).
+  if where=$(logq in-trial "$e1" "$e2" 240 "$p1" "$p2"); then ok "$where, $((SECONDS - tc)) s into the campaigns"
+  else echo "note: the rigs were not both in a trial with answered steps; the kill comes now"; fi
 fi
 read -r starts0 _ < <(logq serving) || fail "no model server log from compute"
 read -r cid pid restarts < <("$py" - "$project" <<'EOF'
