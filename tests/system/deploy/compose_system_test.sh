@@ -356,7 +356,12 @@ else
   # The moment only: were the rigs never both in a trial at once, the kill
   # comes after the campaigns and each rig runs one more trial (below).
   if where=$(logq in-trial "$e1" "$e2" 240 "$p1" "$p2"); then ok "$where, $((SECONDS - tc)) s into the campaigns"
-  else echo "note: the rigs were not both in a trial with answered steps; the kill comes now"; fi
+  else
+    for r in rig1 rig2; do
+      [ "$(logq answered "$r" "")" -gt 0 ] || fail "$r: no control step the model server answered before the kill"
+    done
+    echo "note: the rigs were not both in a trial with answered steps at once; the kill comes now"
+  fi
 fi
 read -r starts0 _ < <(logq serving) || fail "no model server log from compute"
 read -r cid pid restarts < <("$py" - "$project" <<'EOF'
