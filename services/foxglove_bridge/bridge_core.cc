@@ -8,6 +8,10 @@ BridgeCore::BridgeCore(ServerInfo info, BridgeLimits limits) : info_(std::move(i
   if (limits_.max_queued_messages == 0 || limits_.max_queued_control == 0) {
     throw std::invalid_argument("bridge: queue limits must be at least 1");
   }
+  if (limits_.stall_timeout <= std::chrono::nanoseconds::zero()) {
+    throw std::invalid_argument("bridge: the stall timeout must be positive");
+  }
+  if (!limits_.clock) throw std::invalid_argument("bridge: no clock");
 }
 
 void BridgeCore::CallAll(std::vector<Wake>& wakes) {
@@ -38,6 +42,7 @@ BridgeCore::Wake BridgeCore::PushLocked(Client& c, Frame frame, bool droppable, 
   c.stats.queue_high_water = std::max(c.stats.queue_high_water, c.queue.size());
   if (c.idle) {
     c.idle = false;
+    c.writer_since = limits_.clock();
     return c.wake;
   }
   return {};
@@ -111,13 +116,12 @@ std::optional<ClientStats> BridgeCore::Disconnect(ClientId client) {
   std::lock_guard lock(mutex_);
   const auto it = clients_.find(client);
   if (it == clients_.end()) return std::nullopt;
-  ClientStats s = it->second.stats;
-  s.queue_depth = it->second.queue.size();
-  s.subscriptions = it->second.subscription_to_channel.size();
+  const ClientStats s = StatsLocked(it->second);
   gone_.clients += 1;
   gone_.dropped += s.dropped;
   gone_.dropped_status += s.dropped_status;
   gone_.malformed += s.malformed;
+  gone_.stalled += s.stalled ? 1 : 0;
   clients_.erase(it);
   return s;
 }
@@ -130,6 +134,7 @@ BridgeTotals BridgeCore::Totals() const {
     t.dropped += c.stats.dropped;
     t.dropped_status += c.stats.dropped_status;
     t.malformed += c.stats.malformed;
+    t.stalled += c.stats.stalled ? 1 : 0;
   }
   return t;
 }
@@ -200,6 +205,21 @@ void BridgeCore::OnBinary(ClientId client, std::span<const uint8_t> data) {
   if (w) w();
 }
 
+void BridgeCore::OnOversized(ClientId client, uint64_t size_bytes, uint64_t max_bytes) {
+  Wake w;
+  {
+    std::lock_guard lock(mutex_);
+    const auto cit = clients_.find(client);
+    if (cit == clients_.end()) return;
+    ++cit->second.stats.malformed;
+    ++cit->second.stats.oversized;
+    w = StatusLocked(cit->second, StatusLevel::kError,
+                     "message of " + std::to_string(size_bytes) + " bytes exceeds this server's limit of " +
+                         std::to_string(max_bytes) + " bytes: ignored");
+  }
+  if (w) w();
+}
+
 void BridgeCore::Publish(uint32_t channel_id, uint64_t log_time_ns, std::span<const uint8_t> payload) {
   std::vector<Wake> wakes;
   {
@@ -237,6 +257,7 @@ std::optional<Frame> BridgeCore::Pop(ClientId client) {
   const auto cit = clients_.find(client);
   if (cit == clients_.end()) return std::nullopt;
   Client& c = cit->second;
+  c.writer_since = limits_.clock();
   if (c.queue.empty()) {
     c.idle = true;
     return std::nullopt;
@@ -248,15 +269,29 @@ std::optional<Frame> BridgeCore::Pop(ClientId client) {
   return std::move(q.frame);
 }
 
+std::optional<ClientStats> BridgeCore::CheckStalled(ClientId client) {
+  std::lock_guard lock(mutex_);
+  const auto cit = clients_.find(client);
+  if (cit == clients_.end()) return std::nullopt;
+  Client& c = cit->second;
+  if (c.stats.stalled || c.idle || limits_.clock() - c.writer_since < limits_.stall_timeout) return std::nullopt;
+  c.stats.stalled = true;
+  return StatsLocked(c);
+}
+
+ClientStats BridgeCore::StatsLocked(const Client& c) const {
+  ClientStats s = c.stats;
+  s.queue_depth = c.queue.size();
+  s.subscriptions = c.subscription_to_channel.size();
+  s.writer_waiting = c.idle ? std::chrono::nanoseconds::zero()
+                            : std::chrono::duration_cast<std::chrono::nanoseconds>(limits_.clock() - c.writer_since);
+  return s;
+}
+
 std::vector<ClientStats> BridgeCore::Stats() const {
   std::lock_guard lock(mutex_);
   std::vector<ClientStats> out;
-  for (const auto& [cid, c] : clients_) {
-    ClientStats s = c.stats;
-    s.queue_depth = c.queue.size();
-    s.subscriptions = c.subscription_to_channel.size();
-    out.push_back(s);
-  }
+  for (const auto& [cid, c] : clients_) out.push_back(StatsLocked(c));
   return out;
 }
 

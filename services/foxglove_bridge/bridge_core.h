@@ -9,6 +9,8 @@
 //                    unsupported queues a status (level error or warning)
 //                    back, the connection stays up
 //   OnBinary      -> status error (no clientPublish, no services declared)
+//   OnOversized   -> status error (a message over the server's size limit,
+//                    read and discarded by the server); the client stays
 //   Publish       -> one message-data frame per subscribed client
 //   AddChannel / RemoveChannel -> advertise / unadvertise to every client
 //                    (unadvertise ends the channel's subscriptions)
@@ -23,8 +25,17 @@
 // (serverInfo, advertise, status) are never dropped, except statuses
 // beyond `max_queued_control` pending control frames (a client that sends
 // garbage without reading), which are counted as dropped statuses.
+//
+// A stuck client is found by its writer: from the moment a frame is queued
+// for an idle client, the writer owes a Pop; each Pop (the previous frame
+// written, or the queue found empty) settles that debt. A client whose
+// writer has owed a Pop for stall_timeout or longer (one write that has not
+// completed: the peer stopped reading and TCP is full) is reported once by
+// CheckStalled, for the server to close; a slow client that still reads
+// now and then only loses its oldest messages. Times come from `clock`.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <functional>
@@ -48,6 +59,8 @@ struct Frame {
 struct BridgeLimits {
   std::size_t max_queued_messages = 1024;  // per client, >= 1
   std::size_t max_queued_control = 256;    // per client, >= 1
+  std::chrono::nanoseconds stall_timeout = std::chrono::seconds(5);  // > 0
+  std::function<std::chrono::steady_clock::time_point()> clock = [] { return std::chrono::steady_clock::now(); };
 };
 
 struct ClientStats {
@@ -58,6 +71,9 @@ struct ClientStats {
   uint64_t dropped = 0;          // droppable frames dropped (oldest first)
   uint64_t dropped_status = 0;   // statuses not queued (control queue full)
   uint64_t malformed = 0;        // client messages answered with an error status
+  uint64_t oversized = 0;        // of those, messages over the size limit
+  bool stalled = false;          // reported by CheckStalled (to be closed)
+  std::chrono::nanoseconds writer_waiting{0};  // how long the writer has owed a Pop (0: idle)
   std::size_t queue_depth = 0;
   std::size_t queue_high_water = 0;
   std::size_t subscriptions = 0;
@@ -69,6 +85,7 @@ struct BridgeTotals {
   uint64_t dropped = 0;
   uint64_t dropped_status = 0;
   uint64_t malformed = 0;
+  uint64_t stalled = 0;  // clients reported by CheckStalled
 };
 
 class BridgeCore {
@@ -76,7 +93,7 @@ class BridgeCore {
   using ClientId = uint64_t;
   using Wake = std::function<void()>;
 
-  // Throws std::invalid_argument for a zero limit.
+  // Throws std::invalid_argument for a zero limit or a missing clock.
   BridgeCore(ServerInfo info, BridgeLimits limits);
 
   // Returns the channel id (channel.id is ignored; ids count from 1).
@@ -90,6 +107,8 @@ class BridgeCore {
 
   void OnText(ClientId client, std::string_view text);
   void OnBinary(ClientId client, std::span<const uint8_t> data);
+  // A message of `size_bytes` the server would not keep (limit `max_bytes`).
+  void OnOversized(ClientId client, uint64_t size_bytes, uint64_t max_bytes);
 
   void Publish(uint32_t channel_id, uint64_t log_time_ns, std::span<const uint8_t> payload);
   // A time frame to every client (only when the server info declares time).
@@ -99,6 +118,11 @@ class BridgeCore {
   bool HasSubscribers(uint32_t channel_id) const;
 
   std::optional<Frame> Pop(ClientId client);
+
+  // The client's counters when its writer has owed a Pop for stall_timeout
+  // or longer and it was not reported before (then stalled = true and the
+  // totals count it); nullopt otherwise (unknown client included).
+  std::optional<ClientStats> CheckStalled(ClientId client);
 
   std::vector<ClientStats> Stats() const;
   BridgeTotals Totals() const;
@@ -115,6 +139,7 @@ class BridgeCore {
     std::deque<Queued> queue;
     std::size_t droppable_count = 0;
     bool idle = true;  // the writer found the queue empty; wake on the next push
+    std::chrono::steady_clock::time_point writer_since{};  // when not idle: since the writer owes a Pop
     std::map<uint32_t, uint32_t> subscription_to_channel;
     std::map<uint32_t, uint32_t> channel_to_subscription;
     ClientStats stats;
@@ -124,6 +149,7 @@ class BridgeCore {
   Wake PushLocked(Client& c, Frame frame, bool droppable, bool is_status = false);
   Wake StatusLocked(Client& c, StatusLevel level, const std::string& message);
   static void CallAll(std::vector<Wake>& wakes);
+  ClientStats StatsLocked(const Client& c) const;
 
   mutable std::mutex mutex_;
   ServerInfo info_;

@@ -6,7 +6,7 @@
 //
 // stdout (for scripts and tests): "listening <address>:<port>" once bound,
 // "ready foxglove_bridge" once the readers exist, and at exit
-// "summary samples=<n> clients=<n> malformed=<n> dropped=<n>".
+// "summary samples=<n> clients=<n> malformed=<n> dropped=<n> stalled=<n>".
 #include <dds/dds.h>
 
 #include <chrono>
@@ -45,6 +45,7 @@ struct Options {
   int history_depth = 64;
   double scene_rate_hz = 20.0;
   double stats_interval_s = 10.0;
+  double stall_timeout_s = 5.0;
 };
 
 int Run(const Options& o, const util::CommonOptions& common) {
@@ -58,7 +59,10 @@ int Run(const Options& o, const util::CommonOptions& common) {
   for (const auto& r : o.rigs) rig_list += (rig_list.empty() ? "" : ",") + r;
   info.metadata = {{"rigs", rig_list}, {"domain", std::to_string(common.domain)}};
   info.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
-  BridgeCore core(info, BridgeLimits{o.queue_depth, 256});
+  BridgeLimits limits;
+  limits.max_queued_messages = o.queue_depth;
+  limits.stall_timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::duration<double>(o.stall_timeout_s));
+  BridgeCore core(info, limits);
 
   const auto entries = rig_schema::RigTopicEntries();
   RigFeedOptions feed_options;
@@ -101,8 +105,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
   }
   WsServer& server = *server_owner;
   std::thread net([&] { server.Run(); });
-  spdlog::info("serving rigs {} on ws://{}:{} ({} channels, queue {} per client)", rig_list, o.server.address,
-               server.port(), core.channels().size(), o.queue_depth);
+  spdlog::info("serving rigs {} on ws://{}:{} ({} channels, queue {} per client, stuck clients closed after {} s)",
+               rig_list, o.server.address, server.port(), core.channels().size(), o.queue_depth, o.stall_timeout_s);
   std::printf("listening %s:%u\n", o.server.address.c_str(), static_cast<unsigned>(server.port()));
   util::AnnounceReady("foxglove_bridge");
 
@@ -146,11 +150,12 @@ int Run(const Options& o, const util::CommonOptions& common) {
   uint64_t samples = 0;
   for (const auto& f : feeds) samples += f->stats().samples;
   const BridgeTotals totals = core.Totals();
-  spdlog::info("stopped: {} samples, {} clients served, dropped {} messages and {} statuses, {} malformed", samples,
-               totals.clients, totals.dropped, totals.dropped_status, totals.malformed);
-  std::printf("summary samples=%llu clients=%llu malformed=%llu dropped=%llu\n",
+  spdlog::info("stopped: {} samples, {} clients served, dropped {} messages and {} statuses, {} malformed, {} stalled",
+               samples, totals.clients, totals.dropped, totals.dropped_status, totals.malformed, totals.stalled);
+  std::printf("summary samples=%llu clients=%llu malformed=%llu dropped=%llu stalled=%llu\n",
               static_cast<unsigned long long>(samples), static_cast<unsigned long long>(totals.clients),
-              static_cast<unsigned long long>(totals.malformed), static_cast<unsigned long long>(totals.dropped));
+              static_cast<unsigned long long>(totals.malformed), static_cast<unsigned long long>(totals.dropped),
+              static_cast<unsigned long long>(totals.stalled));
   std::fflush(stdout);
   return 0;
 }
@@ -176,6 +181,14 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--max-clients", o.server.max_clients, "clients at once")
       ->check(CLI::Range(std::size_t{1}, std::size_t{10000}))
+      ->capture_default_str();
+  app.add_option("--max-message-bytes", o.server.max_message_bytes,
+                 "largest client message kept; a larger one is discarded and answered with an error status")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30))
+      ->capture_default_str();
+  app.add_option("--stall-timeout-s", o.stall_timeout_s,
+                 "close a client none of whose frames could be written for this long (it stopped reading)")
+      ->check(util::Positive())
       ->capture_default_str();
   app.add_option("--history-depth", o.history_depth, "DDS reader history per topic (keep-last)")
       ->check(CLI::Range(1, 1 << 16))

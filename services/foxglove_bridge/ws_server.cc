@@ -84,7 +84,9 @@ class Session : public std::enable_shared_from_this<Session> {
       res.set(http::field::sec_websocket_protocol, kSubprotocol);
       res.set(http::field::server, "rockex-foxglove_bridge");
     }));
-    ws_.read_message_max(options_.max_message_bytes);
+    // No limit in Beast (which would fail the connection); OnRead enforces
+    // max_message_bytes itself and answers with a status.
+    ws_.read_message_max(0);
     ws_.async_accept(request_, [self = shared_from_this()](beast::error_code e) { self->OnAccept(e); });
   }
 
@@ -116,10 +118,16 @@ class Session : public std::enable_shared_from_this<Session> {
     spdlog::info("client {} connected ({})", *client_, peer_);
     buffer_.consume(buffer_.size());
     DoRead();
+    ArmStallCheck();
   }
 
+  // One message in pieces of at most kReadChunk bytes, so that a message
+  // over the limit never sits in memory whole.
+  static constexpr std::size_t kReadChunk = 64 * 1024;
+
   void DoRead() {
-    ws_.async_read(buffer_, [self = shared_from_this()](beast::error_code ec, std::size_t n) { self->OnRead(ec, n); });
+    ws_.async_read_some(buffer_.prepare(kReadChunk),
+                        [self = shared_from_this()](beast::error_code ec, std::size_t n) { self->OnRead(ec, n); });
   }
 
   void OnRead(beast::error_code ec, std::size_t n) {
@@ -127,16 +135,54 @@ class Session : public std::enable_shared_from_this<Session> {
       if (ec != websocket::error::closed) spdlog::info("client {} ({}): {}", *client_, peer_, ec.message());
       else spdlog::info("client {} ({}) closed", *client_, peer_);
       closed_ = true;
+      stall_timer_.cancel();
       return;  // the last handler holding `self` ends: the session goes, the core forgets it
     }
-    const auto data = buffer_.cdata();
-    if (ws_.got_text()) {
-      core_.OnText(*client_, std::string_view(static_cast<const char*>(data.data()), n));
+    message_bytes_ += n;
+    if (oversized_) {
+      buffer_.clear();
     } else {
-      core_.OnBinary(*client_, std::span<const uint8_t>(static_cast<const uint8_t*>(data.data()), n));
+      buffer_.commit(n);
+      if (buffer_.size() > options_.max_message_bytes) {
+        oversized_ = true;
+        buffer_.clear();
+      }
     }
-    buffer_.consume(n);
+    if (!ws_.is_message_done()) return DoRead();
+    if (oversized_) {
+      spdlog::info("client {} ({}): message of {} bytes over the limit of {} bytes, ignored", *client_, peer_,
+                   message_bytes_, options_.max_message_bytes);
+      core_.OnOversized(*client_, message_bytes_, options_.max_message_bytes);
+    } else {
+      const auto data = buffer_.cdata();
+      if (ws_.got_text()) {
+        core_.OnText(*client_, std::string_view(static_cast<const char*>(data.data()), data.size()));
+      } else {
+        core_.OnBinary(*client_, std::span<const uint8_t>(static_cast<const uint8_t*>(data.data()), data.size()));
+      }
+    }
+    buffer_.clear();
+    message_bytes_ = 0;
+    oversized_ = false;
     DoRead();
+  }
+
+  // Polls the core for a stuck writer; holds the session only weakly.
+  void ArmStallCheck() {
+    stall_timer_.expires_after(options_.stall_check_interval);
+    stall_timer_.async_wait([weak = weak_from_this()](beast::error_code ec) {
+      auto self = weak.lock();
+      if (ec || !self || self->closed_) return;
+      if (const auto s = self->core_.CheckStalled(*self->client_)) {
+        spdlog::warn("client {} ({}) stalled: no frame written for {:.1f} s (queue {}, {} messages dropped); closing",
+                     s->id, s->peer, std::chrono::duration<double>(s->writer_waiting).count(), s->queue_depth,
+                     s->dropped);
+        self->closed_ = true;
+        beast::get_lowest_layer(self->ws_).close();  // the pending write and read end with operation_aborted
+        return;
+      }
+      self->ArmStallCheck();
+    });
   }
 
   void MaybeWrite() {
@@ -165,6 +211,9 @@ class Session : public std::enable_shared_from_this<Session> {
   std::string peer_;
   std::optional<BridgeCore::ClientId> client_;
   std::optional<Frame> current_;
+  net::steady_timer stall_timer_{ws_.get_executor()};
+  std::size_t message_bytes_ = 0;  // of the message being read
+  bool oversized_ = false;         // the message being read is over the limit: discarding it
   bool writing_ = false;
   bool closed_ = false;
 };
@@ -200,6 +249,10 @@ struct WsServer::Impl {
 };
 
 WsServer::WsServer(BridgeCore& core, WsServerOptions options) : impl_(std::make_unique<Impl>(core, std::move(options))) {
+  if (impl_->options.max_message_bytes == 0) throw std::invalid_argument("max_message_bytes must be at least 1");
+  if (impl_->options.stall_check_interval <= std::chrono::milliseconds::zero()) {
+    throw std::invalid_argument("stall_check_interval must be positive");
+  }
   beast::error_code ec;
   const auto address = net::ip::make_address(impl_->options.address, ec);
   if (ec) throw std::invalid_argument("bad --address '" + impl_->options.address + "': " + ec.message());

@@ -6,11 +6,17 @@
 // bounded queue in the core (where the oldest messages are dropped).
 //
 // A handshake that does not offer foxglove.websocket.v1, or beyond
-// max_clients, gets an HTTP error response and is closed; a client frame
-// larger than max_message_bytes closes that connection. No network input
-// throws out of Run.
+// max_clients, gets an HTTP error response and is closed. A client message
+// larger than max_message_bytes is read on to its end and discarded (memory
+// stays bounded by the limit), and the client gets an error status
+// (BridgeCore::OnOversized); the connection stays up. A client whose writer
+// is stuck (BridgeCore::CheckStalled, polled every stall_check_interval)
+// is logged and its TCP connection closed at once: a peer that does not
+// read would never read a close frame either. No network input throws out
+// of Run.
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -23,7 +29,8 @@ struct WsServerOptions {
   std::string address = "127.0.0.1";
   uint16_t port = 8765;           // 0: an ephemeral port (see port())
   std::size_t max_clients = 100;
-  std::size_t max_message_bytes = 1 << 20;
+  std::size_t max_message_bytes = 1 << 20;  // >= 1
+  std::chrono::milliseconds stall_check_interval{250};
 };
 
 class WsServer {

@@ -6,11 +6,18 @@
 //
 // usage: node foxglove_client.mjs --url ws://127.0.0.1:PORT --rig RIG
 //          [--duration-s 10] [--clients 1] [--stall 0] [--stall-after-s 1]
+//          [--oversize-bytes 0] [--dump FILE]
 //   --duration-s  how long to listen; 0: until SIGINT or SIGTERM
 //   --clients N   decoding clients (the first checks everything, the others count)
 //   --stall N     clients that subscribe to everything and, once they got 50
 //                 messages and --stall-after-s passed, stop reading (their
 //                 socket paused: TCP backpressure on the bridge)
+//   --oversize-bytes N  the first client also sends one text message of N
+//                 bytes (over the bridge's --max-message-bytes) and expects an
+//                 error status naming its size, the connection staying up
+//   --dump FILE   the first client writes the last 400 decoded scene and tf
+//                 messages it got, as {"topic", "fields"} JSON lines (what
+//                 docs/foxglove_render.py draws)
 // The first decoding client also sends malformed text and binary frames and
 // expects an error status for each, and checks that every
 // FrameTransform of the bucket equals the BucketState of the same rig time.
@@ -20,11 +27,12 @@ import { parseIDL } from "@foxglove/omgidl-parser";
 import { MessageReader } from "@foxglove/omgidl-serialization";
 import Ajv from "ajv";
 import WebSocket from "ws";
+import { writeFileSync } from "node:fs";
 
 const { FoxgloveClient } = pkg;
 
 function args() {
-  const a = { url: "", rig: "rig1", durationS: 10, clients: 1, stall: 0, stallAfterS: 1 };
+  const a = { url: "", rig: "rig1", durationS: 10, clients: 1, stall: 0, stallAfterS: 1, oversizeBytes: 0, dump: "" };
   const v = process.argv.slice(2);
   for (let i = 0; i < v.length; i += 2) {
     const k = v[i], x = v[i + 1];
@@ -34,6 +42,8 @@ function args() {
     else if (k === "--clients") a.clients = Number(x);
     else if (k === "--stall") a.stall = Number(x);
     else if (k === "--stall-after-s") a.stallAfterS = Number(x);
+    else if (k === "--oversize-bytes") a.oversizeBytes = Number(x);
+    else if (k === "--dump") a.dump = x;
     else throw new Error(`unknown argument ${k}`);
   }
   if (!a.url) throw new Error("--url is required");
@@ -81,7 +91,7 @@ function startClient(index, opts, role) {
     role, index, serverInfo: null, channels: 0, messages: 0, perTopic: {}, statuses: [],
     decodeErrors: 0, schemaErrors: 0, closed: false, stalled: false, receivedBeforeStall: 0,
     bucketStates: new Map(), bucketTransforms: [], firstBucketStamp: null, logTimeMismatches: 0,
-    bucketArrivals: [], timeFrames: 0, lastTime: null, sceneEntities: new Set(), stallAt: null,
+    bucketArrivals: [], timeFrames: 0, lastTime: null, sceneEntities: new Set(), stallAt: null, dumped: [],
     t0: performance.now(),
   };
   const subs = new Map();  // subscription id -> {topic, decode}
@@ -94,6 +104,7 @@ function startClient(index, opts, role) {
       ws.send("this is { not json");
       ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: -1, channelId: "x" }] }));
       ws.send(new Uint8Array([0xff, 1, 2, 3]));
+      if (opts.oversizeBytes > 0) ws.send("x".repeat(opts.oversizeBytes));
     }
   });
   client.on("status", (s) => st.statuses.push(s));
@@ -168,6 +179,10 @@ function startClient(index, opts, role) {
     } else if (topicTail === "/scene") {
       for (const e of msg.entities) st.sceneEntities.add(e.id);
     }
+    if (opts.dump && (topicTail === "/scene" || topicTail === "/tf")) {
+      st.dumped.push(JSON.stringify({ topic: sub.topic, log_time_ns: timestamp.toString(), fields: msg }));
+      if (st.dumped.length > 800) st.dumped.splice(0, 400);
+    }
   });
   return { ws, client, st };
 }
@@ -187,7 +202,11 @@ async function main() {
   const first = all[0].st;
   if (!first.serverInfo) fail("no serverInfo");
   const errStatuses = first.statuses.filter((s) => s.level === 2).length;
-  if (errStatuses < 3) fail(`expected an error status for each of 3 malformed messages, got ${errStatuses}`);
+  const hostile = opts.oversizeBytes > 0 ? 4 : 3;
+  if (errStatuses < hostile) fail(`expected an error status for each of ${hostile} malformed messages, got ${errStatuses}`);
+  const oversizeStatuses = first.statuses.filter((s) => s.level === 2 && s.message.includes(`${opts.oversizeBytes} bytes exceeds`)).length;
+  if (opts.oversizeBytes > 0 && oversizeStatuses !== 1) fail(`expected one status on the oversized message, got ${oversizeStatuses}`);
+  if (opts.dump) writeFileSync(opts.dump, first.dumped.slice(-400).join("\n") + "\n");
   if (first.closed) fail("the bridge closed the connection of the client that sent malformed messages");
   // Bucket transforms against the BucketState of the same rig time.
   let matched = 0, checked = 0, unreceived = 0;
@@ -230,6 +249,7 @@ async function main() {
     scene_entities: [...first.sceneEntities].sort(),
     time_frames: first.timeFrames,
     error_statuses: errStatuses,
+    oversize_statuses: oversizeStatuses,
     clients: all.map((c) => ({
       role: c.st.role, index: c.st.index, channels: c.st.channels, messages: c.st.messages,
       received_before_stall: c.st.receivedBeforeStall, received_after_stall: c.st.messages - c.st.receivedBeforeStall,

@@ -129,10 +129,14 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   std::vector<double> no_bridge, alone, with_clients;
   for (uint32_t k = 0; k < 3; ++k) step(k, no_bridge);
 
-  // A small queue, so that the stalled clients' drops show within the test.
+  // A small queue, so that the stalled clients' drops show within the test;
+  // a small message limit for the oversized message; stuck clients closed
+  // after kStallTimeoutS without a frame written.
+  constexpr double kStallTimeoutS = 2.0;
   const std::string bridge_log = work + "/foxglove_bridge.log";
   Process bridge({BinPath("rockex-foxglove_bridge"), "--domain", std::to_string(TestDomain()), "--rig", rig, "--port",
-                  "0", "--queue-depth", "64", "--stats-interval-s", "1"},
+                  "0", "--queue-depth", "64", "--stats-interval-s", "1", "--max-message-bytes", "65536",
+                  "--stall-timeout-s", std::to_string(kStallTimeoutS)},
                  {}, bridge_log);
   const auto listening = bridge.WaitFor("listening", 20s);
   ASSERT_TRUE(listening) << "bridge did not start; see " << bridge_log;
@@ -151,19 +155,32 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
 
   // ...and with 20 decoding clients and 2 that stop reading after 1 s.
   Process clients({node, js_dir + "/foxglove_client.mjs", "--url", "ws://127.0.0.1:" + port, "--rig", rig,
-                   "--duration-s", "0", "--clients", "20", "--stall", "2", "--stall-after-s", "1"},
+                   "--duration-s", "0", "--clients", "20", "--stall", "2", "--stall-after-s", "1",
+                   "--oversize-bytes", "100000", "--dump", work + "/scene_dump.jsonl"},
                   {}, work + "/foxglove_client.log");
   std::this_thread::sleep_for(3s);  // connected, subscribed, the stalled ones stalled
   const auto cpu2 = cpu();
   const double node_cpu0 = ProcessCpuSeconds(clients.pid());
   // At least 6 steps; then on (back and forth) until the stalled clients'
-  // queues overflow, which the bridge logs within its 1 s stats interval.
-  auto drops_logged = [&] {
+  // queues overflow, which the bridge logs within its 1 s stats interval,
+  // and both stalled clients have been closed for it.
+  auto log_text = [&] {
     std::ifstream in(bridge_log);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return std::regex_search(text, std::regex("dropped [1-9]"));
+    return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   };
-  for (uint32_t k = 6; k < 12 || (k < 80 && !drops_logged()); ++k) step(k, with_clients);
+  const std::regex stalled_line("stalled: no frame written for ([0-9.]+) s");
+  auto stalled_waits = [&] {
+    std::vector<double> waits;
+    const std::string text = log_text();
+    for (std::sregex_iterator it(text.begin(), text.end(), stalled_line), end; it != end; ++it) {
+      waits.push_back(std::stod((*it)[1].str()));
+    }
+    return waits;
+  };
+  auto drops_logged = [&] { return std::regex_search(log_text(), std::regex("dropped [1-9]")); };
+  for (uint32_t k = 6; k < 12 || (k < 80 && (!drops_logged() || stalled_waits().size() < 2)); ++k) {
+    step(k, with_clients);
+  }
   const auto cpu3 = cpu();
   const double node_cpu1 = ProcessCpuSeconds(clients.pid());
   std::this_thread::sleep_for(1s);
@@ -189,7 +206,8 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
         << "no scene entity " << e << ": " << summary["scene_entities"].dump();
   }
   EXPECT_GT(summary["matched_bucket_transforms"].get<int>(), 0);
-  EXPECT_GE(summary["error_statuses"].get<int>(), 3);
+  EXPECT_GE(summary["error_statuses"].get<int>(), 4);
+  EXPECT_EQ(summary["oversize_statuses"].get<int>(), 1);  // and the client stayed (closed false below)
   EXPECT_GT(summary["time_frames"].get<int>(), 0);
   // Every decoding client got the stream; the stalled ones did not hold them up.
   int decoding = 0;
@@ -213,15 +231,23 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   bridge.Signal(SIGINT);
   const auto bridge_out = bridge.ReadAll(20s);
   EXPECT_EQ(bridge.Wait(10s), std::optional<int>(0));
-  uint64_t dropped = 0;
+  uint64_t dropped = 0, stalled = 0;
   for (const auto& l : bridge_out) {
-    const auto at = l.find("dropped=");
-    if (l.rfind("summary", 0) == 0 && at != std::string::npos) dropped = std::stoull(l.substr(at + 8));
+    if (l.rfind("summary", 0) != 0) continue;
+    if (const auto at = l.find("dropped="); at != std::string::npos) dropped = std::stoull(l.substr(at + 8));
+    if (const auto at = l.find("stalled="); at != std::string::npos) stalled = std::stoull(l.substr(at + 8));
   }
-  std::ifstream log_in(bridge_log);
-  const std::string log_text((std::istreambuf_iterator<char>(log_in)), std::istreambuf_iterator<char>());
+  // Both stuck clients closed once no frame could be written to them for the
+  // timeout (the check runs every 0.25 s), the readers never.
+  EXPECT_EQ(stalled, 2u);
+  const auto waits = stalled_waits();
+  EXPECT_EQ(waits.size(), 2u) << "see " << bridge_log;
+  for (double w : waits) {
+    EXPECT_GE(w, kStallTimeoutS);
+    EXPECT_LT(w, kStallTimeoutS + 1.0);
+  }
   EXPECT_GT(dropped, 0u) << "the stalled clients' queues never overflowed";
-  EXPECT_TRUE(std::regex_search(log_text, std::regex("dropped [1-9]|[1-9][0-9]* messages dropped")))
+  EXPECT_TRUE(std::regex_search(log_text(), std::regex("dropped [1-9]|[1-9][0-9]* messages dropped")))
       << "no drop warning in " << bridge_log;
   // Where the time goes (CPU seconds per step): the bridge, rig_sim, and the
   // one node process that runs all 22 clients on the same 2 cores.

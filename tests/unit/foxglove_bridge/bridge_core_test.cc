@@ -187,6 +187,90 @@ TEST(BridgeCore, TimeFramesOnlyWhenDeclaredAndAfterDisconnectNothingIsQueued) {
 TEST(BridgeCore, ZeroLimitsAreRefused) {
   EXPECT_THROW(BridgeCore({"b", false, {}, "1"}, {0, 8}), std::invalid_argument);
   EXPECT_THROW(BridgeCore({"b", false, {}, "1"}, {8, 0}), std::invalid_argument);
+  EXPECT_THROW(BridgeCore({"b", false, {}, "1"}, {8, 8, std::chrono::seconds(0)}), std::invalid_argument);
+}
+
+TEST(BridgeCore, AnOversizedMessageGetsAnErrorStatusNamingBothSizesAndTheClientStays) {
+  BridgeCore core({"b", false, {}, "1"}, {});
+  const uint32_t a = core.AddChannel(Cdr("/r/A"));
+  const auto c = core.Connect("c", {});
+  Drain(core, c);
+  core.OnOversized(c, 2000000, 1048576);
+  const auto frames = Drain(core, c);
+  ASSERT_EQ(frames.size(), 1u);
+  const json st = json::parse(frames[0].data);
+  EXPECT_EQ(st["op"], "status");
+  EXPECT_EQ(st["level"], 2);
+  EXPECT_NE(st["message"].get<std::string>().find("2000000 bytes exceeds"), std::string::npos) << st.dump();
+  EXPECT_NE(st["message"].get<std::string>().find("1048576"), std::string::npos) << st.dump();
+  core.OnText(c, json{{"op", "subscribe"}, {"subscriptions", {{{"id", 1}, {"channelId", a}}}}}.dump());
+  core.Publish(a, 5, kPayload);
+  EXPECT_EQ(Drain(core, c).size(), 1u);
+  EXPECT_EQ(core.Stats()[0].oversized, 1u);
+  EXPECT_EQ(core.Totals().malformed, 1u);
+}
+
+// A clock the test moves by hand.
+struct ManualClock {
+  std::chrono::steady_clock::time_point now{};
+  BridgeLimits Limits(std::chrono::nanoseconds stall_timeout) {
+    BridgeLimits l;
+    l.max_queued_messages = 4;
+    l.stall_timeout = stall_timeout;
+    l.clock = [this] { return now; };
+    return l;
+  }
+};
+
+TEST(BridgeCore, AWriterThatOwesAPopForTheStallTimeoutIsReportedOnceAndCounted) {
+  using std::chrono::seconds;
+  ManualClock clock;
+  BridgeCore core({"b", false, {}, "1"}, clock.Limits(seconds(3)));
+  const uint32_t a = core.AddChannel(Cdr("/r/A"));
+  const auto stuck = core.Connect("stuck", {});
+  const auto reader = core.Connect("reader", {});
+  for (auto c : {stuck, reader}) {
+    core.OnText(c, json{{"op", "subscribe"}, {"subscriptions", {{{"id", 1}, {"channelId", a}}}}}.dump());
+  }
+  Drain(core, reader);
+  ASSERT_TRUE(core.Pop(stuck).has_value());  // serverInfo handed to the writer at t = 0; its write never ends
+  for (int t = 1; t <= 10; ++t) {
+    clock.now += std::chrono::milliseconds(500);
+    core.Publish(a, t, kPayload);
+    ASSERT_EQ(Drain(core, reader).size(), 1u);  // the reader pops (and finds the queue empty) every time
+    EXPECT_FALSE(core.CheckStalled(reader).has_value());
+    const auto s = core.CheckStalled(stuck);
+    if (t < 6) {
+      EXPECT_FALSE(s.has_value()) << "at " << t * 0.5 << " s";
+    } else if (t == 6) {
+      ASSERT_TRUE(s.has_value()) << "at 3 s";
+      EXPECT_TRUE(s->stalled);
+      EXPECT_EQ(s->writer_waiting, seconds(3));
+      EXPECT_EQ(s->dropped, 2u);  // 6 published into a queue of 4
+    } else {
+      EXPECT_FALSE(s.has_value()) << "reported twice";
+    }
+  }
+  EXPECT_EQ(core.Totals().stalled, 1u);
+  core.Disconnect(stuck);
+  EXPECT_EQ(core.Totals().stalled, 1u);  // gone clients still counted
+}
+
+TEST(BridgeCore, AnIdleClientOrOneWokenJustNowIsNotStalledHoweverLongItWasQuiet) {
+  ManualClock clock;
+  BridgeCore core({"b", false, {}, "1"}, clock.Limits(std::chrono::seconds(3)));
+  const uint32_t a = core.AddChannel(Cdr("/r/A"));
+  const auto c = core.Connect("quiet", {});
+  core.OnText(c, json{{"op", "subscribe"}, {"subscriptions", {{{"id", 1}, {"channelId", a}}}}}.dump());
+  Drain(core, c);
+  clock.now += std::chrono::hours(1);
+  EXPECT_FALSE(core.CheckStalled(c).has_value());  // idle: nothing owed
+  core.Publish(a, 1, kPayload);                    // wakes the writer now
+  EXPECT_FALSE(core.CheckStalled(c).has_value());
+  clock.now += std::chrono::milliseconds(2999);
+  EXPECT_FALSE(core.CheckStalled(c).has_value());
+  clock.now += std::chrono::milliseconds(1);
+  EXPECT_TRUE(core.CheckStalled(c).has_value());
 }
 
 }  // namespace
