@@ -5,6 +5,9 @@ of the x-z plane, from a recording, without Foxglove: a check of what the
 3-D panel would show where no Foxglove build can run.
 
 usage: node tests/js/mcap_decode.mjs FILE.mcap | python3 docs/foxglove_render.py RIG OUT.png [STEP]
+   or, live (what a Foxglove client decoded from the bridge):
+       node tests/js/foxglove_client.mjs --url ws://127.0.0.1:8765 --rig RIG --dump live.jsonl
+       python3 docs/foxglove_render.py RIG OUT.png < live.jsonl
   STEP: draw the scene after the STEP-th transform of the bucket (default: the last).
 """
 import json

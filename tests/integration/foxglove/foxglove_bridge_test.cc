@@ -132,7 +132,7 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
   // A small queue, so that the stalled clients' drops show within the test;
   // a small message limit for the oversized message; stuck clients closed
   // after kStallTimeoutS without a frame written.
-  constexpr double kStallTimeoutS = 2.0;
+  constexpr double kStallTimeoutS = 3.0;
   const std::string bridge_log = work + "/foxglove_bridge.log";
   Process bridge({BinPath("rockex-foxglove_bridge"), "--domain", std::to_string(TestDomain()), "--rig", rig, "--port",
                   "0", "--queue-depth", "64", "--stats-interval-s", "1", "--max-message-bytes", "65536",
