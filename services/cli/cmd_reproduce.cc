@@ -407,7 +407,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       md << "\n";
     }
   }
-  md << "\nTrials that differ from the paper's row (same seed, so the same scenario; S = captured):\n\n```\n";
+  if (variants.size() > 1) md << "\nTrials that differ from the paper's row (same seed, so the same scenario; S = captured):\n\n```\n";
   for (const auto& v : variants) {
     if (v.name == "paper") continue;
     for (const auto c : conditions) {
@@ -425,7 +425,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       }
     }
   }
-  md << "```\n";
+  if (variants.size() > 1) md << "```\n";
   std::ofstream(out / "table.md") << md.str();
   std::printf("\n%s\nwrote %s/table.md and %s/table.json\n", md.str().c_str(), o.out.c_str(), o.out.c_str());
   if (cli::RunPlotScript("reproduce", "table2_plot.py", {o.out})) {
