@@ -9,18 +9,34 @@
 // round trips and rows per step. States are drawn over the model's training
 // range (the ENGAGE region). With `--security DIR` the model-server side
 // runs twice, plain and with DDS Security, and prints secure/plain ratios.
+//
+// With `--bridge-clients N --bridge-client-js tests/js/foxglove_client.mjs`
+// it measures instead what the live view costs the controller: a simulated
+// rig (rig_sim, arm_driver, mocap_bridge; small pit) streams with its
+// bucket moving back and forth, and the in-process step runs over the same
+// states three times: without the bridge, with rockex-foxglove_bridge and N
+// decoding Foxglove clients (node) attached to that rig, and without again;
+// it prints p50 / p99 of both ways and their ratios, and the load average.
 #include <signal.h>
+#include <stdlib.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <random>
+#include <stdexcept>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
 #include "util/percentile.h"
 #include "cli/command.h"
+#include "cli/rig_session.h"
+#include "cli/rig_stack.h"
 #include "cli/self_path.h"
 #include "control/lookahead.h"
 #include "gp/model_file.h"
@@ -36,6 +52,10 @@ struct Options {
   std::vector<int> horizons = {1, 2, 3};
   int steps = 100;
   bool json = false;
+  int bridge_clients = 0;        // > 0: the live-view overhead instead (see above)
+  std::string bridge_client_js;  // tests/js/foxglove_client.mjs
+  std::string node = "/usr/bin/node";
+  std::string log_dir = "bench-control-logs";
 };
 
 using util::Percentile;
@@ -162,11 +182,201 @@ std::optional<nlohmann::json> BenchModel(const std::string& model, const Options
   return nlohmann::json{{"model", model}, {"training_size", loaded.model->training_size()}, {"rows", rows}};
 }
 
+// ---- --bridge-clients: the live view's cost to the control step --------
+
+// A simulated rig whose bucket moves back and forth (+-2 cm in 1 s
+// commands) without pause, so that every rig topic streams at servo rate.
+class StreamingRig {
+ public:
+  StreamingRig(const util::CommonOptions& common, const std::string& log_dir) {
+    cli::RigStackOptions ro;
+    ro.domain = common.domain;
+    ro.rig = common.rig;
+    ro.log_dir = log_dir;
+    ro.log_level = "warn";
+    ro.dds_config = common.dds_config;
+    ro.spawn_model_server = false;
+    ro.estimator = false;
+    ro.optimizer = false;
+    ro.small_pit = true;
+    stack_ = std::make_unique<cli::RigStack>(ro);
+    stack_->Start();
+    participant_ = std::make_unique<dds::Participant>(common.domain, common.dds_config);
+    session_ = std::make_unique<cli::RigSession>(*participant_, common.rig, cli::RigSessionOptions{"bench-control"});
+    if (!session_->WaitForCommandReaders(1, 30s) || !session_->WaitForResetServer(30s) || !session_->WaitForState(30s)) {
+      throw std::runtime_error("the simulated rig did not come up; see " + log_dir);
+    }
+    cli::ResetSpec spec;
+    spec.episode = 1;
+    spec.rock_id = "train_small";
+    spec.seed = 7;
+    const auto r = session_->Reset(spec, 120s);
+    if (!r.ok()) throw std::runtime_error(std::string("rig reset failed: ") + r.error);
+    mover_ = std::thread([this] {
+      for (int k = 0; !stop_; ++k) {
+        session_->Poll(0ms);
+        const uint64_t id = session_->Send(rockex_COMMAND_RELATIVE, k % 2 == 0 ? 0.02 : -0.02, 0.0, 0.0, 1.0);
+        if (session_->Await(id, 30s) != cli::CommandResult::kCompleted) ++failed_;
+        ++commands_;
+      }
+    });
+  }
+  ~StreamingRig() {
+    stop_ = true;
+    if (mover_.joinable()) mover_.join();
+    session_.reset();
+    participant_.reset();
+    stack_->Stop();
+  }
+  long commands() const { return commands_; }
+  long failed() const { return failed_; }
+
+ private:
+  std::unique_ptr<cli::RigStack> stack_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<cli::RigSession> session_;
+  std::thread mover_;
+  std::atomic<bool> stop_{false};
+  std::atomic<long> commands_{0}, failed_{0};
+};
+
+std::array<double, 3> LoadAverage() {
+  std::array<double, 3> l{NAN, NAN, NAN};
+  getloadavg(l.data(), 3);
+  return l;
+}
+
+std::optional<nlohmann::json> BenchBridge(const std::string& model, const Options& o,
+                                          const util::CommonOptions& common, int& failures) {
+  const gp::LoadedModel loaded = gp::LoadModelFile(model);
+  control::StateDomain domain;
+  for (int d = 0; d < ukf::kStateDim; ++d) {
+    domain.min(d) = loaded.input_min(d);
+    domain.max(d) = loaded.input_max(d);
+  }
+  std::mt19937 rng(7);
+  std::vector<ukf::RockState> states(static_cast<std::size_t>(o.steps));
+  for (auto& x : states) {
+    for (int d = 0; d < ukf::kStateDim; ++d) x(d) = std::uniform_real_distribution<double>(domain.min(d), domain.max(d))(rng);
+  }
+  std::filesystem::create_directories(o.log_dir);
+  StreamingRig rig(common, o.log_dir);
+  Planners planners(*loaded.model, domain, o.horizons);
+  std::vector<Side> warm, before, with, after;
+  Measure(planners, {states.begin(), states.begin() + std::min<int>(5, o.steps)}, warm);
+  const auto load0 = LoadAverage();
+  Measure(planners, states, before);
+
+  nlohmann::json client_summary;
+  {
+    util::Process bridge({cli::ServiceBinary("foxglove_bridge").string(), "--domain", std::to_string(common.domain),
+                          "--rig", common.rig, "--port", "0", "--log-level", "warn"},
+                         {}, o.log_dir + "/foxglove_bridge.log");
+    const auto listening = bridge.WaitFor("listening", 20s);
+    if (!listening || !bridge.WaitFor("ready", 20s)) {
+      std::fprintf(stderr, "rockex bench-control: error: the bridge did not start; see %s/foxglove_bridge.log\n",
+                   o.log_dir.c_str());
+      return std::nullopt;
+    }
+    const std::string port = listening->substr(listening->rfind(':') + 1);
+    util::Process clients({o.node, o.bridge_client_js, "--url", "ws://127.0.0.1:" + port, "--rig", common.rig,
+                           "--duration-s", "0", "--clients", std::to_string(o.bridge_clients)},
+                          {}, o.log_dir + "/foxglove_clients.log");
+    std::this_thread::sleep_for(3s);  // connected and subscribed (a benchmark, not a test: no handshake to wait on)
+    Measure(planners, states, with);
+    clients.Signal(SIGINT);
+    const auto lines = clients.ReadAll(60s);
+    clients.Wait(10s);
+    if (!lines.empty()) client_summary = nlohmann::json::parse(lines.back(), nullptr, false);
+    bridge.Signal(SIGINT);
+    bridge.ReadAll(20s);
+    bridge.Wait(10s);
+  }
+  Measure(planners, states, after);
+  const auto load1 = LoadAverage();
+
+  nlohmann::json rows = nlohmann::json::array();
+  for (std::size_t h = 0; h < o.horizons.size(); ++h) {
+    std::vector<double> without = before[h].ms;
+    without.insert(without.end(), after[h].ms.begin(), after[h].ms.end());
+    failures += before[h].failures + with[h].failures + after[h].failures;
+    const double p50 = Percentile(without, 0.5), p99 = Percentile(without, 0.99);
+    const double bp50 = Percentile(with[h].ms, 0.5), bp99 = Percentile(with[h].ms, 0.99);
+    rows.push_back({{"horizon", o.horizons[h]},
+                    {"no_bridge_p50_ms", p50},
+                    {"no_bridge_p99_ms", p99},
+                    {"before_p99_ms", Percentile(before[h].ms, 0.99)},
+                    {"after_p99_ms", Percentile(after[h].ms, 0.99)},
+                    {"bridge_p50_ms", bp50},
+                    {"bridge_p99_ms", bp99},
+                    {"bridge_over_no_bridge_p50", bp50 / std::max(1e-9, p50)},
+                    {"bridge_over_no_bridge_p99", bp99 / std::max(1e-9, p99)}});
+  }
+  long received = 0;
+  bool clients_ok = false;
+  if (client_summary.is_object() && client_summary.contains("clients")) {
+    for (const auto& c : client_summary["clients"]) received += c.value("messages", 0L);
+    clients_ok = client_summary.value("ok", false);
+  }
+  if (rig.failed() > 0 || !clients_ok) ++failures;
+  return nlohmann::json{{"model", model},
+                        {"training_size", loaded.model->training_size()},
+                        {"clients", o.bridge_clients},
+                        {"client_messages", received},
+                        {"clients_ok", clients_ok},
+                        {"rig_commands", rig.commands()},
+                        {"rig_commands_failed", rig.failed()},
+                        {"load_average_start", load0},
+                        {"load_average_end", load1},
+                        {"rows", rows}};
+}
+
+int RunBridge(const Options& o, const util::CommonOptions& common) {
+  if (o.bridge_client_js.empty()) {
+    std::fprintf(stderr, "rockex bench-control: error: --bridge-clients needs --bridge-client-js\n");
+    return util::kUsageError;
+  }
+  int failures = 0;
+  nlohmann::json all = nlohmann::json::array();
+  for (const std::string& m : o.models) {
+    const auto j = BenchBridge(m, o, common, failures);
+    if (!j) return 1;
+    all.push_back(*j);
+  }
+  if (o.json) {
+    std::printf("%s\n", nlohmann::json{{"steps", o.steps}, {"models", all}, {"failures", failures}}.dump().c_str());
+    return failures == 0 ? 0 : 1;
+  }
+  std::printf("control step in process (estimate -> command) while a simulated rig streams, %d states per side:\n"
+              "without the Foxglove bridge (before and after) and with it and N clients attached\n", o.steps);
+  for (const auto& m : all) {
+    const auto& l0 = m["load_average_start"];
+    const auto& l1 = m["load_average_end"];
+    std::printf("N=%lld (%s), %d clients (%ld messages received, %s), %ld rig commands (%ld failed)\n"
+                "load average %.2f %.2f %.2f at the start, %.2f %.2f %.2f at the end\n",
+                m["training_size"].get<long long>(), m["model"].get<std::string>().c_str(), m["clients"].get<int>(),
+                m["client_messages"].get<long>(), m["clients_ok"].get<bool>() ? "checks ok" : "CHECKS FAILED",
+                m["rig_commands"].get<long>(), m["rig_commands_failed"].get<long>(), l0[0].get<double>(),
+                l0[1].get<double>(), l0[2].get<double>(), l1[0].get<double>(), l1[1].get<double>(), l1[2].get<double>());
+    std::printf("  H  no bridge p50 / p99 ms (p99 before, after)   bridge p50 / p99 ms   bridge / none p50  p99\n");
+    for (const auto& r : m["rows"]) {
+      std::printf("  %d  %8.2f / %8.2f  (%8.2f, %8.2f)       %8.2f / %8.2f     %5.2fx  %5.2fx\n",
+                  r["horizon"].get<int>(), r["no_bridge_p50_ms"].get<double>(), r["no_bridge_p99_ms"].get<double>(),
+                  r["before_p99_ms"].get<double>(), r["after_p99_ms"].get<double>(), r["bridge_p50_ms"].get<double>(),
+                  r["bridge_p99_ms"].get<double>(), r["bridge_over_no_bridge_p50"].get<double>(),
+                  r["bridge_over_no_bridge_p99"].get<double>());
+    }
+  }
+  std::printf("failures %d\n", failures);
+  return failures == 0 ? 0 : 1;
+}
+
 int Run(const Options& o, const util::CommonOptions& common) {
   if (o.horizons.empty() || o.horizons[0] != 1) {
     std::fprintf(stderr, "rockex bench-control: error: --horizons must start with 1 (the ratios are to H = 1)\n");
     return util::kUsageError;
   }
+  if (o.bridge_clients > 0) return RunBridge(o, common);
   int failures = 0;
   nlohmann::json all = nlohmann::json::array();
   for (const std::string& m : o.models) {
@@ -219,6 +429,15 @@ const cli::Registrar kBenchControl{
           ->check(CLI::Range(1, 100000))
           ->capture_default_str();
       app.add_flag("--json", o->json, "print JSON");
+      app.add_option("--bridge-clients", o->bridge_clients,
+                     "measure the live view's cost instead: the step without and with rockex-foxglove_bridge and "
+                     "this many Foxglove clients on a streaming simulated rig")
+          ->check(CLI::Range(0, 200));
+      app.add_option("--bridge-client-js", o->bridge_client_js, "the Foxglove clients (tests/js/foxglove_client.mjs)")
+          ->check(CLI::ExistingFile);
+      app.add_option("--node", o->node, "node, for the clients")->capture_default_str();
+      app.add_option("--log-dir", o->log_dir, "logs of the rig, the bridge and the clients (--bridge-clients)")
+          ->capture_default_str();
       return [o, &common] { return Run(*o, common); };
     }};
 
