@@ -128,23 +128,36 @@ bool Remote(const std::string& model, const Options& o, const util::CommonOption
   return true;
 }
 
+// The model's training range (the ENGAGE region) and `steps` states drawn
+// uniformly over it, the same for every side of a comparison (seed 7).
+struct BenchStates {
+  control::StateDomain domain;
+  std::vector<ukf::RockState> states;
+};
+BenchStates DrawStates(const gp::LoadedModel& loaded, int steps) {
+  BenchStates b;
+  for (int d = 0; d < ukf::kStateDim; ++d) {
+    b.domain.min(d) = loaded.input_min(d);
+    b.domain.max(d) = loaded.input_max(d);
+  }
+  std::mt19937 rng(7);
+  b.states.resize(static_cast<std::size_t>(steps));
+  for (auto& x : b.states) {
+    for (int d = 0; d < ukf::kStateDim; ++d) {
+      std::uniform_real_distribution<double> u(b.domain.min(d), b.domain.max(d));
+      x(d) = u(rng);
+    }
+  }
+  return b;
+}
+
 // The figures of one model file, or nullopt when its server did not come up.
 std::optional<nlohmann::json> BenchModel(const std::string& model, const Options& o, const util::CommonOptions& common,
                                          int& failures) {
   const gp::LoadedModel loaded = gp::LoadModelFile(model);
-  control::StateDomain domain;
-  for (int d = 0; d < ukf::kStateDim; ++d) {
-    domain.min(d) = loaded.input_min(d);
-    domain.max(d) = loaded.input_max(d);
-  }
-  std::mt19937 rng(7);
-  std::vector<ukf::RockState> states(static_cast<std::size_t>(o.steps));
-  for (auto& x : states) {
-    for (int d = 0; d < ukf::kStateDim; ++d) {
-      std::uniform_real_distribution<double> u(domain.min(d), domain.max(d));
-      x(d) = u(rng);
-    }
-  }
+  const BenchStates drawn = DrawStates(loaded, o.steps);
+  const control::StateDomain& domain = drawn.domain;
+  const std::vector<ukf::RockState>& states = drawn.states;
   std::vector<Side> local, far;
   Planners in_process(*loaded.model, domain, o.horizons);
   Measure(in_process, states, local);
@@ -249,16 +262,9 @@ std::array<double, 3> LoadAverage() {
 std::optional<nlohmann::json> BenchBridge(const std::string& model, const Options& o,
                                           const util::CommonOptions& common, int& failures) {
   const gp::LoadedModel loaded = gp::LoadModelFile(model);
-  control::StateDomain domain;
-  for (int d = 0; d < ukf::kStateDim; ++d) {
-    domain.min(d) = loaded.input_min(d);
-    domain.max(d) = loaded.input_max(d);
-  }
-  std::mt19937 rng(7);
-  std::vector<ukf::RockState> states(static_cast<std::size_t>(o.steps));
-  for (auto& x : states) {
-    for (int d = 0; d < ukf::kStateDim; ++d) x(d) = std::uniform_real_distribution<double>(domain.min(d), domain.max(d))(rng);
-  }
+  const BenchStates drawn = DrawStates(loaded, o.steps);
+  const control::StateDomain& domain = drawn.domain;
+  const std::vector<ukf::RockState>& states = drawn.states;
   std::filesystem::create_directories(o.log_dir);
   StreamingRig rig(common, o.log_dir);
   Planners planners(*loaded.model, domain, o.horizons);
@@ -331,22 +337,31 @@ std::optional<nlohmann::json> BenchBridge(const std::string& model, const Option
                         {"rows", rows}};
 }
 
+// Runs `bench` on every --model into `all`; the exit code when done here
+// (a model's side did not come up, or --json printed everything), else
+// nullopt and the caller prints the text table.
+using BenchFn = std::optional<nlohmann::json> (*)(const std::string&, const Options&, const util::CommonOptions&, int&);
+std::optional<int> BenchEachModel(const Options& o, const util::CommonOptions& common, BenchFn bench,
+                                  nlohmann::json& all, int& failures) {
+  all = nlohmann::json::array();
+  for (const std::string& m : o.models) {
+    const auto j = bench(m, o, common, failures);
+    if (!j) return 1;
+    all.push_back(*j);
+  }
+  if (!o.json) return std::nullopt;
+  std::printf("%s\n", nlohmann::json{{"steps", o.steps}, {"models", all}, {"failures", failures}}.dump().c_str());
+  return failures == 0 ? 0 : 1;
+}
+
 int RunBridge(const Options& o, const util::CommonOptions& common) {
   if (o.bridge_client_js.empty()) {
     std::fprintf(stderr, "rockex bench-control: error: --bridge-clients needs --bridge-client-js\n");
     return util::kUsageError;
   }
   int failures = 0;
-  nlohmann::json all = nlohmann::json::array();
-  for (const std::string& m : o.models) {
-    const auto j = BenchBridge(m, o, common, failures);
-    if (!j) return 1;
-    all.push_back(*j);
-  }
-  if (o.json) {
-    std::printf("%s\n", nlohmann::json{{"steps", o.steps}, {"models", all}, {"failures", failures}}.dump().c_str());
-    return failures == 0 ? 0 : 1;
-  }
+  nlohmann::json all;
+  if (const auto rc = BenchEachModel(o, common, BenchBridge, all, failures)) return *rc;
   std::printf("control step in process (estimate -> command) while a simulated rig streams, %d states per side:\n"
               "without the Foxglove bridge (before and after) and with it and N clients attached\n", o.steps);
   for (const auto& m : all) {
@@ -378,16 +393,8 @@ int Run(const Options& o, const util::CommonOptions& common) {
   }
   if (o.bridge_clients > 0) return RunBridge(o, common);
   int failures = 0;
-  nlohmann::json all = nlohmann::json::array();
-  for (const std::string& m : o.models) {
-    const auto j = BenchModel(m, o, common, failures);
-    if (!j) return 1;
-    all.push_back(*j);
-  }
-  if (o.json) {
-    std::printf("%s\n", nlohmann::json{{"steps", o.steps}, {"models", all}, {"failures", failures}}.dump().c_str());
-    return failures == 0 ? 0 : 1;
-  }
+  nlohmann::json all;
+  if (const auto rc = BenchEachModel(o, common, BenchModel, all, failures)) return *rc;
   std::printf("control step (estimate -> command; H = 1: argmin J, H > 1: look-ahead), %d states per row\n", o.steps);
   for (const auto& m : all) {
     std::printf("N=%lld (%s)\n", m["training_size"].get<long long>(), m["model"].get<std::string>().c_str());

@@ -285,6 +285,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
   nlohmann::json cells = nlohmann::json::array();
   std::map<std::pair<std::string, std::string>, campaign::CellSummary> table;
   std::map<std::pair<std::string, std::string>, std::vector<campaign::TrialOutcome>> outcomes;
+  std::map<std::pair<std::string, std::string>, std::vector<campaign::TrialDifference>> differs;  // from paper's row
   for (const auto& v : variants) {
     for (const auto c : conditions) {
       const std::string cname = campaign::ToString(c);
@@ -327,7 +328,8 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
       // Same seed, same scenarios: the trials whose verdict differs from the paper's row.
       nlohmann::json differ = nlohmann::json::array();
       if (v.name != "paper") {
-        for (const auto& d : campaign::DifferingTrials(outcomes[{"paper", cname}], outcomes[{v.name, cname}])) {
+        differs[{v.name, cname}] = campaign::DifferingTrials(outcomes[{"paper", cname}], outcomes[{v.name, cname}]);
+        for (const auto& d : differs[{v.name, cname}]) {
           differ.push_back({{"trial", d.a.trial}, {"rock_id", d.a.rock_id}, {"paper", campaign::FormatVerdict(d.a)},
                             {v.name, campaign::FormatVerdict(d.b)}});
         }
@@ -412,7 +414,7 @@ int RunReproduce(const ReproduceOptions& o, const util::CommonOptions& common) {
     if (v.name == "paper") continue;
     for (const auto c : conditions) {
       const std::string cname = campaign::ToString(c);
-      const auto diffs = campaign::DifferingTrials(outcomes[{"paper", cname}], outcomes[{v.name, cname}]);
+      const auto& diffs = differs[{v.name, cname}];
       int paper_only = 0;
       for (const auto& d : diffs) paper_only += d.a.success ? 1 : 0;
       md << "== " << cname << ": paper " << table[{"paper", cname}].successes << "/" << table[{"paper", cname}].trials
