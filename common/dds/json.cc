@@ -105,6 +105,14 @@ const char* ToString(rockex_EstimateNote v) {
   return "?";
 }
 
+const char* ToString(rockex_ModelKind v) {
+  switch (v) {
+    case rockex_MODEL_EXACT: return "MODEL_EXACT";
+    case rockex_MODEL_SPARSE_VARIATIONAL: return "MODEL_SPARSE_VARIATIONAL";
+  }
+  return "?";
+}
+
 json ToJson(const rockex_RockPose& s) {
   json j;
   F(body_id); F(stamp_ns); F(frame_number); F(x_m); F(z_m); F(theta_rad); F(mean_error_m); F(tracking_valid);
@@ -168,7 +176,8 @@ json ToJson(const rockex_ControllerState& s) {
 }
 json ToJson(const rockex_ModelStatus& s) {
   json j;
-  S(server_id); F(stamp_ns); F(ready); S(model_id); F(model_version); F(training_size); F(max_batch);
+  S(server_id); F(stamp_ns); F(ready); S(model_id); F(model_version); F(training_size); E(model_kind);
+  F(inducing_size); F(max_batch);
   F(requests_served); F(load_rps); A(input_min); A(input_max);
   return j;
 }

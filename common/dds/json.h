@@ -33,5 +33,6 @@ const char* ToString(rockex_SoilCondition v);
 const char* ToString(rockex_ControllerStage v);
 const char* ToString(rockex_EstimateNote v);
 const char* ToString(rockex_DecisionNote v);
+const char* ToString(rockex_ModelKind v);
 
 }  // namespace rockex::dds

@@ -1,7 +1,13 @@
 // Three-output GP model (see rock_motion_model.h).
 #include "gp/rock_motion_model.h"
 
+#include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
 #include <stdexcept>
+#include <thread>
+#include <vector>
 
 namespace rockex::gp {
 
@@ -135,6 +141,14 @@ const SparseGaussianProcess& RockMotionModel::sparse_output_gp(int output) const
   return *sparse_[k];
 }
 
+Eigen::Index RockMotionModel::inducing_size() const {
+  Eigen::Index m = 0;
+  if (kind_ == ModelKind::kSparseVariational) {
+    for (const auto& gp : sparse_) m = std::max(m, gp->inducing_size());
+  }
+  return m;
+}
+
 void RockMotionModel::AddRows(const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs) {
   if (kind_ != ModelKind::kSparseVariational) {
     throw std::logic_error("RockMotionModel::AddRows: an exact model is refitted, not updated");
@@ -205,18 +219,45 @@ SparseRockMotionFitResult FitSparseRockMotionModel(
   if (inputs.cols() != kInputDim || outputs.cols() != kOutputDim || inputs.rows() != outputs.rows()) {
     throw std::invalid_argument("FitSparseRockMotionModel: need N x 8 inputs and N x 3 outputs");
   }
+  if (options.threads < 1) throw std::invalid_argument("FitSparseRockMotionModel: need threads >= 1");
   SparseRockMotionFitResult result;
   const Eigen::MatrixXd residuals = outputs - EvaluateMean(mean, inputs);
+  // Output j on its own seed, independent of the others: the threads only change when it runs.
+  std::mutex progress_mutex;
+  std::array<std::exception_ptr, kOutputDim> failures;
+  auto fit_output = [&](int j) {
+    const auto k = static_cast<std::size_t>(j);
+    try {
+      SparseFitOptions o = options;
+      o.fit.seed = options.fit.seed + static_cast<std::uint64_t>(j);
+      FitProgressFn progress;
+      if (output_progress) {
+        progress = [&output_progress, &progress_mutex, j](const FitProgress& p) {
+          const std::lock_guard<std::mutex> lock(progress_mutex);
+          output_progress(j, p);
+        };
+      }
+      result.outputs[k] = FitSparseGaussianProcess(inputs, residuals.col(j), o, progress);
+    } catch (...) {
+      failures[k] = std::current_exception();
+    }
+  };
+  std::atomic<int> next{0};
+  auto worker = [&] {
+    for (int j = next++; j < kOutputDim; j = next++) fit_output(j);
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < std::min(options.threads, kOutputDim); ++t) pool.emplace_back(worker);
+  worker();
+  for (auto& t : pool) t.join();
+  for (const auto& f : failures) {
+    if (f) std::rethrow_exception(f);
+  }
   OutputHyperparameters hyperparameters;
   OutputInducingInputs inducing;
   for (int j = 0; j < kOutputDim; ++j) {
     const auto k = static_cast<std::size_t>(j);
-    SparseFitOptions o = options;
-    o.fit.seed = options.fit.seed + static_cast<std::uint64_t>(j);
-    FitProgressFn progress;
-    if (output_progress) progress = [&output_progress, j](const FitProgress& p) { output_progress(j, p); };
-    auto& r = result.outputs[k];
-    r = FitSparseGaussianProcess(inputs, residuals.col(j), o, progress);
+    const auto& r = result.outputs[k];
     if (!r.ok) {
       result.error = "output " + std::string(kOutputNames[k]) + ": " + r.error;
       return result;

@@ -67,6 +67,8 @@ class RockMotionModel final : public BatchPredictor {
   double jitter(int output) const;                                // diagonal jitter of K_y (exact) or Kuu (sparse)
   const GaussianProcess& output_gp(int output) const;             // exact only
   const SparseGaussianProcess& sparse_output_gp(int output) const;  // sparse only: Z, bound, ...
+  // The largest M_j of a sparse model; 0 for an exact one (ModelStatus's M).
+  Eigen::Index inducing_size() const;
   // Sparse only: absorbs K more rows (inputs K x 8, outputs K x 3, finite)
   // with the hyperparameters and inducing inputs unchanged, O(K M^2) per
   // output (SparseGaussianProcess::AddRows), and appends them to the
@@ -121,8 +123,9 @@ struct SparseRockMotionFitResult {
 };
 
 // Fits three sparse GPs independently (sparse_training.h), seeds
-// options.fit.seed + j, and conditions the model. Throws as
-// FitSparseGaussianProcess.
+// options.fit.seed + j, on options.threads threads at once (output_progress
+// then runs under a lock, one call at a time), and conditions the model.
+// Throws as FitSparseGaussianProcess.
 SparseRockMotionFitResult FitSparseRockMotionModel(
     const Eigen::MatrixXd& inputs, const Eigen::MatrixXd& outputs, const SparseFitOptions& options,
     const std::function<void(int output, const FitProgress&)>& output_progress = {},

@@ -4,6 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numeric>
+#include <optional>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -35,10 +38,32 @@ SparseGpFitResult FitSparseGaussianProcess(const Eigen::MatrixXd& inputs, const 
                                 std::to_string(m) + " for N = " + std::to_string(n));
   }
 
+  if (options.restart_rows < 0 || options.refine_evaluations < 1 || options.threads < 1) {
+    throw std::invalid_argument("FitSparseGaussianProcess: need restart_rows >= 0, refine_evaluations >= 1, threads >= 1");
+  }
+
   const Standardisation st = StandardisationOf(inputs, outputs);
   const Eigen::MatrixXd xs = st.Inputs(inputs);
-  const double offset = static_cast<double>(n) * std::log(st.output_scale);  // -F_raw = -F_std + N log(y_std)
-  CollapsedBoundEvaluator evaluator(xs, st.Outputs(outputs));
+  const Eigen::VectorXd ys = st.Outputs(outputs);
+  // The restarts' rows: all, or a random subset (sorted, so the subset keeps the data's order).
+  const bool subset = options.restart_rows > 0 && options.restart_rows < n && m <= options.restart_rows;
+  Eigen::MatrixXd xs_restarts;
+  Eigen::VectorXd ys_restarts;
+  if (subset) {
+    std::vector<Eigen::Index> idx(static_cast<std::size_t>(n));
+    std::iota(idx.begin(), idx.end(), Eigen::Index{0});
+    std::mt19937_64 rng(options.fit.seed ^ 0x5eed5eedULL);
+    std::shuffle(idx.begin(), idx.end(), rng);
+    idx.resize(static_cast<std::size_t>(options.restart_rows));
+    std::sort(idx.begin(), idx.end());
+    xs_restarts = xs(idx, Eigen::all);
+    ys_restarts = ys(idx);
+  }
+  const Eigen::MatrixXd& x_fit = subset ? xs_restarts : xs;
+  // -F_raw = -F_std + N log(y_std), N the rows the objective sums over.
+  auto offset_for = [&](Eigen::Index rows) { return static_cast<double>(rows) * std::log(st.output_scale); };
+  std::optional<CollapsedBoundEvaluator> evaluator;
+  evaluator.emplace(x_fit, subset ? ys_restarts : ys);
   const Eigen::Index nh = NumLogHyperparameters(dim);
   const Eigen::Index nz = options.optimise_inducing ? m * dim : 0;
 
@@ -56,7 +81,7 @@ SparseGpFitResult FitSparseGaussianProcess(const Eigen::MatrixXd& inputs, const 
   std::vector<Eigen::MatrixXd> starts_z;
   problem.start = [&](int restart, std::mt19937_64& rng) {
     std::vector<double> x = LogHyperparameterStart(restart, dim, rng);
-    starts_z.push_back(ChooseInducingInputs(xs, m, rng()));
+    starts_z.push_back(ChooseInducingInputs(x_fit, m, rng()));
     const Eigen::MatrixXd& z = starts_z.back();
     for (Eigen::Index k = 0; k < m && nz > 0; ++k) {
       for (Eigen::Index d = 0; d < dim; ++d) x.push_back(z(k, d));
@@ -70,7 +95,7 @@ SparseGpFitResult FitSparseGaussianProcess(const Eigen::MatrixXd& inputs, const 
   };
   problem.evaluate = [&](const Eigen::VectorXd& theta, double& value, Eigen::VectorXd* gradient) {
     const BoundResult r =
-        evaluator.Evaluate(FromLogHyperparameters(theta.head(nh), 0.0), inducing_of(theta), gradient != nullptr);
+        evaluator->Evaluate(FromLogHyperparameters(theta.head(nh), 0.0), inducing_of(theta), gradient != nullptr);
     if (!r.ok) return false;
     value = -r.value;
     if (gradient != nullptr) {
@@ -93,7 +118,13 @@ SparseGpFitResult FitSparseGaussianProcess(const Eigen::MatrixXd& inputs, const 
     }
     if (progress) progress(p);
   };
-  const MultiStartResult fit = MinimiseMultiStart(problem, options.fit, offset, track);
+  const int restarts = options.fit.restarts;
+  const FitProgressFn report = [&](const FitProgress& p) {
+    FitProgress q = p;
+    if (subset) q.restarts = restarts + 1;  // the refinement on all rows is the last
+    track(q);
+  };
+  MultiStartResult fit = MinimiseMultiStart(problem, options.fit, offset_for(x_fit.rows()), report);
   SparseGpFitResult result;
   result.initial_bound = -fit.initial_value;
   result.restarts_ok = fit.restarts_ok;
@@ -102,6 +133,33 @@ SparseGpFitResult FitSparseGaussianProcess(const Eigen::MatrixXd& inputs, const 
     result.error = "every restart failed: the inducing covariance could not be factorised";
     return result;
   }
+  if (subset) {
+    // The best restart's point, refined on all rows (one start, no random draw).
+    const Eigen::VectorXd best = fit.best_x;
+    if (nz == 0) starts_z.push_back(starts_z[static_cast<std::size_t>(best_restart)]);
+    evaluator.reset();  // its M x restart_rows buffers
+    evaluator.emplace(xs, ys);
+    problem.start = [&best](int, std::mt19937_64&) { return std::vector<double>(best.data(), best.data() + best.size()); };
+    FitOptions refine = options.fit;
+    refine.restarts = 1;
+    refine.max_evaluations = options.refine_evaluations;
+    const FitProgressFn refine_report = [&](const FitProgress& p) {
+      FitProgress q = p;
+      q.restart = restarts;
+      q.restarts = restarts + 1;
+      if (progress) progress(q);
+    };
+    const MultiStartResult refined = MinimiseMultiStart(problem, refine, offset_for(n), refine_report);
+    result.evaluations += refined.evaluations;
+    if (refined.restarts_ok == 0) {
+      result.error = "the refinement on all rows failed: the inducing covariance could not be factorised";
+      return result;
+    }
+    fit.best_x = refined.best_x;
+    fit.best_value = refined.best_value;
+    best_restart = static_cast<int>(starts_z.size()) - 1;
+  }
+  const double offset = offset_for(n);
   const Eigen::MatrixXd z_std =
       nz > 0 ? inducing_of(fit.best_x) : starts_z[static_cast<std::size_t>(best_restart)];
   result.hyperparameters = st.RawHyperparameters(FromLogHyperparameters(fit.best_x.head(nh), 0.0));

@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <set>
@@ -18,13 +19,17 @@
 
 namespace rockex::model_client {
 
-// ModelStatus (idl/model.idl) without DDS: the fields the domain needs.
+// ModelStatus (idl/model.idl) without DDS: the fields the domain needs and
+// what the model is (its kind, N and M, for logs and tools).
 struct ModelStatusSample {
   std::string server_id;
   std::string model_id;
   bool ready = false;
   std::array<double, 8> input_min{};  // training range of xi, per input (all zeros: an older server)
   std::array<double, 8> input_max{};
+  bool sparse = false;                // the model kind: sparse variational, else exact
+  std::uint32_t training_size = 0;    // N
+  std::uint32_t inducing_size = 0;    // M per output (the largest); 0 for an exact model
 };
 
 // The state domain (the first five inputs of xi) of a status; nullopt when

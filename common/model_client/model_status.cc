@@ -12,6 +12,9 @@ ModelStatusSample FromDds(const rockex_ModelStatus& m) {
   s.server_id = std::string(m.server_id, strnlen(m.server_id, sizeof m.server_id));
   s.model_id = std::string(m.model_id, strnlen(m.model_id, sizeof m.model_id));
   s.ready = m.ready;
+  s.sparse = m.model_kind == rockex_MODEL_SPARSE_VARIATIONAL;
+  s.training_size = m.training_size;
+  s.inducing_size = m.inducing_size;
   for (std::size_t i = 0; i < s.input_min.size(); ++i) {
     s.input_min[i] = m.input_min[i];
     s.input_max[i] = m.input_max[i];

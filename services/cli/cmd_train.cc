@@ -9,6 +9,8 @@
 #include <iostream>
 #include <numeric>
 #include <random>
+#include <string>
+#include <thread>
 
 #include "cli/command.h"
 #include "gp/model_file.h"
@@ -28,6 +30,9 @@ struct TrainArgs {
   bool calibrate_variance = false;
   long sparse = -1;  // -1: exact; 0: sparse with M = gp::DefaultInducingSize(N); M > 0: sparse with M
   std::string mean = "zero";  // gp::MeanFunctionName
+  long restart_rows = 4000;   // sparse: restarts on this many rows, the best refined on all (0: all rows)
+  int refine_evaluations = 100;
+  int threads = static_cast<int>(std::clamp(std::thread::hardware_concurrency(), 1u, 3u));  // sparse: outputs at once
 };
 
 int RunTrain(const TrainArgs& a) {
@@ -68,7 +73,7 @@ int RunTrain(const TrainArgs& a) {
                     std::string(gp::kOutputNames[static_cast<std::size_t>(output)]).c_str(), p.restart + 1, p.restarts,
                     s);
     }
-    std::cerr << line << "\n";
+    std::cerr << (std::string(line) + "\n");  // one write: outputs may be fitted on several threads
   };
   if (sparse && a.calibrate_variance) throw std::runtime_error("--calibrate-variance is for exact models, not --sparse");
   std::unique_ptr<gp::RockMotionModel> model;
@@ -81,8 +86,15 @@ int RunTrain(const TrainArgs& a) {
       throw std::runtime_error("--sparse " + std::to_string(sparse_options.inducing_size) + " is more inducing inputs than the " +
                                std::to_string(x.rows()) + " training rows");
     }
+    sparse_options.restart_rows = a.restart_rows;
+    sparse_options.refine_evaluations = a.refine_evaluations;
+    sparse_options.threads = a.threads;
     std::cerr << "train: sparse variational GP, M = " << sparse_options.inducing_size << " inducing inputs per output"
-              << (a.sparse == 0 ? " (chosen from N)" : "") << "\n";
+              << (a.sparse == 0 ? " (chosen from N)" : "") << ", " << a.threads << " output(s) at once\n";
+    if (a.restart_rows > 0 && x.rows() > a.restart_rows && sparse_options.inducing_size <= a.restart_rows) {
+      std::cerr << "train: restarts on " << a.restart_rows << " random rows of " << x.rows()
+                << ", the best refined on all rows for " << a.refine_evaluations << " evaluations (the last 'restart')\n";
+    }
     gp::SparseRockMotionFitResult fit = gp::FitSparseRockMotionModel(x, y, sparse_options, progress, mean);
     if (!fit.ok) throw std::runtime_error("training failed: " + fit.error);
     model = std::move(fit.model);
@@ -167,6 +179,18 @@ const rockex::cli::Registrar kTrain{
           ->capture_default_str();
       sub.add_option("--max-evaluations", args->max_evaluations, "objective evaluations per restart")
           ->check(CLI::Range(1, 100000))
+          ->capture_default_str();
+      sub.add_option("--restart-rows", args->restart_rows,
+                     "sparse, more rows than this: the restarts run on this many random rows and their best is "
+                     "refined on all rows (--refine-evaluations); 0: every restart on all rows")
+          ->check(CLI::Range(0L, 100000000L))
+          ->capture_default_str();
+      sub.add_option("--refine-evaluations", args->refine_evaluations,
+                     "sparse with --restart-rows: evaluations of the refinement on all rows")
+          ->check(CLI::Range(1, 100000))
+          ->capture_default_str();
+      sub.add_option("--threads", args->threads, "sparse: outputs fitted at once (the model does not depend on it)")
+          ->check(CLI::Range(1, 3))
           ->capture_default_str();
       return [args] { return RunTrain(*args); };
     }};

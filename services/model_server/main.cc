@@ -47,8 +47,9 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
     spdlog::error("cannot load model: {}", e.what());
     return 1;
   }
-  spdlog::info("model {} loaded from {}: N={} (server {})", served.model->file_hash, model_path,
-               served.model->model->training_size(), server_id);
+  spdlog::info("model {} loaded from {}: {}, N={}, M={} (server {})", served.model->file_hash, model_path,
+               gp::ModelKindName(served.model->model->kind()), served.model->model->training_size(),
+               served.model->model->inducing_size(), server_id);
 
   dds::Participant p(common.domain, common.dds_config);
   dds::RpcOptions opts;
@@ -73,8 +74,9 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
     const std::string use = path.empty() ? holder.Current().path : path;
     try {
       auto s = holder.Load(use);
-      spdlog::info("hot swap: model {} version {} from {} (N={})", s.model->file_hash, s.version, use,
-                   s.model->model->training_size());
+      spdlog::info("hot swap: model {} version {} from {} ({}, N={}, M={})", s.model->file_hash, s.version, use,
+                   gp::ModelKindName(s.model->model->kind()), s.model->model->training_size(),
+                   s.model->model->inducing_size());
       status_dirty = true;
       return {true, ""};
     } catch (const std::exception& e) {
@@ -107,6 +109,9 @@ int Run(const util::CommonOptions& common, const std::string& model_path, std::s
     dds::CopyString(s->model_id, cur.model->file_hash);
     s->model_version = cur.version;
     s->training_size = static_cast<uint32_t>(cur.model->model->training_size());
+    s->model_kind = cur.model->model->kind() == gp::ModelKind::kSparseVariational ? rockex_MODEL_SPARSE_VARIATIONAL
+                                                                                   : rockex_MODEL_EXACT;
+    s->inducing_size = static_cast<uint32_t>(cur.model->model->inducing_size());
     s->max_batch = limits.max_batch;
     s->requests_served = served_requests.load();
     s->load_rps = load_rps;

@@ -80,7 +80,9 @@ void Fill(rockex_ControllerState& s, int k) {
 }
 void Fill(rockex_ModelStatus& s, int k) {
   CopyString(s.server_id, "model-" + std::to_string(k)); s.stamp_ns = 1 + k; s.ready = true; CopyString(s.model_id, "abc123");
-  s.model_version = 2u; s.training_size = 500u; s.max_batch = 4096u; s.requests_served = 1000u + k; s.load_rps = 12.5;
+  s.model_version = 2u; s.training_size = 500u;
+  s.model_kind = k % 2 == 0 ? rockex_MODEL_SPARSE_VARIATIONAL : rockex_MODEL_EXACT; s.inducing_size = k % 2 == 0 ? 128u : 0u;
+  s.max_batch = 4096u; s.requests_served = 1000u + k; s.load_rps = 12.5;
   for (int i = 0; i < 8; ++i) { s.input_min[i] = D(k, i); s.input_max[i] = D(k, 8 + i); }
 }
 void Fill(rockex_PredictRequest& s, int k) {

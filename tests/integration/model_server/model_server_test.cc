@@ -2,7 +2,7 @@
 // exactly what offline `rockex predict` computes; malformed requests get an
 // error reply and the server keeps serving; a hot swap (rpc and SIGHUP)
 // changes the model without a failed request, also between an exact and a
-// sparse model (issue 19).
+// sparse model (issue 19); ModelStatus says the kind, N and M.
 #include <gtest/gtest.h>
 #include <signal.h>
 
@@ -95,6 +95,16 @@ class ModelServerTest : public ::testing::Test {
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
+  // The server's ModelStatus as `rockex echo` prints it (transient-local: the
+  // latest sample of the running server, waited for with a deadline).
+  json Status(const std::string& id) {
+    Process echo({BinPath("rockex"), "--domain", std::to_string(TestDomain()), "echo", "ModelStatus", "--count", "1",
+                  "--timeout", "30"},
+                 {}, (dir_ / (id + "-echo.log")).string());
+    const auto line = echo.ReadLine(40s);
+    EXPECT_EQ(echo.Wait(10s), 0);
+    return json::parse(line.value_or("{}"));
+  }
   std::unique_ptr<Process> Server(const fs::path& model, const std::string& id) {
     auto s = std::make_unique<Process>(std::vector<std::string>{BinPath("rockex-model_server"), "--model",
                                                                 model.string(), "--server-id", id, "--max-batch",
@@ -125,6 +135,11 @@ TEST_F(ModelServerTest, ThreeConcurrentClientsGetExactlyTheOfflinePrediction) {
     EXPECT_EQ(j["variance"].get<std::vector<double>>(), var);
     EXPECT_EQ(c->Wait(10s), 0);
   }
+  const json st = Status("ms1");
+  EXPECT_EQ(st["server_id"], "ms1") << st.dump();
+  EXPECT_EQ(st["model_kind"], "MODEL_EXACT") << st.dump();
+  EXPECT_EQ(st["training_size"], 160) << st.dump();
+  EXPECT_EQ(st["inducing_size"], 0) << st.dump();
 }
 
 TEST_F(ModelServerTest, ACalibratedModelIsServedExactlyAsOffline) {
@@ -157,6 +172,13 @@ TEST_F(ModelServerTest, ASparseModelIsServedExactlyAsOffline) {
   EXPECT_EQ(j["mean"].get<std::vector<double>>(), mean);
   EXPECT_EQ(j["variance"].get<std::vector<double>>(), var);
   EXPECT_EQ(client.Wait(10s), 0);
+  // Its status says what it serves: sparse, N = 160 rows, M = 32 per output.
+  const json st = Status("ms-sparse");
+  EXPECT_EQ(st["server_id"], "ms-sparse") << st.dump();
+  EXPECT_EQ(st["ready"], true) << st.dump();
+  EXPECT_EQ(st["model_kind"], "MODEL_SPARSE_VARIATIONAL") << st.dump();
+  EXPECT_EQ(st["training_size"], 160) << st.dump();
+  EXPECT_EQ(st["inducing_size"], 32) << st.dump();
 }
 
 // Exact -> sparse -> exact under load: no request fails, and afterwards the
