@@ -160,7 +160,10 @@ void RockMotionModel::AddRows(const Eigen::MatrixXd& inputs, const Eigen::Matrix
     throw std::invalid_argument("RockMotionModel::AddRows: rows have non-finite values");
   }
   const Eigen::MatrixXd residuals = outputs - EvaluateMean(mean_, inputs);
-  for (int j = 0; j < kOutputDim; ++j) sparse_[static_cast<std::size_t>(j)]->AddRows(inputs, residuals.col(j));
+  for (int j = 0; j < kOutputDim; ++j) {
+    sparse_[static_cast<std::size_t>(j)]->AddRows(inputs, residuals.col(j));
+    sparse_[static_cast<std::size_t>(j)]->PreparePrediction();  // the fast variance path again, O(M^3 / 3)
+  }
   const Eigen::Index n = inputs_.rows();
   inputs_.conservativeResize(n + inputs.rows(), Eigen::NoChange);
   outputs_.conservativeResize(n + inputs.rows(), Eigen::NoChange);

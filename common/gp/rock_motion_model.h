@@ -71,7 +71,8 @@ class RockMotionModel final : public BatchPredictor {
   Eigen::Index inducing_size() const;
   // Sparse only: absorbs K more rows (inputs K x 8, outputs K x 3, finite)
   // with the hyperparameters and inducing inputs unchanged, O(K M^2) per
-  // output (SparseGaussianProcess::AddRows), and appends them to the
+  // output (SparseGaussianProcess::AddRows) plus one O(M^3 / 3) repacking
+  // for the fast prediction path (PreparePrediction), and appends them to the
   // training record (a copy of the N + K rows, no arithmetic; the GPs absorb
   // y - m of the rows). Throws
   // std::invalid_argument on bad rows (the model is then unchanged).

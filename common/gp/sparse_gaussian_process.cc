@@ -80,7 +80,21 @@ std::optional<SparseGaussianProcess> SparseGaussianProcess::Create(const Eigen::
     return std::nullopt;
   }
   gp.Refresh();
+  gp.packed_uu_ = PackedLowerInverse(gp.l_uu_);
+  gp.PreparePrediction();
   return gp;
+}
+
+void SparseGaussianProcess::PreparePrediction() {
+  Eigen::MatrixXd l_b = b_.matrixL();
+  const Eigen::MatrixXd product = l_uu_.triangularView<Eigen::Lower>() * l_b;  // lower triangular
+  packed_uu_b_ = PackedLowerInverse(product);
+}
+
+std::size_t SparseGaussianProcess::state_bytes() const {
+  const auto doubles = [](const auto& m) { return static_cast<std::size_t>(m.size()) * sizeof(double); };
+  return doubles(z_) + doubles(v_) + doubles(v_sq_) + doubles(inv_len_) + doubles(l_uu_) + doubles(b_.matrixLLT()) +
+         doubles(ar_) + doubles(alpha_) + packed_uu_.bytes() + packed_uu_b_.bytes();
 }
 
 Eigen::MatrixXd SparseGaussianProcess::ScaledA(const Eigen::MatrixXd& inputs) const {
@@ -108,6 +122,7 @@ void SparseGaussianProcess::AddRows(const Eigen::MatrixXd& inputs, const Eigen::
   trace_aat_ += a.squaredNorm();
   n_ += inputs.rows();
   Refresh();
+  packed_uu_b_ = PackedLowerInverse();  // L_B changed: the solves until PreparePrediction
 }
 
 void SparseGaussianProcess::Refresh() {
@@ -131,6 +146,13 @@ void SparseGaussianProcess::Predict(const Eigen::MatrixXd& queries, bool want_gr
   const Eigen::VectorXd us_sq = us.colwise().squaredNorm().transpose();
   const Eigen::MatrixXd ks = ScaledKernelMatrix(v_, v_sq_, us, us_sq, h_.signal_variance);  // M x n
   out.mean = (ks.transpose() * alpha_).array() + h_.prior_mean;
+  if (!want_gradient && queries.rows() <= kPackedInverseMaxBatch && prediction_prepared()) {
+    Eigen::VectorXd s1, s2;
+    packed_uu_.ColumnSquaredNorms(ks, s1);    // |L_uu^-1 k_*|^2
+    packed_uu_b_.ColumnSquaredNorms(ks, s2);  // |L_B^-1 L_uu^-1 k_*|^2
+    out.variance = (h_.signal_variance - s1.array() + s2.array()).max(0.0) + h_.noise_variance;
+    return;
+  }
   Eigen::MatrixXd t1 = ks;
   l_uu_.triangularView<Eigen::Lower>().solveInPlace(t1);  // L_uu^-1 k_*
   Eigen::MatrixXd t2 = t1;

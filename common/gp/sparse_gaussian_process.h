@@ -12,6 +12,7 @@
 #include "gp/cholesky.h"
 #include "gp/gaussian_process.h"
 #include "gp/kernel.h"
+#include "gp/triangular.h"
 
 namespace rockex::gp {
 
@@ -56,12 +57,27 @@ class SparseGaussianProcess {
   // K rank-1 updates of L_B, O(K M^2 + M^2), independent of N. The result
   // equals Create on all rows up to rounding. Throws std::invalid_argument
   // on wrong sizes or non-finite values (and then changes nothing).
+  // Predictions without gradients take the triangular solves (as with
+  // gradients) until PreparePrediction() packs the fast path again.
   void AddRows(const Eigen::MatrixXd& inputs, const Eigen::VectorXd& outputs);
+  // Packs (L_uu L_B)^-1 for the fast variance (Predict), O(M^3 / 3): about
+  // 0.5 ms at M = 256. Create does it; after AddRows it is up to the caller.
+  void PreparePrediction();
+  bool prediction_prepared() const { return packed_uu_b_.size() == z_.rows(); }
 
   // The predictive mean and variance above (latent part clamped at >= 0)
   // for the rows of `queries` (n x D, finite; not checked here), with input
   // gradients when asked; O(n M^2). Same output as GaussianProcess::Predict.
+  // Without gradients and for n <= kPackedInverseMaxBatch (when prepared),
+  // |L_uu^-1 k_*|^2 and |L_B^-1 L_uu^-1 k_*|^2 = |(L_uu L_B)^-1 k_*|^2 come
+  // from packed inverses (triangular.h), one sequential pass over each and
+  // no per-call packing; otherwise from two triangular solves (TRSM).
   void Predict(const Eigen::MatrixXd& queries, bool want_gradient, GpPrediction& out) const;
+  static constexpr Eigen::Index kPackedInverseMaxBatch = GaussianProcess::kPackedInverseMaxBatch;
+
+  // Bytes of the state a prediction reads or AddRows updates (Z, the
+  // factors, the packed inverses, the sums): what a served output holds.
+  std::size_t state_bytes() const;
 
   double bound() const;  // F above for the rows conditioned on so far, nats (raw units)
   const GpHyperparameters& hyperparameters() const { return h_; }
@@ -89,6 +105,8 @@ class SparseGaussianProcess {
   Eigen::Index n_ = 0;
   Eigen::VectorXd alpha_;    // L_uu^-T L_B^-T c (M)
   double jitter_ = 0.0;
+  PackedLowerInverse packed_uu_;    // L_uu^-1 (fixed with Z and h)
+  PackedLowerInverse packed_uu_b_;  // (L_uu L_B)^-1; empty after AddRows until PreparePrediction
 };
 
 }  // namespace rockex::gp

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
-#include <optional>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -62,8 +62,7 @@ SparseGpFitResult FitSparseGaussianProcess(const Eigen::MatrixXd& inputs, const 
   const Eigen::MatrixXd& x_fit = subset ? xs_restarts : xs;
   // -F_raw = -F_std + N log(y_std), N the rows the objective sums over.
   auto offset_for = [&](Eigen::Index rows) { return static_cast<double>(rows) * std::log(st.output_scale); };
-  std::optional<CollapsedBoundEvaluator> evaluator;
-  evaluator.emplace(x_fit, subset ? ys_restarts : ys);
+  auto evaluator = std::make_unique<CollapsedBoundEvaluator>(x_fit, subset ? ys_restarts : ys);
   const Eigen::Index nh = NumLogHyperparameters(dim);
   const Eigen::Index nz = options.optimise_inducing ? m * dim : 0;
 
@@ -138,7 +137,7 @@ SparseGpFitResult FitSparseGaussianProcess(const Eigen::MatrixXd& inputs, const 
     const Eigen::VectorXd best = fit.best_x;
     if (nz == 0) starts_z.push_back(starts_z[static_cast<std::size_t>(best_restart)]);
     evaluator.reset();  // its M x restart_rows buffers
-    evaluator.emplace(xs, ys);
+    evaluator = std::make_unique<CollapsedBoundEvaluator>(xs, ys);
     problem.start = [&best](int, std::mt19937_64&) { return std::vector<double>(best.data(), best.data() + best.size()); };
     FitOptions refine = options.fit;
     refine.restarts = 1;

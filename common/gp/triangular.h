@@ -33,6 +33,7 @@ class PackedLowerInverse {
   explicit PackedLowerInverse(const Eigen::MatrixXd& l);
 
   Eigen::Index size() const { return n_; }
+  std::size_t bytes() const { return packed_.size() * sizeof(double); }  // about N^2 / 2 doubles
   // out(c) = |L^-1 b.col(c)|^2 for the columns of b (N x m, column-major).
   // Throws std::invalid_argument when b has the wrong number of rows.
   void ColumnSquaredNorms(const Eigen::MatrixXd& b, Eigen::VectorXd& out) const;

@@ -48,6 +48,7 @@ nlohmann::ordered_json Describe(const rockex::gp::LoadedModel& m) {
       // The bound as the model computes it now, and the fit's objective as written.
       out["inducing_size"] = m.model->sparse_output_gp(o).inducing_size();
       out["bound"] = m.model->sparse_output_gp(o).bound();
+      out["state_bytes"] = m.model->sparse_output_gp(o).state_bytes();  // what a served output holds
       out["fit_bound"] = -m.provenance.nll[static_cast<std::size_t>(o)];
       outputs.push_back(out);
       continue;

@@ -1,7 +1,8 @@
 // Sparse GP predictor: mean and variance against Titsias' dense formulas;
 // its bound equals the evaluator's; at Z = X it predicts as the exact GP;
 // input gradients against finite differences; rows added in batches of
-// K equal a refit on all rows to 1e-9; bad input throws.
+// K equal a refit on all rows to 1e-9; the packed variance equals the
+// solves'; bad input throws.
 #include "gp/sparse_gaussian_process.h"
 
 #include <gtest/gtest.h>
@@ -161,6 +162,41 @@ TEST(SparseGaussianProcessTest, AddedRowsEqualABatchRefit) {
                 1e-9 * pb.variance_gradient.cwiseAbs().maxCoeff());
     }
   }
+}
+
+// The packed-inverse variance (no gradients, small batches) equals the
+// triangular solves' (with gradients, or a batch above the packed limit),
+// also after AddRows (solves until PreparePrediction packs again).
+TEST(SparseGaussianProcessTest, PackedVarianceEqualsTheSolves) {
+  const auto train = testing::MakeSyntheticData(120, 5);
+  const auto test = testing::MakeSyntheticData(40, 6);
+  const Eigen::VectorXd y = train.outputs.col(1);
+  const GpHyperparameters h = HypFor(y);
+  SparseGaussianProcess gp = MakeSparse(train.inputs.topRows(100), y.head(100),
+                                        ChooseInducingInputs(train.inputs, 30, 7), h);
+  auto check = [&](const char* when) {
+    const Eigen::MatrixXd q = test.inputs.topRows(11);
+    GpPrediction fast, solved, big;
+    gp.Predict(q, false, fast);
+    gp.Predict(q, true, solved);
+    gp.Predict(test.inputs, false, big);  // 40 > kPackedInverseMaxBatch: the solves
+    ASSERT_GT(test.inputs.rows(), SparseGaussianProcess::kPackedInverseMaxBatch);
+    for (int i = 0; i < 11; ++i) {
+      EXPECT_EQ(fast.mean[i], solved.mean[i]) << when;
+      EXPECT_NEAR(fast.variance[i], solved.variance[i], 1e-12 * solved.variance[i]) << when << " point " << i;
+      EXPECT_NEAR(fast.variance[i], big.variance[i], 1e-12 * big.variance[i]) << when << " point " << i;
+    }
+  };
+  EXPECT_TRUE(gp.prediction_prepared());
+  check("created");
+  gp.AddRows(train.inputs.bottomRows(20), y.tail(20));
+  EXPECT_FALSE(gp.prediction_prepared());
+  check("rows added");
+  gp.PreparePrediction();
+  EXPECT_TRUE(gp.prediction_prepared());
+  check("prepared again");
+  // The packed state holds two packed inverses of about M^2 / 2 doubles each.
+  EXPECT_GT(gp.state_bytes(), 2 * 30 * 30 * sizeof(double));
 }
 
 TEST(SparseGaussianProcessTest, BadInputThrowsAndLeavesTheModelUnchanged) {

@@ -1,11 +1,14 @@
 // Sparse fit: raises the bound from its start, optimising Z beats keeping
 // the k-means++ choice, the reported bound is the fitted model's, test
-// error close to the exact GP's; the default M rule; bad input throws.
+// error close to the exact GP's; the default M rule; restarts on a row
+// subset then refined on all rows; threads do not change the model; bad
+// input throws.
 #include "gp/sparse_training.h"
 
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <vector>
 
 #include "gp/metrics.h"
 #include "gp/rock_motion_model.h"
@@ -80,6 +83,54 @@ TEST(SparseTrainingTest, CloseToTheExactGpOnSmoothData) {
   }
 }
 
+// restart_rows: the restarts on a subset, then one refinement on all rows,
+// reported as the last restart; the result's bound is that of all rows.
+TEST(SparseTrainingTest, RestartsOnASubsetThenRefinedOnAllRows) {
+  const auto data = testing::MakeSyntheticData(300, 41);
+  const Eigen::VectorXd y = data.outputs.col(2);
+  SparseFitOptions o = Options(20, true);
+  o.fit.restarts = 2;
+  o.fit.max_evaluations = 60;
+  o.restart_rows = 100;
+  o.refine_evaluations = 30;
+  std::vector<FitProgress> seen;
+  const SparseGpFitResult r = FitSparseGaussianProcess(data.inputs, y, o, [&](const FitProgress& p) { seen.push_back(p); });
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(seen.size(), 3u);
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(seen[static_cast<std::size_t>(k)].restart, k);
+    EXPECT_EQ(seen[static_cast<std::size_t>(k)].restarts, 3);
+  }
+  EXPECT_LE(seen[2].evaluations, 31);  // the refinement's budget (+ the start's value)
+  EXPECT_LE(r.evaluations, 2 * 61 + 31);
+  std::string error;
+  const auto gp = SparseGaussianProcess::Create(data.inputs, y, r.inducing_inputs, r.hyperparameters, &error);
+  ASSERT_TRUE(gp.has_value()) << error;
+  EXPECT_NEAR(gp->bound(), r.bound, 1e-6 * std::abs(r.bound));  // all 300 rows, not the 100
+  EXPECT_NEAR(seen[2].nll, -r.bound, 1e-6 * std::abs(r.bound));
+}
+
+// The outputs on several threads give the same model as one after the other.
+TEST(SparseTrainingTest, ThreadsDoNotChangeTheModel) {
+  const auto data = testing::MakeSyntheticData(150, 43);
+  SparseFitOptions o = Options(15, true);
+  o.fit.max_evaluations = 40;
+  const SparseRockMotionFitResult one = FitSparseRockMotionModel(data.inputs, data.outputs, o);
+  o.threads = 3;
+  int calls = 0;
+  const SparseRockMotionFitResult three =
+      FitSparseRockMotionModel(data.inputs, data.outputs, o, [&](int, const FitProgress&) { ++calls; });
+  ASSERT_TRUE(one.ok) << one.error;
+  ASSERT_TRUE(three.ok) << three.error;
+  EXPECT_EQ(calls, 3);  // one restart per output, under the lock
+  for (int j = 0; j < kOutputDim; ++j) {
+    const auto k = static_cast<std::size_t>(j);
+    EXPECT_EQ(one.outputs[k].bound, three.outputs[k].bound) << j;
+    EXPECT_EQ(one.outputs[k].inducing_inputs, three.outputs[k].inducing_inputs) << j;
+    EXPECT_EQ(one.outputs[k].hyperparameters.length_scales, three.outputs[k].hyperparameters.length_scales) << j;
+  }
+}
+
 TEST(SparseTrainingTest, BadInputThrows) {
   const auto data = testing::MakeSyntheticData(30);
   const Eigen::VectorXd y = data.outputs.col(1);
@@ -92,6 +143,12 @@ TEST(SparseTrainingTest, BadInputThrows) {
   SparseFitOptions o = Options(5, true);
   o.fit.restarts = 0;
   EXPECT_THROW(FitSparseGaussianProcess(data.inputs, y, o), std::invalid_argument);
+  o = Options(5, true);
+  o.refine_evaluations = 0;
+  EXPECT_THROW(FitSparseGaussianProcess(data.inputs, y, o), std::invalid_argument);
+  o = Options(5, true);
+  o.threads = 0;
+  EXPECT_THROW(FitSparseRockMotionModel(data.inputs, data.outputs, o), std::invalid_argument);
 }
 
 }  // namespace
