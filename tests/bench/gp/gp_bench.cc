@@ -234,6 +234,7 @@ void BM_SparseBoundWithGradient(benchmark::State& state) {
 }
 BENCHMARK(BM_SparseBoundWithGradient)
     ->ArgsProduct({{1000, 2000}, {128, 256}})
+    ->Args({4000, 256})  // rockex train's default --restart-rows: the restarts' evaluation at large N
     ->Args({20000, 256})
     ->Unit(benchmark::kMillisecond);
 
