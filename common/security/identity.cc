@@ -6,7 +6,7 @@ namespace rockex::security {
 namespace {
 constexpr std::array<std::string_view, 6> kRigServices = {"rig_sim",   "arm_driver", "mocap_bridge",
                                                           "estimator", "optimizer",  "recorder"};
-constexpr std::array<std::string_view, 5> kOperatorCommands = {"campaign", "collect", "learn", "reproduce", "replay"};
+constexpr std::array<std::string_view, 4> kOperatorCommands = {"campaign", "learn", "reproduce", "replay"};
 constexpr std::array<std::string_view, 4> kObserverCommands = {"echo", "topics", "mcap", "model-info"};
 
 template <std::size_t N>
@@ -28,6 +28,7 @@ std::optional<std::string> IdentityFor(std::string_view program, std::string_vie
     return std::nullopt;
   }
   if (program != "rockex") return std::nullopt;
+  if (command == "collect") return std::string("collector");
   if (In(kOperatorCommands, command)) return std::string("operator");
   if (In(kObserverCommands, command)) return std::string("observer");
   if (command.rfind("bench", 0) == 0) return std::string("bench");

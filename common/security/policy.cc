@@ -73,9 +73,12 @@ std::vector<Role> Roles(const std::vector<std::string>& rigs) {
   roles.push_back({"compute/model_server", "answers Predict and ModelReload for every rig, publishes ModelStatus",
                    {{{"model"}, {"rr/Predict", "rr/ModelReload", "ModelStatus"}, {"rq/Predict", "rq/ModelReload"}}}});
   roles.push_back({"operator",
-                   "resets the simulators, marks episodes, sends collect's moves and quiescing STOPs, swaps models; reads all",
-                   {{all_rigs, {"rq/SimReset", "EpisodeEvent", "BucketCommand"}, {"*"}},
+                   "resets the simulators, marks episodes, swaps models; reads all; never commands an arm",
+                   {{all_rigs, {"rq/SimReset", "EpisodeEvent"}, {"*"}},
                     {{"model"}, {"rq/ModelReload", "rq/Predict"}, {"*"}}}});
+  roles.push_back({"collector",
+                   "rockex collect: moves every rig's arm (BucketCommand), resets the simulators, marks episodes; reads the rigs",
+                   {{all_rigs, {"BucketCommand", "rq/SimReset", "EpisodeEvent"}, {"*"}}}});
   roles.push_back({"observer", "reads every topic of every rig and of the model server, writes nothing",
                    {{everything, {}, {"*"}}}});
   roles.push_back({"bench", "the benchmarks: Echo rpc in partition bench, a Predict client",

@@ -5,8 +5,8 @@
 //
 // The rules, for every rig R of the PKI (partition rig/R) and partition
 // "model":
-//   R/optimizer      the only writer of BucketCommand in rig/R (besides the
-//                    operator, below); ControllerState; reads its estimate,
+//   R/optimizer      the only writer of BucketCommand in rig/R (besides
+//                    `collector`, below); ControllerState; reads its estimate,
 //                    the bucket, episodes; a Predict client
 //   R/arm_driver     reads BucketCommand, writes BucketState; ArmSetpoint
 //                    to and ArmFeedback from rig_sim
@@ -16,9 +16,13 @@
 //                    RockEstimate; a Predict client
 //   R/recorder       reads every topic of rig/R, writes nothing
 //   compute/model_server  answers Predict and ModelReload, writes ModelStatus
-//   operator         SimReset requests and EpisodeEvent on every rig, and
-//                    BucketCommand (collect's moves; STOP/CLEAR_FAULT when a
-//                    campaign quiesces a rig); ModelReload requests; reads all
+//   operator         SimReset requests and EpisodeEvent on every rig;
+//                    ModelReload and Predict requests; reads all; no
+//                    BucketCommand: a campaign quiesces a rig by END and
+//                    waiting for rest (cli/rig_session.h), not by STOP
+//   collector        `rockex collect`: BucketCommand (its own moves, STOP,
+//                    CLEAR_FAULT), SimReset requests and EpisodeEvent on
+//                    every rig; reads the rigs
 //   observer         reads every topic of every rig and of "model"
 //   bench            the benchmarks' Echo rpc (partition "bench") and Predict
 // Each permissions document is one allow rule listing these criteria with

@@ -5,7 +5,8 @@
 # network namespace with its own loopback and one veth into a bridge that
 # lives in a namespace of its own (nothing touches the host's network). DDS
 # runs over the veths with deploy/docker's Cyclone configs (multicast, or
-# unicast peers). Needs root and iproute2.
+# unicast peers), secured with DDS Security unless --insecure (every service
+# its own identity of a PKI made for the run). Needs root and iproute2.
 #
 #   rockex-netns.sh run [options]       set up, start, run campaigns on every rig concurrently, tear down
 #   rockex-netns.sh run --hold ...      set up, start, wait for Ctrl-C (use `exec` meanwhile), tear down
@@ -31,9 +32,13 @@
 #   --bin DIR            rockex binaries (default: ROCKEX_BIN or build/bin)
 #   --cache-dir DIR      rig_sim settled-soil cache (default /tmp/rockex-soil-cache)
 #   --hold               after start, wait for SIGINT/SIGTERM instead of running campaigns
-#   --security DIR|auto  DDS Security: every service its own identity from the PKI in DIR
-#                        (`rockex security init --rigs <the rigs> --domain <D>`), or auto: a new
-#                        PKI for this run in STATE/pki; a plain participant then sees nothing
+#   --security DIR|auto  DDS Security (the default: auto): every service its own identity from
+#                        the PKI in DIR (`rockex security init --rigs <the rigs> --domain <D>`),
+#                        or auto: a new PKI for this run in STATE/pki, removed with the run;
+#                        a participant without an identity of it sees nothing
+#   --insecure           no DDS Security: plain DDS, any participant on the bridge may command an arm
+#   --extra-nodes "a b"  more nodes on the bridge (10.77.0.21, .22, ...) with no service in them,
+#                        for visitors (`exec ID a CMD`; `env -u ROCKEX_SECURITY CMD` runs it plain)
 #   --replicas N         model-server replicas, one per node compute, compute2, ... (default 1);
 #                        clients pick a live one and fail over (pids in STATE/pids/<node>.model_server)
 # Each rig's rock is NatNet body <rig index> (rig1: 1, rig2: 2), so a sample of
@@ -98,7 +103,8 @@ teardown() {
   for ns in $(ip netns list 2>/dev/null | awk '{print $1}' | grep -E "^rockex-$tid-" || true); do
     ip netns del "$ns" 2>/dev/null || log "could not delete namespace $ns"
   done
-  rm -rf "${state_root:?}/$tid/pids" "$state_root/$tid/runner.pid" "$state_root/$tid/nodes" "$state_root/$tid/config"
+  rm -rf "${state_root:?}/$tid/pids" "$state_root/$tid/runner.pid" "$state_root/$tid/nodes" "$state_root/$tid/config" \
+    "$state_root/$tid/pki"
   rmdir "$state_root/$tid" 2>/dev/null || true   # kept when it holds the default out dir
 }
 
@@ -157,6 +163,12 @@ make_topology() {
   for rig in $rigs; do
     k=$((k + 1))
     add_node "$rig" $((10 + k))
+  done
+  k=0
+  local extra
+  for extra in $extra_nodes; do
+    k=$((k + 1))
+    add_node "$extra" $((20 + k))
   done
 }
 
@@ -294,7 +306,7 @@ next_rig() {
 
 cmd_run() {
   id="" out="" rigs="rig1 rig2" replicas=1 model="" train=0 controller=gp trials=2 max_steps=80 trial_timeout=300
-  dds=multicast domain=0 record=0 monitor=0 hold=0 security=""
+  dds=multicast domain=0 record=0 monitor=0 hold=0 security=auto extra_nodes=""
   bin=${ROCKEX_BIN:-$repo/build/bin} cache_dir=/tmp/rockex-soil-cache
   while [ $# -gt 0 ]; do
     case "$1" in
@@ -316,6 +328,8 @@ cmd_run() {
       --hold) hold=1 ;;
       --replicas) replicas=$2; shift ;;
       --security) security=$2; shift ;;
+      --insecure) security="" ;;
+      --extra-nodes) extra_nodes=$2; shift ;;
       *) die "unknown option '$1' (see the header of $0)" ;;
     esac
     shift
@@ -328,6 +342,11 @@ cmd_run() {
   case $controller in gp|scripted) ;; *) die "--controller gp|scripted" ;; esac
   [ -x "$bin/rockex" ] || die "no rockex binaries in $bin (--bin)"
   [[ "$id" =~ ^[A-Za-z0-9]{0,8}$ ]] || die "--id: at most 8 letters and digits"
+  local node_name
+  for node_name in $rigs $extra_nodes; do
+    [[ "$node_name" =~ ^[A-Za-z0-9_-]{1,12}$ ]] || die "node name '$node_name': 1-12 letters, digits, '_', '-'"
+    case " compute compute2 br " in *" $node_name "*) die "node name '$node_name' is taken" ;; esac
+  done
   [ -n "$id" ] || id=$(printf '%x%04x' "$$" "$RANDOM")
   id=${id:0:8}
   state="$state_root/$id"
@@ -345,11 +364,14 @@ cmd_run() {
     security="$state/pki"
     "$bin/rockex" security init --out "$security" --rigs "$(echo $rigs | tr ' ' ',')" --domain "$domain" >/dev/null ||
       die "rockex security init failed"
-    log "DDS Security: a new PKI in $security"
+    log "DDS Security: on, a new PKI for this run in $security (--insecure: off)"
   elif [ -n "$security" ]; then
     security=$(cd "$security" && pwd) || die "--security $security: no such directory"
     "$bin/rockex" --domain "$domain" security check --out "$security" >/dev/null ||
       die "--security $security: \`rockex --domain $domain security check --out $security\` reports a problem"
+    log "DDS Security: on, PKI $security"
+  else
+    log "DDS Security: off (--insecure): any participant on the bridge may command an arm"
   fi
   printf 'rigs="%s"\ndds=%s\ndomain=%s\nsecurity="%s"\n' "$rigs" "$dds" "$domain" "$security" >"$state/config"
   # From here on, whatever happens, the namespaces and their processes go.

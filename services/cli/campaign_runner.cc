@@ -38,6 +38,9 @@ struct RigLink {
     // so that their ids never collide with the optimizer's in the estimator.
     o.first_command_id = uint64_t{1} << 40;
     o.event_history = 4;
+    // As `operator` (DDS Security) the campaign may not command the arm:
+    // it quiesces by END and waiting for rest (rig_session.h).
+    o.commands = CommandAccess::kIfPermitted;
     return o;
   }
   RigSession session;

@@ -1,8 +1,11 @@
 #include "cli/rig_session.h"
 
+#include <spdlog/spdlog.h>
+
 #include <stdexcept>
 #include <thread>
 
+#include "dds/error.h"
 #include "dds/json.h"
 #include "dds/rig_convert.h"
 #include "dds/waitset.h"
@@ -25,11 +28,19 @@ const char* ToString(CommandResult r) {
 
 RigSession::RigSession(const dds::Participant& p, const std::string& rig, RigSessionOptions options)
     : options_(std::move(options)),
-      commands_(p, dds::RigPartition(rig), dds::profile::Command()),
+      identity_(p.identity()),
       events_(p, dds::RigPartition(rig), dds::profile::Status(options_.event_history)),
       states_(p, dds::RigPartition(rig), dds::profile::Sensor(256)),
       next_command_id_(options_.first_command_id) {
   const std::string partition = dds::RigPartition(rig);
+  try {
+    commands_.emplace(p, partition, dds::profile::Command());
+  } catch (const dds::SecurityError&) {
+    if (options_.commands == CommandAccess::kRequired) throw;
+    spdlog::info("DDS Security: identity {} may not write BucketCommand in {}: ending episodes without STOP or "
+                 "CLEAR_FAULT (the arm comes to rest on its own)",
+                 identity_, partition);
+  }
   if (options_.resets) resets_.emplace(p, partition);
   if (options_.watch_scene) {
     poses_.emplace(p, partition, dds::profile::Sensor(256));
@@ -38,7 +49,8 @@ RigSession::RigSession(const dds::Participant& p, const std::string& rig, RigSes
 }
 
 bool RigSession::WaitForCommandReaders(uint32_t n, std::chrono::nanoseconds timeout) const {
-  return commands_.WaitForReaders(n, timeout);
+  if (!commands_) throw std::logic_error("RigSession: no BucketCommand writer (identity " + identity_ + ")");
+  return commands_->WaitForReaders(n, timeout);
 }
 
 bool RigSession::WaitForEventReaders(uint32_t n, std::chrono::nanoseconds timeout) const {
@@ -83,6 +95,7 @@ bool RigSession::Poll(std::chrono::milliseconds wait) {
 }
 
 uint64_t RigSession::Send(rockex_CommandKind kind, double dx_m, double dz_m, double dtheta_rad, double duration_s) {
+  if (!commands_) throw std::logic_error("RigSession::Send: no BucketCommand writer (identity " + identity_ + ")");
   if (!state_) throw std::logic_error("RigSession::Send before the first BucketState");
   dds::Owned<rockex_BucketCommand> cmd;
   cmd->command_id = next_command_id_++;
@@ -93,7 +106,7 @@ uint64_t RigSession::Send(rockex_CommandKind kind, double dx_m, double dz_m, dou
   cmd->duration_s = duration_s;
   cmd->issued_ns = (*state_)->stamp_ns;
   dds::CopyString(cmd->source, options_.source);
-  commands_.Write(*cmd);
+  commands_->Write(*cmd);
   return cmd->command_id;
 }
 
@@ -178,7 +191,9 @@ bool RigSession::Quiesce(uint32_t episode, std::string& why) {
   // before END reached it can still land after our STOP (under load, or at
   // start-up while discovery settles); it is stopped again.
   constexpr auto kSettle = 300ms;
-  bool stop_sent = false, clear_sent = false;
+  // Without a command writer nothing is sent: idle for the settle window is
+  // at rest, holding after a fault is for someone who may clear it.
+  bool stop_sent = !commands_, clear_sent = false;
   bool idle = false;
   auto idle_since = Clock::now();
   while (Clock::now() < deadline) {
@@ -194,7 +209,17 @@ bool RigSession::Quiesce(uint32_t episode, std::string& why) {
     }
     if (idle) {  // moving again after it was stopped
       idle = false;
-      stop_sent = clear_sent = false;
+      stop_sent = !commands_;
+      clear_sent = false;
+    }
+    if (!commands_) {
+      if (mode == rockex_BUCKET_HOLDING) {
+        why = "the arm holds after a fault (" + std::string((*state_)->reason) + ") and identity " + identity_ +
+              " may not send CLEAR_FAULT; fix: clear it as an identity that may command the arm (e.g. "
+              "ROCKEX_IDENTITY=collector)";
+        return false;
+      }
+      continue;
     }
     if (!stop_sent) {
       send(rockex_COMMAND_STOP);
@@ -211,7 +236,7 @@ bool RigSession::Quiesce(uint32_t episode, std::string& why) {
 
 void RigSession::Flush(std::chrono::nanoseconds timeout) {
   const auto t = static_cast<dds_duration_t>(timeout.count());
-  dds_wait_for_acks(commands_.get(), t);
+  if (commands_) dds_wait_for_acks(commands_->get(), t);
   dds_wait_for_acks(events_.get(), t);
 }
 

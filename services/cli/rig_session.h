@@ -20,6 +20,13 @@
 //   until the arm has stayed idle for a settle window.
 // Commands carry ids from `first_command_id` on, a range of the caller's
 // own, so they never collide with the optimizer's in the estimator.
+// Under DDS Security only some identities may write BucketCommand (the
+// rig's optimizer and `collector`, common/security/policy.h): a session
+// whose identity may not (a campaign as `operator`) has no command writer
+// when options.commands is kIfPermitted; its Quiesce then ends the episode
+// and waits for the arm to come to rest on its own (the optimizer obeys
+// END, a move in flight ends within its duration), and an arm holding after
+// a fault is an error naming the fix instead of a CLEAR_FAULT.
 #pragma once
 
 #include <chrono>
@@ -35,12 +42,19 @@
 
 namespace rockex::cli {
 
+// Whether the session needs its BucketCommand writer (see above).
+enum class CommandAccess {
+  kRequired,     // the identity may not write BucketCommand: the constructor throws dds::SecurityError
+  kIfPermitted,  // then no writer: Send throws std::logic_error, Quiesce waits for rest
+};
+
 struct RigSessionOptions {
   std::string source = "cli";       // BucketCommand.source
   uint64_t first_command_id = 1;
   bool resets = true;               // a SimReset client (false: an operator resets the rig)
   bool watch_scene = false;         // read RockPose and BEGINs (AwaitScene, rock())
   int32_t event_history = 8;        // EpisodeEvents a late-joining reader is given (transient-local)
+  CommandAccess commands = CommandAccess::kRequired;
 };
 
 enum class CommandResult { kCompleted, kRefused, kTimeout, kInterrupted };
@@ -79,8 +93,12 @@ class RigSession {
   // a BucketState came.
   bool Poll(std::chrono::milliseconds wait);
 
+  // Whether this session has a BucketCommand writer (always, unless
+  // options.commands is kIfPermitted and the identity may not).
+  bool can_command() const { return commands_.has_value(); }
+
   // Writes a command (see above); throws std::logic_error before the first
-  // BucketState.
+  // BucketState, or without a command writer.
   uint64_t Send(rockex_CommandKind kind, double dx_m, double dz_m, double dtheta_rad, double duration_s);
   // `reason`: the arm driver's, when refused.
   CommandResult Await(uint64_t command_id, std::chrono::nanoseconds timeout, std::string* reason = nullptr);
@@ -97,7 +115,8 @@ class RigSession {
   void EndEpisode(const EpisodeMark& mark, const std::string& outcome);
 
   // END of `episode` ("aborted"), then the arm to rest (see above); false
-  // and `why` after 20 s.
+  // and `why` after 20 s (without a command writer: at once when the arm
+  // holds after a fault).
   bool Quiesce(uint32_t episode, std::string& why);
 
   // Waits (bounded) until every reader has acknowledged this session's
@@ -113,7 +132,8 @@ class RigSession {
   void Write(const EpisodeMark& mark, rockex_EpisodeEventKind kind, const std::string& outcome);
 
   RigSessionOptions options_;
-  dds::Writer<rockex_BucketCommand> commands_;
+  std::optional<dds::Writer<rockex_BucketCommand>> commands_;
+  std::string identity_;  // the participant's DDS Security identity ("" plain)
   dds::Writer<rockex_EpisodeEvent> events_;
   dds::Reader<rockex_BucketState> states_;
   std::optional<dds::RpcClient<rockex_SimResetRequest, rockex_SimResetReply>> resets_;

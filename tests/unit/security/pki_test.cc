@@ -45,7 +45,7 @@ fs::path Pki::root_, Pki::dir_;
 std::vector<std::string> Pki::made_;
 
 TEST_F(Pki, EveryIdentityChecksAndKeysArePrivate) {
-  EXPECT_EQ(made_.size(), 2u * 6u + 4u);
+  EXPECT_EQ(made_.size(), 2u * 6u + 5u);  // six per rig; model server, operator, collector, observer, bench
   for (const auto& id : made_) EXPECT_EQ(Check(dir_, id), "") << id;
   struct stat st {};
   ASSERT_EQ(::stat(FilesOf(dir_, "rig1/optimizer").private_key.c_str(), &st), 0);

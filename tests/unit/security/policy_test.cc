@@ -13,7 +13,8 @@ TEST(Identity, EachProcessTakesItsOwn) {
   EXPECT_EQ(IdentityFor("rockex-model_server", "", "rig1"), "compute/model_server");
   EXPECT_EQ(IdentityFor("rockex-foxglove_bridge", "", "rig1"), "observer");
   EXPECT_EQ(IdentityFor("rockex", "campaign", "rig1"), "operator");
-  EXPECT_EQ(IdentityFor("rockex", "collect", "rig1"), "operator");
+  EXPECT_EQ(IdentityFor("rockex", "collect", "rig1"), "collector");
+  EXPECT_EQ(IdentityFor("rockex", "learn", "rig1"), "operator");
   EXPECT_EQ(IdentityFor("rockex", "topics", "rig1"), "observer");
   EXPECT_EQ(IdentityFor("rockex", "echo", "rig1"), "observer");
   EXPECT_EQ(IdentityFor("rockex", "bench-control", "rig1"), "bench");
@@ -28,11 +29,11 @@ const Role& Find(const std::vector<Role>& roles, const std::string& id) {
   throw std::runtime_error("no role " + id);
 }
 
-TEST(Policy, OnlyTheRigsOptimizerAndTheOperatorCommandItsArm) {
+TEST(Policy, OnlyTheRigsOptimizerAndTheCollectorCommandItsArm) {
   const auto roles = Roles({"rig1", "rig2"});
   for (const auto& r : roles) {
     const bool may = Allows(r, "BucketCommand", "rig/rig1", true);
-    EXPECT_EQ(may, r.identity == "rig1/optimizer" || r.identity == "operator") << r.identity;
+    EXPECT_EQ(may, r.identity == "rig1/optimizer" || r.identity == "collector") << r.identity;
   }
   EXPECT_TRUE(Allows(Find(roles, "rig1/arm_driver"), "BucketCommand", "rig/rig1", false));
   EXPECT_FALSE(Allows(Find(roles, "rig1/arm_driver"), "BucketCommand", "rig/rig2", false));
@@ -58,6 +59,11 @@ TEST(Policy, ReadOnlyIdentitiesPublishNothingAndTheOperatorLittle) {
   const Role& op = Find(roles, "operator");
   EXPECT_TRUE(Allows(op, "rq/SimReset", "rig/rig1", true));
   EXPECT_TRUE(Allows(op, "EpisodeEvent", "rig/rig1", true));
+  EXPECT_FALSE(Allows(op, "BucketCommand", "rig/rig1", true));
+  const Role& collector = Find(roles, "collector");
+  EXPECT_TRUE(Allows(collector, "BucketCommand", "rig/rig1", true));
+  EXPECT_TRUE(Allows(collector, "rq/SimReset", "rig/rig1", true));
+  EXPECT_FALSE(Allows(collector, "rq/ModelReload", "model", true));
   EXPECT_FALSE(Allows(op, "GroundTruth", "rig/rig1", true));
   EXPECT_FALSE(Allows(op, "RockPose", "rig/rig1", true));
   EXPECT_FALSE(Allows(op, "rr/Predict", "model", true));
