@@ -225,7 +225,8 @@ train_model() {
   local dir="$out/compute/train"
   mkdir -p "$dir"
   log "training a quick model in the compute node (collect 6 episodes, small pit)"
-  in_node compute "$bin/rockex" collect --spawn-rig --sim-small --episodes 6 --steps 20 --out "$dir/rec" \
+  # As the first rig (its identities are in the run's PKI; no rig node runs yet).
+  in_node compute "$bin/rockex" --rig "${rigs%% *}" collect --spawn-rig --sim-small --episodes 6 --steps 20 --out "$dir/rec" \
     >"$dir/collect.log" 2>&1 || { tail -5 "$dir/collect.log" >&2; die "collect failed ($dir/collect.log)"; }
   in_node compute "$bin/rockex" dataset --in "$dir/rec" --out "$dir/train.csv" --min-rows 50 \
     >"$dir/dataset.log" 2>&1 || die "dataset failed ($dir/dataset.log)"

@@ -2,7 +2,7 @@
 // intruder (or a service of the wrong rig) would, with whatever identity
 // --security / ROCKEX_IDENTITY give it (none: a plain participant).
 //
-//   security_peer --domain D --rig R command [--dx M] [--match-timeout-s S]
+//   security_peer --domain D --rig R command [--dx M] [--match-timeout-s S] [--command-id N]
 //     writes one RELATIVE BucketCommand into rig/R once an arm driver's reader
 //     matches (at the newest BucketState's stamp, as the intruder),
 //     and waits for its completion. Prints "matched N", then "completed ID"
@@ -45,7 +45,7 @@ std::optional<dds::Owned<rockex_BucketState>> NextState(dds::Reader<rockex_Bucke
   return std::nullopt;
 }
 
-int Command(const dds::Participant& p, const std::string& rig, double dx, double match_s) {
+int Command(const dds::Participant& p, const std::string& rig, double dx, double match_s, uint64_t id) {
   const std::string part = dds::RigPartition(rig);
   dds::Writer<rockex_BucketCommand> commands(p, part, dds::profile::Command());
   const bool matched = commands.WaitForReaders(1, std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -56,7 +56,7 @@ int Command(const dds::Participant& p, const std::string& rig, double dx, double
   dds::Reader<rockex_BucketState> states(p, part, dds::profile::Sensor(64));
   const auto state = NextState(states, 10s);
   rockex_BucketCommand c{};
-  c.command_id = 900001;
+  c.command_id = id;
   c.kind = rockex_COMMAND_RELATIVE;
   c.dx_m = dx;
   c.duration_s = 1.0;
@@ -152,16 +152,18 @@ int main(int argc, char** argv) {
   std::string mode;
   double dx = 0.03, match_s = 5, timeout_s = 10;
   int count = 500;
+  uint64_t command_id = 900001;
   app.add_option("mode", mode)->required()->check(CLI::IsMember({"command", "state", "poses", "publish-any"}));
   app.add_option("--count", count);
   app.add_option("--dx", dx);
+  app.add_option("--command-id", command_id);
   app.add_option("--match-timeout-s", match_s);
   app.add_option("--timeout-s", timeout_s);
   if (auto code = util::Parse(app, argc, argv)) return *code;
   util::SetupLogging("security_peer", common.rig, common.log_level);
   try {
     dds::Participant p(common.domain, common.dds_config);
-    if (mode == "command") return Command(p, common.rig, dx, match_s);
+    if (mode == "command") return Command(p, common.rig, dx, match_s, command_id);
     if (mode == "state") return State(p, common.rig, timeout_s);
     if (mode == "poses") return Poses(p, common.rig, count);
     return PublishAny(p, common.rig);

@@ -7,8 +7,10 @@
 //   topics and its BucketCommand never reaches the arm; a valid identity of
 //   another rig cannot create rig1's BucketCommand writer; an expired
 //   certificate and a permissions document edited after signing are refused
-//   with one line naming the file; the arm stays where it was; and rig1's
-//   own optimizer identity does move it (so the test could fail);
+//   with one line naming the file; the operator identity cannot create a
+//   BucketCommand writer; the arm stays where it was; and rig1's own
+//   optimizer identity, and the collector's, do move it (so the test could
+//   fail);
 // - the recorder's identity records a stream completely, and neither it nor
 //   the observer may create a single writer;
 // - a secure rig, every service its own identity, runs a campaign trial to
@@ -169,6 +171,13 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
   EXPECT_NE(wrong_rig.err.find("BucketCommand in partition 'rig/" + rig_ + "'"), std::string::npos) << wrong_rig.err;
   EXPECT_NE(wrong_rig.err.find(other_ + ".optimizer/permissions.xml"), std::string::npos) << wrong_rig.err;
 
+  // The operator identity (campaigns, the console) may not command an arm.
+  const Result op = Exec(Bin(Peer(), {"command"}, pki_), {As("operator")});
+  EXPECT_EQ(op.rc, 2) << Describe(op);
+  EXPECT_NE(op.err.find("BucketCommand in partition 'rig/" + rig_ + "': not allowed by DDS Security"),
+            std::string::npos)
+      << op.err;
+
   // An expired certificate: one line naming the file and the fix.
   const Result expired = Exec(Bin(Peer(), {"command"}, dir_ / "expired"), {As(rig_ + "/optimizer")});
   EXPECT_EQ(expired.rc, 2) << Describe(expired);
@@ -198,6 +207,11 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
   ASSERT_EQ(std::sscanf(before.out.c_str(), "state %lf", &x0), 1) << before.out;
   ASSERT_EQ(std::sscanf(moved.out.c_str(), "state %lf", &x1), 1) << moved.out;
   EXPECT_NEAR(x1 - x0, 0.03, 1e-3) << before.out << moved.out;
+  // So does `rockex collect`'s identity.
+  const Result collector = Exec(Bin(Peer(), {"command", "--dx", "0.02", "--command-id", "900002"}, pki_),
+                                {As("collector")});
+  EXPECT_EQ(collector.rc, 0) << Describe(collector);
+  EXPECT_NE(collector.out.find("completed 900002"), std::string::npos) << Describe(collector);
   arm.Signal(SIGINT);
   EXPECT_EQ(arm.Wait(15s), 0);
 }
