@@ -28,6 +28,9 @@ std::optional<std::string> IdentityFor(std::string_view program, std::string_vie
     return std::nullopt;
   }
   if (program != "rockex") return std::nullopt;
+  // collect is the one CLI command that moves an arm: its own identity
+  // (policy.h), so the operator's (campaigns, the console) needs no
+  // BucketCommand permission.
   if (command == "collect") return std::string("collector");
   if (In(kOperatorCommands, command)) return std::string("operator");
   if (In(kObserverCommands, command)) return std::string("observer");

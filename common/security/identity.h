@@ -5,8 +5,7 @@
 //   compute/model_server                     the model server (any host)
 //   <rig>/rig_sim, <rig>/arm_driver, <rig>/mocap_bridge,
 //   <rig>/estimator, <rig>/optimizer, <rig>/recorder   one rig's services
-//   operator                                 campaign, learn, reproduce, replay, the console
-//   collector                                collect (the one CLI command that moves an arm)
+//   operator                                 campaign, collect, learn, reproduce
 //   observer                                 echo, topics, the Foxglove bridge (read only)
 //   bench                                    bench rpc / bench-control clients
 // A process picks its name from its program ("rockex-arm_driver" ->
