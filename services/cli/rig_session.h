@@ -44,8 +44,8 @@ namespace rockex::cli {
 
 // Whether the session needs its BucketCommand writer (see above).
 enum class CommandAccess {
-  kRequired,     // the identity may not write BucketCommand: the constructor throws dds::SecurityError
-  kIfPermitted,  // then no writer: Send throws std::logic_error, Quiesce waits for rest
+  kRequired,     // a refusal by DDS Security throws dds::SecurityError from the constructor
+  kIfPermitted,  // a refusal leaves no writer: Send throws std::logic_error, Quiesce waits for rest
 };
 
 struct RigSessionOptions {
