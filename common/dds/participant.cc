@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 
 #include "dds/error.h"
@@ -44,9 +45,14 @@ std::string NormaliseConfig(const std::string& config) {
                     DDS_RETCODE_BAD_PARAMETER);
 }
 
-// A domain can be created once per process; later participants reuse it.
+// A domain can be created once per process; later participants reuse it,
+// and the last one to go deletes it (DomainRef). An explicit domain is not
+// deleted with its participants: left to the end of the process, its threads
+// still run when OpenSSL's exit handler frees its locks, and under DDS
+// Security the next handshake or decryption then crashes the process at
+// exit (seen across network namespaces, where the config is always given).
 std::mutex domains_mutex;
-std::map<int, dds_entity_t> domains;
+std::map<int, std::weak_ptr<const dds_entity_t>> domains;
 
 // The dds.sec.* properties of an identity (Cyclone's DDS Security plugins,
 // shipped with libddsc; library names resolve without a path).
@@ -117,13 +123,20 @@ void Participant::Create(const std::string& config, const std::optional<Security
   if (!config.empty()) {
     const std::string normalised = NormaliseConfig(config);
     std::lock_guard lock(domains_mutex);
-    if (domains.find(domain_id) == domains.end()) {
+    domain_ = domains[domain_id].lock();
+    if (!domain_) {
       const dds_entity_t d = dds_create_domain(static_cast<dds_domainid_t>(domain_id), normalised.c_str());
       if (d < 0) {
         restore();
         throw ConfigError("invalid Cyclone DDS config (" + reason("rejected") + ")", d);
       }
-      domains[domain_id] = d;
+      domain_ = std::shared_ptr<const dds_entity_t>(new dds_entity_t(d), [domain_id](const dds_entity_t* e) {
+        std::lock_guard lock(domains_mutex);
+        dds_delete(*e);
+        if (auto it = domains.find(domain_id); it != domains.end() && it->second.expired()) domains.erase(it);
+        delete e;
+      });
+      domains[domain_id] = domain_;
     }
   }
   const dds_entity_t p =

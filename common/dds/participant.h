@@ -9,6 +9,7 @@
 // ROCKEX_IDENTITY names another), after the checks of security/check.h.
 #pragma once
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -50,6 +51,10 @@ class Participant {
 
   int domain_id_;
   std::string identity_;
+  // The explicit domain of a given config, shared by this process's
+  // participants on it and deleted with the last (declared before
+  // participant_, so the participant goes first).
+  std::shared_ptr<const dds_entity_t> domain_;
   Entity participant_;
 };
 

@@ -17,7 +17,7 @@
 #     operator identity, which quiesces without commanding the arm) to a
 #     verdict, every service authenticated as its own identity.
 # The intruder is tests/system/security/security_peer (ROCKEX_SECURITY_PEER).
-# Needs root and `ip netns` (exit 77 otherwise). About 45-60 s.
+# Needs root and `ip netns` (exit 77 otherwise). About 60-80 s.
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 # shellcheck source=../deploy/netns_lib.sh
@@ -69,9 +69,19 @@ peer_in() {
   ERR=$(cat "$tmp/peer.err")
 }
 
-peer_in rig1 observer state --timeout-s 20
-[ "$RC" -eq 0 ] || fail "observer read no BucketState (rc $RC): $OUT $ERR"
-before=$OUT
+# rig_sim's start-up scene begins episode 0, which rig1's optimizer runs at
+# once: wait until that episode is over and the arm idle (mode 0) and still
+# (the same state 3 s apart), so "unchanged" below means the intruder moved
+# nothing.
+before="" deadline=$((SECONDS + 120))
+while :; do
+  peer_in rig1 observer state --timeout-s 20
+  [ "$RC" -eq 0 ] || fail "observer read no BucketState (rc $RC): $OUT $ERR"
+  [ "$OUT" != "$before" ] || [[ "$OUT" != *" 0" ]] || break
+  [ $SECONDS -lt $deadline ] || fail "rig1's arm did not come to rest within 120 s: $OUT"
+  before=$OUT
+  sleep 3
+done
 echo "rig1 before: $before"
 
 # 1. Unauthenticated: no rig topic; the observer from the same node: rig1's.
