@@ -34,6 +34,12 @@ StageMachine::StageMachine(StageMachineConfig config, std::unique_ptr<EngagePoli
       !(config_.scoop_align_z_max_m >= 0.0) || !std::isfinite(config_.scoop_align_z_max_m)) {
     throw std::invalid_argument("StageMachine: scoop_align_z gain and max must be finite and >= 0");
   }
+  if (std::isnan(config_.scoop_lift_above_m) || !std::isfinite(config_.scoop_lift_to_m) ||
+      !(config_.scoop_lift_duration_s > 0.0) || !std::isfinite(config_.scoop_lift_duration_s) ||
+      (std::isfinite(config_.scoop_lift_above_m) && config_.scoop_lift_to_m > config_.scoop_lift_above_m)) {
+    throw std::invalid_argument(
+        "StageMachine: scoop lift: threshold not NaN, target finite and at most the threshold, duration > 0");
+  }
   if (config_.scoop_moves.empty()) throw std::invalid_argument("StageMachine: empty scoop sequence");
   for (const BucketMove& m : config_.scoop_moves) {
     if (m.kind != MoveKind::kRelative || !(m.duration_s > 0.0)) {
@@ -46,6 +52,7 @@ void StageMachine::Reset() {
   stage_ = Stage::kIdle;
   steps_ = approach_moves_ = engage_steps_ = lost_steps_ = stale_steps_ = 0;
   scoop_index_ = 0;
+  scoop_lift_m_ = 0.0;
 }
 
 Decision StageMachine::Make(Stage stage, BucketMove move, std::string reason, double r_r_m) {
@@ -138,11 +145,21 @@ Decision StageMachine::Next(const ControllerInputs& in) {
       case EngageOutcome::Kind::kCaptured:
         stage_ = Stage::kScoop;
         scoop_index_ = 0;
+        scoop_lift_m_ = 0.0;
+        if (in.estimate(ukf::kZrb) > config_.scoop_lift_above_m) {
+          scoop_lift_m_ = std::min(in.estimate(ukf::kZrb) - config_.scoop_lift_to_m, config_.scoop_align_z_max_m);
+        }
         break;
     }
   }
 
   // SCOOP.
+  if (scoop_lift_m_ > 0.0) {
+    const double dz = scoop_lift_m_;
+    scoop_lift_m_ = 0.0;
+    return Make(Stage::kScoop, {MoveKind::kRelative, 0.0, dz, 0.0, config_.scoop_lift_duration_s},
+                "scoop: lift to the rock's height", r_r);
+  }
   if (scoop_index_ >= config_.scoop_moves.size()) return Make(Stage::kDone, {}, "scoop complete", r_r);
   BucketMove move = config_.scoop_moves[scoop_index_];
   if (scoop_index_ == 0 && config_.scoop_from_approach_attitude) {

@@ -14,6 +14,7 @@
 // (the rock is usually occluded by the bucket then), only a fresh bucket state.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -55,6 +56,17 @@ struct StageMachineConfig {
   // rock's height. 0 (the default, the paper's scoop): no change.
   double scoop_align_z_gain = 0.0;
   double scoop_align_z_max_m = 0.08;
+  // Failed scoops on disturbed soil began with the rock 5-7 cm above the
+  // capture point (ENGAGE had dived under it); captured ones with it 0-4.7 cm
+  // above. When the capture-time estimate has z_rb > scoop_lift_above_m, the
+  // scoop begins with one more move: a straight lift by z_rb -
+  // scoop_lift_to_m (at most scoop_align_z_max_m, scoop_lift_duration_s), so
+  // the curl meets the rock at the height of the scoops that captured it;
+  // rocks at or below the threshold get the paper's scoop unchanged.
+  // Infinite (the default): never.
+  double scoop_lift_above_m = std::numeric_limits<double>::infinity();
+  double scoop_lift_to_m = 0.02;
+  double scoop_lift_duration_s = 1.0;
   int max_steps = 80;        // all stages together, before FAILED
   int max_lost_steps = 5;    // consecutive steps on a predict-only estimate
   int max_stale_steps = 3;   // consecutive STOPs for stale inputs / failed optimisation
@@ -102,6 +114,7 @@ class StageMachine final : public CaptureController {
   int approach_moves_ = 0;
   int engage_steps_ = 0;
   size_t scoop_index_ = 0;
+  double scoop_lift_m_ = 0.0;  // > 0: the lift to send before the scoop's moves
   int lost_steps_ = 0;
   int stale_steps_ = 0;
 };

@@ -106,9 +106,10 @@ int Run(Options& o, const util::CommonOptions& common) {
   ws.Attach(episodes.condition(), 3);
   ws.Attach(guard.get(), 4);
   spdlog::info("started: controller {}, r_S {} m, z weight {}, dL_max {} m, dtheta [{}, {}] rad, max steps {}, "
-               "horizon {}, {}",
+               "horizon {}, scoop lift above z_rb {} m to {} m, {}",
                o.controller, o.engage.capture_radius_m, o.optimizer.metric.z_weight, o.optimizer.bounds.dl_max_m,
                o.optimizer.bounds.dtheta_min_rad, o.optimizer.bounds.dtheta_max_rad, o.stages.max_steps, o.engage.lookahead.horizon,
+               o.stages.scoop_lift_above_m, o.stages.scoop_lift_to_m,
                o.start ? "starting episode " + std::to_string(o.episode) : std::string("waiting for EpisodeEvent BEGIN"));
 
   // Ready once the rig's streams and the model are there (bounded; what is
@@ -256,8 +257,14 @@ int main(int argc, char** argv) {
                  "so the curl starts at the rock's height; 0: the paper's scoop")
       ->check(util::NonNegative())
       ->capture_default_str();
-  app.add_option("--scoop-align-z-max", o.stages.scoop_align_z_max_m, "bound of the --scoop-align-z move (m)")
+  app.add_option("--scoop-align-z-max", o.stages.scoop_align_z_max_m,
+                 "bound of the --scoop-align-z move and of the --scoop-lift-above lift (m)")
       ->check(util::NonNegative())
+      ->capture_default_str();
+  app.add_option("--scoop-lift-above", o.stages.scoop_lift_above_m,
+                 "when the capture-time z_rb is above this (m), the scoop begins with a straight lift to "
+                 "--scoop-lift-to (default: never, the paper's scoop)");
+  app.add_option("--scoop-lift-to", o.stages.scoop_lift_to_m, "z_rb the --scoop-lift-above lift leaves (m)")
       ->capture_default_str();
   app.add_option("--max-estimate-age-s", o.core.max_estimate_age_s, "older estimates (rig clock) are stale")
       ->check(util::Positive())

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "control/model_engage.h"
 #include "unit/control/analytic_predictors.h"
@@ -260,6 +261,65 @@ TEST_F(StageMachineTest, ScoopAlignsTheCapturePointWithTheRockHeight) {
     EXPECT_NEAR(d.command.dz_m, config_.scoop_moves[1].dz_m, 0.0);
   }
   config_.scoop_align_z_gain = -1.0;
+  EXPECT_THROW(Make(), std::invalid_argument);
+}
+
+// With scoop_lift_above_m t, a capture-time z_rb above t puts one straight
+// lift by z_rb - scoop_lift_to_m (at most scoop_align_z_max_m) before the
+// scoop's moves, which then follow unchanged (the first one's attitude
+// correction from the bucket state after the lift); z_rb at or below t, or
+// the default (infinite t), gets the scoop as before, step for step.
+TEST_F(StageMachineTest, ScoopLiftsToTheRockOnlyWhenItIsHigh) {
+  config_.approach.offset_x_m = 0.02;
+  config_.approach.tolerance_m = 0.1;
+  config_.scoop_align_z_max_m = 0.05;
+  struct Case {
+    double above, z_rb, expected_lift;
+  };
+  for (const Case c : {Case{std::numeric_limits<double>::infinity(), 0.07, 0.0}, Case{0.04, 0.03, 0.0},
+                       Case{0.04, 0.04, 0.0}, Case{0.04, 0.065, 0.045}, Case{0.04, 0.09, 0.05}}) {
+    config_.scoop_lift_above_m = c.above;
+    config_.scoop_lift_to_m = 0.02;
+    config_.scoop_lift_duration_s = 1.5;
+    ModelEngageConfig engage;
+    engage.capture_radius_m = 0.12;  // every case is inside r_S at once
+    auto sm = MakeModelController(optimizer_, config_, engage);
+    sm->Next(Inputs(0.02, 0.0));
+    ControllerInputs in = Inputs(0.02, c.z_rb);
+    in.bucket.theta_rad = -0.3;
+    Decision d = sm->Next(in);  // reached, inside r_S: the scoop begins
+    ASSERT_EQ(d.stage, Stage::kScoop) << d.reason;
+    if (c.expected_lift > 0.0) {
+      EXPECT_EQ(d.command.kind, MoveKind::kRelative);
+      EXPECT_NEAR(d.command.dz_m, c.expected_lift, 1e-12) << c.above << " " << c.z_rb;
+      EXPECT_EQ(d.command.dx_m, 0.0);
+      EXPECT_EQ(d.command.dtheta_rad, 0.0);
+      EXPECT_EQ(d.command.duration_s, 1.5);
+      EXPECT_EQ(d.reason, "scoop: lift to the rock's height");
+      in.bucket.theta_rad = -0.25;  // the lift left the bucket at another angle
+      d = sm->Next(in);
+      ASSERT_EQ(d.stage, Stage::kScoop);
+    }
+    // The scoop as written, its first move turning the bucket back from the
+    // angle it has now.
+    const double theta_now = in.bucket.theta_rad;
+    EXPECT_NEAR(d.command.dtheta_rad, config_.scoop_moves[0].dtheta_rad + config_.approach.theta_b_rad - theta_now,
+                1e-12);
+    EXPECT_EQ(d.command.dz_m, config_.scoop_moves[0].dz_m);
+    for (size_t i = 1; i < config_.scoop_moves.size(); ++i) {
+      d = sm->Next(in);
+      ASSERT_EQ(d.stage, Stage::kScoop);
+      EXPECT_EQ(d.command.dz_m, config_.scoop_moves[i].dz_m);
+    }
+    EXPECT_EQ(sm->Next(in).stage, Stage::kDone);
+  }
+  config_.scoop_lift_above_m = std::nan("");
+  EXPECT_THROW(Make(), std::invalid_argument);
+  config_.scoop_lift_above_m = 0.01;
+  config_.scoop_lift_to_m = 0.02;  // a target above the threshold
+  EXPECT_THROW(Make(), std::invalid_argument);
+  config_.scoop_lift_to_m = 0.0;
+  config_.scoop_lift_duration_s = 0.0;
   EXPECT_THROW(Make(), std::invalid_argument);
 }
 
