@@ -11,7 +11,8 @@
 #   ROCKEX_SECURITY_DIR=/srv/rockex-pki ROCKEX_MODELS_DIR=/abs/models ROCKEX_MODEL=m.pb \
 #     docker-compose -f compose.yaml -f compose.secure.yaml up -d --build
 #
-# Several hosts: add compose.unicast.yaml as well, and give each host only
+# Several hosts: compose.unicast.yaml alone is secure (it mounts the same
+# PKI directory); give each host only
 # the identities it runs (deploy/README.md says which directories).
 # The governance must cover ROCKEX_DOMAIN (init --domain), 0..230.
 

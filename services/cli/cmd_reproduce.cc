@@ -66,6 +66,9 @@ const std::vector<Variant>& KnownVariants() {
       {"align-z", "gp", {"--optimizer-arg=--scoop-align-z=1"},
        "the paper's controller, the scoop's first move also bringing the capture point to the rock's estimated "
        "height (the capture test looks at r_R only)", {}, {}},
+      {"lift4", "gp", {"--optimizer-arg=--scoop-lift-above=0.04"},
+       "the paper's controller, the scoop beginning with a straight lift to z_rb = 0.02 m when the capture-time "
+       "rock is more than 0.04 m above the capture point", {}, {}},
   };
   return v;
 }

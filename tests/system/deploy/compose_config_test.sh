@@ -24,7 +24,13 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 # applies as for an operator running there.
 (cd "$dir" && docker-compose -f compose.yaml config) >"$tmp/bridge.yaml" 2>"$tmp/bridge.err" ||
   { cat "$tmp/bridge.err" >&2; fail "docker-compose config (compose.yaml) failed"; }
-(cd "$dir" && docker-compose -f compose.yaml -f compose.unicast.yaml config) >"$tmp/unicast.yaml" 2>"$tmp/unicast.err" ||
+# Several hosts are secure by default: without a PKI directory the override
+# refuses to render (the one-line reason names ROCKEX_SECURITY_DIR).
+if (cd "$dir" && env -u ROCKEX_SECURITY_DIR docker-compose -f compose.yaml -f compose.unicast.yaml config) \
+  >/dev/null 2>"$tmp/nopki.err"; then fail "compose.unicast.yaml rendered without ROCKEX_SECURITY_DIR"; fi
+grep -q "ROCKEX_SECURITY_DIR" "$tmp/nopki.err" || { cat "$tmp/nopki.err" >&2; fail "no ROCKEX_SECURITY_DIR in the refusal"; }
+(cd "$dir" && ROCKEX_SECURITY_DIR=/srv/rockex-pki docker-compose -f compose.yaml -f compose.unicast.yaml config) \
+  >"$tmp/unicast.yaml" 2>"$tmp/unicast.err" ||
   { cat "$tmp/unicast.err" >&2; fail "docker-compose config (compose.yaml + compose.unicast.yaml) failed"; }
 echo "ok: docker-compose config, both variants"
 
@@ -65,6 +71,13 @@ def check(path, variant):
         if variant == "multicast" and binary == "rig_sim" and mode != f"service:{group}-mocap_bridge":
             errors.append(f"{variant}/{name}: network_mode {mode!r}")
         vols = [v if isinstance(v, str) else f"{v.get('source')}:{v.get('target')}" for v in s.get("volumes", [])]
+        if variant == "unicast":
+            if env.get("ROCKEX_SECURITY") != "/etc/rockex/security":
+                errors.append(f"{variant}/{name}: ROCKEX_SECURITY {env.get('ROCKEX_SECURITY')!r} (secure by default)")
+            if not any(v.startswith("/srv/rockex-pki:/etc/rockex/security") for v in vols):
+                errors.append(f"{variant}/{name}: no PKI volume in {vols}")
+        elif "ROCKEX_SECURITY" in env:
+            errors.append(f"{variant}/{name}: ROCKEX_SECURITY set on one host ({env['ROCKEX_SECURITY']!r})")
         if binary == "recorder" and not any(v.startswith(f"{group}-recordings:/recordings") for v in vols):
             errors.append(f"{variant}/{name}: no recordings volume in {vols}")
         if binary == "model_server" and not any(":/models" in v for v in vols):
