@@ -73,6 +73,10 @@ void SetSecurityProperties(dds_qos_t* qos, const security::IdentityFiles& f) {
   dds_qset_prop(qos, "dds.sec.access.permissions_ca", file(f.permissions_ca).c_str());
   dds_qset_prop(qos, "dds.sec.access.governance", file(f.governance).c_str());
   dds_qset_prop(qos, "dds.sec.access.permissions", file(f.permissions).c_str());
+  // The revocation list (`rockex security revoke`): Cyclone checks this
+  // participant's own certificate and every peer's against it.
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(f.crl, ec)) dds_qset_prop(qos, "org.eclipse.cyclonedds.sec.auth.crl", file(f.crl).c_str());
 }
 
 }  // namespace

@@ -158,6 +158,27 @@ std::string CheckIdentity(const fs::path& dir, const std::string& identity, cons
              "; from another PKI?); " + reissue;
     }
   }
+  std::error_code crl_ec;
+  if (fs::is_regular_file(f.crl, crl_ec)) {
+    Bio b(BIO_new_file(f.crl.c_str(), "r"));
+    Ptr<X509_CRL> crl(b ? PEM_read_bio_X509_CRL(b.get(), nullptr, nullptr, nullptr) : nullptr);
+    const std::string recopy = "fix: copy identity_ca.crl.pem from the PKI host again (`rockex security revoke` "
+                               "writes it there)";
+    if (!crl) {
+      ERR_clear_error();
+      return "DDS Security (" + id + "): " + f.crl.string() + " is not a PEM certificate revocation list; " + recopy;
+    }
+    if (X509_CRL_verify(crl.get(), X509_get0_pubkey(ca.get())) != 1) {
+      ERR_clear_error();
+      return "DDS Security (" + id + "): revocation list " + f.crl.string() + " is not signed by the identity CA " +
+             f.identity_ca.string() + " (edited, or from another PKI?); " + recopy;
+    }
+    X509_REVOKED* entry = nullptr;
+    if (X509_CRL_get0_by_serial(crl.get(), &entry, X509_get_serialNumber(cert.get())) == 1) {
+      return "DDS Security (" + id + "): certificate " + f.certificate.string() + " was revoked on " +
+             When(X509_REVOKED_get0_revocationDate(entry)) + " (listed in " + f.crl.string() + "); " + reissue;
+    }
+  }
   {
     Bio b(BIO_new_file(f.private_key.c_str(), "r"));
     Ptr<EVP_PKEY> key(

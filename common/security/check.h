@@ -3,7 +3,8 @@
 // .../identity.pem of rig1/optimizer expired on 2026-12-21 08:00 UTC; fix:
 // ...") rather than a Cyclone return code: present and readable, the
 // certificate signed by the identity CA and valid now, the key its own and
-// 0600, governance and permissions signed by the permissions CA (not edited
+// 0600, not in the identity CA's revocation list (when there is one, signed
+// by that CA), governance and permissions signed by the permissions CA (not edited
 // since), covering the domain, the permissions naming the certificate's
 // subject and valid now.
 #pragma once

@@ -49,7 +49,7 @@ std::string FileStem(const std::string& identity) {
 IdentityFiles FilesOf(const std::filesystem::path& dir, const std::string& identity) {
   const auto id = dir / "identities" / FileStem(identity);
   return {dir / "identity_ca.pem", id / "identity.pem", id / "identity.key",
-          dir / "permissions_ca.pem", dir / "governance.p7s", id / "permissions.p7s"};
+          dir / "permissions_ca.pem", dir / "governance.p7s", id / "permissions.p7s", dir / "identity_ca.crl.pem"};
 }
 
 }  // namespace rockex::security

@@ -27,6 +27,7 @@ struct IdentityFiles {
   std::filesystem::path permissions_ca;  // DIR/permissions_ca.pem
   std::filesystem::path governance;      // DIR/governance.p7s
   std::filesystem::path permissions;     // DIR/identities/<id>/permissions.p7s
+  std::filesystem::path crl;             // DIR/identity_ca.crl.pem (optional: a PKI older than `revoke` has none)
 };
 
 // The identity of `program` (argv[0] or its basename) running `command`

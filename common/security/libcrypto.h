@@ -32,7 +32,13 @@
   X(X509_STORE_free) X(X509_STORE_new) X(X509_add_ext) X(X509_check_private_key) X(X509_cmp_current_time)      \
   X(X509_free) X(X509_get0_notAfter) X(X509_get0_notBefore) X(X509_get_serialNumber) X(X509_get_subject_name)  \
   X(X509_getm_notAfter) X(X509_getm_notBefore) X(X509_gmtime_adj) X(X509_new) X(X509_set_issuer_name)          \
-  X(X509_set_pubkey) X(X509_set_version) X(X509_sign) X(X509_verify_cert) X(X509_verify_cert_error_string)
+  X(X509_set_pubkey) X(X509_set_version) X(X509_sign) X(X509_verify_cert) X(X509_verify_cert_error_string)     \
+  X(ASN1_INTEGER_to_BN) X(ASN1_STRING_free) X(BN_bn2hex) X(BN_hex2bn) X(CRYPTO_free)                         \
+  X(PEM_read_bio_X509_CRL) X(PEM_write_bio_X509_CRL) X(X509_CRL_add0_revoked) X(X509_CRL_free)                   \
+  X(X509_CRL_get0_by_serial) X(X509_CRL_new) X(X509_CRL_set1_lastUpdate) X(X509_CRL_set1_nextUpdate)             \
+  X(X509_CRL_set_issuer_name) X(X509_CRL_set_version) X(X509_CRL_sign) X(X509_CRL_sort) X(X509_CRL_verify)       \
+  X(X509_REVOKED_free) X(X509_REVOKED_get0_revocationDate) X(X509_REVOKED_new)                                   \
+  X(X509_REVOKED_set_revocationDate) X(X509_REVOKED_set_serialNumber) X(X509_get0_pubkey)
 
 namespace rockex::security {
 
@@ -106,6 +112,30 @@ bool HaveCrypto();
 #define X509_sign (::rockex::security::Crypto().X509_sign)
 #define X509_verify_cert (::rockex::security::Crypto().X509_verify_cert)
 #define X509_verify_cert_error_string (::rockex::security::Crypto().X509_verify_cert_error_string)
+#define ASN1_INTEGER_to_BN (::rockex::security::Crypto().ASN1_INTEGER_to_BN)
+#define ASN1_STRING_free (::rockex::security::Crypto().ASN1_STRING_free)
+#define BN_bn2hex (::rockex::security::Crypto().BN_bn2hex)
+#define BN_hex2bn (::rockex::security::Crypto().BN_hex2bn)
+#define CRYPTO_free (::rockex::security::Crypto().CRYPTO_free)
+#define PEM_read_bio_X509_CRL (::rockex::security::Crypto().PEM_read_bio_X509_CRL)
+#define PEM_write_bio_X509_CRL (::rockex::security::Crypto().PEM_write_bio_X509_CRL)
+#define X509_CRL_add0_revoked (::rockex::security::Crypto().X509_CRL_add0_revoked)
+#define X509_CRL_free (::rockex::security::Crypto().X509_CRL_free)
+#define X509_CRL_get0_by_serial (::rockex::security::Crypto().X509_CRL_get0_by_serial)
+#define X509_CRL_new (::rockex::security::Crypto().X509_CRL_new)
+#define X509_CRL_set1_lastUpdate (::rockex::security::Crypto().X509_CRL_set1_lastUpdate)
+#define X509_CRL_set1_nextUpdate (::rockex::security::Crypto().X509_CRL_set1_nextUpdate)
+#define X509_CRL_set_issuer_name (::rockex::security::Crypto().X509_CRL_set_issuer_name)
+#define X509_CRL_set_version (::rockex::security::Crypto().X509_CRL_set_version)
+#define X509_CRL_sign (::rockex::security::Crypto().X509_CRL_sign)
+#define X509_CRL_sort (::rockex::security::Crypto().X509_CRL_sort)
+#define X509_CRL_verify (::rockex::security::Crypto().X509_CRL_verify)
+#define X509_REVOKED_free (::rockex::security::Crypto().X509_REVOKED_free)
+#define X509_REVOKED_get0_revocationDate (::rockex::security::Crypto().X509_REVOKED_get0_revocationDate)
+#define X509_REVOKED_new (::rockex::security::Crypto().X509_REVOKED_new)
+#define X509_REVOKED_set_revocationDate (::rockex::security::Crypto().X509_REVOKED_set_revocationDate)
+#define X509_REVOKED_set_serialNumber (::rockex::security::Crypto().X509_REVOKED_set_serialNumber)
+#define X509_get0_pubkey (::rockex::security::Crypto().X509_get0_pubkey)
 
 #include <memory>
 
@@ -125,6 +155,9 @@ ROCKEX_LIBCRYPTO_FREE(BIGNUM, BN_free)
 ROCKEX_LIBCRYPTO_FREE(PKCS7, PKCS7_free)
 ROCKEX_LIBCRYPTO_FREE(X509_STORE, X509_STORE_free)
 ROCKEX_LIBCRYPTO_FREE(X509_STORE_CTX, X509_STORE_CTX_free)
+ROCKEX_LIBCRYPTO_FREE(X509_CRL, X509_CRL_free)
+ROCKEX_LIBCRYPTO_FREE(X509_REVOKED, X509_REVOKED_free)
+ROCKEX_LIBCRYPTO_FREE(ASN1_STRING, ASN1_STRING_free)  // ASN1_INTEGER, ASN1_TIME
 #undef ROCKEX_LIBCRYPTO_FREE
 template <class T>
 using Ptr = std::unique_ptr<T, Free<T>>;

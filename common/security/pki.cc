@@ -4,6 +4,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <ctime>
 #include <fstream>
 #include <memory>
@@ -150,6 +151,61 @@ struct Authority {
   Key identity_key, permissions_key;
 };
 
+// A certificate's serial number in hex ("" when it has none).
+std::string SerialHex(X509* cert) {
+  Ptr<BIGNUM> bn(ASN1_INTEGER_to_BN(X509_get_serialNumber(cert), nullptr));
+  if (!bn) return {};
+  char* hex = BN_bn2hex(bn.get());
+  std::string out = hex != nullptr ? hex : "";
+  OPENSSL_free(hex);
+  return out;
+}
+
+nlohmann::json ReadPkiJson(const fs::path& dir) {
+  std::ifstream f(dir / "pki.json");
+  nlohmann::json j;
+  if (!(f >> j)) throw std::runtime_error("cannot read " + (dir / "pki.json").string());
+  return j;
+}
+
+// DIR/identity_ca.crl.pem: every serial in pki.json's "revoked", signed by
+// the identity CA, valid until the CA expires (a CRL past its nextUpdate
+// would make OpenSSL refuse every certificate).
+void WriteCrl(const fs::path& dir, const Authority& a, const nlohmann::json& revoked) {
+  Ptr<X509_CRL> crl(X509_CRL_new());
+  if (!crl || !X509_CRL_set_version(crl.get(), 1) ||
+      !X509_CRL_set_issuer_name(crl.get(), X509_get_subject_name(a.identity_ca.get()))) {
+    Fail("making the certificate revocation list");
+  }
+  Ptr<ASN1_TIME> now(X509_gmtime_adj(nullptr, 0));
+  if (!now || !X509_CRL_set1_lastUpdate(crl.get(), now.get()) ||
+      !X509_CRL_set1_nextUpdate(crl.get(), X509_get0_notAfter(a.identity_ca.get()))) {
+    Fail("dating the certificate revocation list");
+  }
+  for (const auto& r : revoked) {
+    BIGNUM* raw = nullptr;
+    if (BN_hex2bn(&raw, r.at("serial").get<std::string>().c_str()) == 0) {
+      throw std::runtime_error((dir / "pki.json").string() + ": revoked serial '" + r.at("serial").get<std::string>() +
+                               "' is not hex");
+    }
+    Ptr<BIGNUM> bn(raw);
+    Ptr<ASN1_INTEGER> serial(BN_to_ASN1_INTEGER(bn.get(), nullptr));
+    Ptr<X509_REVOKED> entry(X509_REVOKED_new());
+    const long ago = static_cast<long>(std::time(nullptr) - r.value("revoked_at_s", static_cast<std::int64_t>(std::time(nullptr))));
+    Ptr<ASN1_TIME> when(X509_gmtime_adj(nullptr, -ago));
+    if (!serial || !entry || !when || !X509_REVOKED_set_serialNumber(entry.get(), serial.get()) ||
+        !X509_REVOKED_set_revocationDate(entry.get(), when.get()) || !X509_CRL_add0_revoked(crl.get(), entry.get())) {
+      Fail("adding a serial to the certificate revocation list");
+    }
+    entry.release();  // owned by the CRL now
+  }
+  X509_CRL_sort(crl.get());
+  if (!X509_CRL_sign(crl.get(), a.identity_key.get(), EVP_sha256())) Fail("signing the certificate revocation list");
+  Bio b(BIO_new(BIO_s_mem()));
+  if (!PEM_write_bio_X509_CRL(b.get(), crl.get())) Fail("writing the certificate revocation list");
+  WriteFile(dir / "identity_ca.crl.pem", BioText(b.get()), 0644);
+}
+
 Authority LoadAuthority(const fs::path& dir) {
   return {ReadCert(dir / "identity_ca.pem"), ReadCert(dir / "permissions_ca.pem"),
           ReadKey(dir / "ca" / "identity_ca.key"), ReadKey(dir / "ca" / "permissions_ca.key")};
@@ -216,6 +272,7 @@ std::vector<std::string> InitPki(const PkiOptions& o) {
             0644);
   WriteFile(o.out / "pki.json", OptionsJson(o).dump(2) + "\n", 0644);
   const Authority a = LoadAuthority(o.out);
+  WriteCrl(o.out, a, nlohmann::json::array());
   std::vector<std::string> made;
   for (const auto& r : roles) {
     Issue(o.out, a, r, o.domains, 0, o.valid_days);
@@ -240,6 +297,41 @@ std::vector<std::string> Reissue(const fs::path& dir, const std::string& which, 
   return done;
 }
 
+std::vector<std::string> Revoke(const fs::path& dir, const std::string& which) {
+  const PkiOptions o = LoadPkiOptions(dir);
+  const Authority a = LoadAuthority(dir);
+  nlohmann::json j = ReadPkiJson(dir);
+  nlohmann::json revoked = j.value("revoked", nlohmann::json::array());
+  std::vector<std::string> done;
+  bool matched = false;
+  for (const auto& r : Roles(o.rigs)) {
+    if (r.identity != which && r.identity.rfind(which + "/", 0) != 0) continue;
+    matched = true;
+    const IdentityFiles f = FilesOf(dir, r.identity);
+    if (!fs::exists(f.certificate)) continue;
+    const std::string serial = SerialHex(ReadCert(f.certificate).get());
+    bool listed = false;
+    for (const auto& e : revoked) listed = listed || e.value("serial", "") == serial;
+    if (listed) continue;
+    const std::time_t now = std::time(nullptr);
+    char when[32];
+    std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+    revoked.push_back({{"identity", r.identity},
+                       {"serial", serial},
+                       {"revoked_at", when},
+                       {"revoked_at_s", static_cast<std::int64_t>(now)}});
+    done.push_back(r.identity);
+  }
+  if (!matched) {
+    throw std::runtime_error("no identity or rig '" + which + "' in " + (dir / "pki.json").string() +
+                             " (an identity like rig1/optimizer, or a rig id)");
+  }
+  j["revoked"] = revoked;
+  WriteFile(dir / "pki.json", j.dump(2) + "\n", 0644);
+  WriteCrl(dir, a, revoked);
+  return done;
+}
+
 #else
 namespace {
 [[noreturn]] void NoOpenSsl() {
@@ -250,6 +342,7 @@ namespace {
 std::string SignSmime(const std::string&, const fs::path&, const fs::path&) { NoOpenSsl(); }
 std::vector<std::string> InitPki(const PkiOptions&) { NoOpenSsl(); }
 std::vector<std::string> Reissue(const fs::path&, const std::string&, int, int) { NoOpenSsl(); }
+std::vector<std::string> Revoke(const fs::path&, const std::string&) { NoOpenSsl(); }
 #endif
 
 PkiOptions LoadPkiOptions(const fs::path& dir) {

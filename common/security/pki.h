@@ -7,7 +7,8 @@
 // (0700), which stays on the machine that made the PKI.
 //
 //   DIR/identity_ca.pem  DIR/permissions_ca.pem  DIR/governance.{xml,p7s}
-//   DIR/pki.json                    rigs, domains, protection (for `rotate`)
+//   DIR/pki.json                    rigs, domains, protection (for `rotate`), revoked serials
+//   DIR/identity_ca.crl.pem         the certificate revocation list (`revoke`)
 //   DIR/ca/{identity,permissions}_ca.key
 //   DIR/identities/<rig>.<service>/{identity.pem,identity.key,permissions.{xml,p7s}}
 #pragma once
@@ -39,6 +40,18 @@ std::vector<std::string> InitPki(const PkiOptions& options);
 // tests). Returns the identities reissued.
 std::vector<std::string> Reissue(const std::filesystem::path& dir, const std::string& identity_or_rig, int valid_days,
                                  int valid_from_days = 0);
+
+// Revokes the current certificate of `identity` (or of every identity of
+// rig `identity`): its serial joins pki.json's "revoked" list and
+// DIR/identity_ca.crl.pem, the certificate revocation list signed by the
+// identity CA that every participant gives Cyclone
+// (org.eclipse.cyclonedds.sec.auth.crl): a peer holding the new list refuses
+// the revoked certificate in the handshake, and a host holding it refuses to
+// start with it (check.h). Copy the list to every host and restart their
+// services (Cyclone reads it when a participant is created); `rotate` then
+// gives the identity a new certificate. Returns the identities revoked now
+// (one already revoked is not listed twice).
+std::vector<std::string> Revoke(const std::filesystem::path& dir, const std::string& identity_or_rig);
 
 // The options `dir` was made with (DIR/pki.json).
 PkiOptions LoadPkiOptions(const std::filesystem::path& dir);

@@ -1,5 +1,5 @@
 // rockex-cli-requires: rockex_dds rockex_security
-// `rockex security init|rotate|check|show`: the DDS Security PKI of a
+// `rockex security init|rotate|revoke|check|show`: the DDS Security PKI of a
 // deployment (common/security): make it, reissue one identity or one rig's,
 // check an identity's files as a service would before it starts, list what
 // each identity may do.
@@ -58,6 +58,17 @@ int Rotate(const SecurityArgs& a) {
   return 0;
 }
 
+int RevokeCmd(const SecurityArgs& a) {
+  const auto done = security::Revoke(a.out, a.identity);
+  const auto crl = std::filesystem::path(a.out) / "identity_ca.crl.pem";
+  if (done.empty()) std::printf("nothing new to revoke for %s (already in %s)\n", a.identity.c_str(), crl.c_str());
+  for (const auto& id : done) std::printf("revoked %s's current certificate\n", id.c_str());
+  std::printf("copy %s to every host (beside identity_ca.pem) and restart their services: a peer refuses a revoked "
+              "certificate once it has the list; `rockex security rotate --identity %s` issues a new one\n",
+              crl.c_str(), a.identity.c_str());
+  return 0;
+}
+
 int CheckCmd(const SecurityArgs& a, const util::CommonOptions& common) {
   std::vector<std::string> ids;
   if (!a.identity.empty()) {
@@ -97,7 +108,7 @@ int Show(const SecurityArgs& a) {
 }
 
 const cli::Registrar kSecurity{
-    "security", "DDS Security PKI: init, rotate an identity, check one, show the permissions",
+    "security", "DDS Security PKI: init, rotate or revoke an identity, check one, show the permissions",
     [](CLI::App& sub, const util::CommonOptions& common) -> cli::RunFn {
       auto a = std::make_shared<SecurityArgs>();
       sub.require_subcommand(1);
@@ -119,6 +130,11 @@ const cli::Registrar kSecurity{
       rotate->add_option("--days", a->days, "validity (days)")->check(CLI::Range(1, 36500))->capture_default_str();
       rotate->add_option("--valid-from-days", a->valid_from_days,
                          "start of validity relative to now (days; negative backdates, e.g. to test expiry)");
+      CLI::App* revoke = sub.add_subcommand(
+          "revoke", "put the current certificate of one identity (rig1/optimizer) or of all of one rig (rig1) in the "
+                    "revocation list identity_ca.crl.pem");
+      revoke->add_option("--out", a->out, "PKI directory")->required();
+      revoke->add_option("--identity", a->identity, "identity or rig id")->required();
       CLI::App* check = sub.add_subcommand(
           "check", "check identities' files as a service does before it starts (--domain D); exit 1 on a problem");
       check->add_option("--out", a->out, "PKI directory")->required();
@@ -130,6 +146,7 @@ const cli::Registrar kSecurity{
         try {
           if (init->parsed()) return Init(*a, common);
           if (rotate->parsed()) return Rotate(*a);
+          if (revoke->parsed()) return RevokeCmd(*a);
           if (check->parsed()) return CheckCmd(*a, common);
           if (show->parsed()) return Show(*a);
         } catch (const std::invalid_argument& e) {

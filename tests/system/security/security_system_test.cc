@@ -11,6 +11,9 @@
 //   BucketCommand writer; the arm stays where it was; and rig1's own
 //   optimizer identity, and the collector's, do move it (so the test could
 //   fail);
+// - a revoked certificate (`rockex security revoke`) no longer reaches the
+//   arm of a host that has the new list, even from a host that still holds
+//   the old one, while an identity not revoked still does;
 // - the recorder's identity records a stream completely, and neither it nor
 //   the observer may create a single writer;
 // - a secure rig, every service its own identity, runs a campaign trial to
@@ -212,6 +215,45 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
                                 {As("collector")});
   EXPECT_EQ(collector.rc, 0) << Describe(collector);
   EXPECT_NE(collector.out.find("completed 900002"), std::string::npos) << Describe(collector);
+  arm.Signal(SIGINT);
+  EXPECT_EQ(arm.Wait(15s), 0);
+}
+
+TEST_F(SecuritySystem, ARevokedIdentityNoLongerReachesTheArm) {
+  // The PKI host revokes rig_/optimizer (a stolen laptop) and the arm's host
+  // gets the new list; the laptop still holds the old PKI copy, whose list
+  // says nothing about it, so only the arm driver's side can refuse it.
+  const fs::path revoked = dir_ / "revoked";
+  fs::copy(pki_, revoked, fs::copy_options::recursive);
+  const Result rev = Exec({test::BinPath("rockex"), "security", "revoke", "--out", revoked.string(), "--identity",
+                           rig_ + "/optimizer"});
+  ASSERT_EQ(rev.rc, 0) << Describe(rev);
+  Process arm(Bin("rockex-arm_driver", {"--backend", "loopback", "--idle-state-period-s", "0.2"}, revoked), {},
+              (dir_ / "arm_driver_revoked.err").string());
+  ASSERT_TRUE(arm.WaitFor("ready", 30s)) << test::ReadFile((dir_ / "arm_driver_revoked.err").string());
+  const Result before = Exec(Bin(Peer(), {"state"}, revoked), {As("observer")});
+  ASSERT_EQ(before.rc, 0) << Describe(before);
+
+  // The revoked certificate from the old copy: the handshake fails, its
+  // writer never matches the arm's reader.
+  const Result stolen = Exec(Bin(Peer(), {"command", "--dx", "0.03", "--match-timeout-s", "6"}, pki_),
+                             {As(rig_ + "/optimizer")});
+  EXPECT_EQ(stolen.rc, 0) << Describe(stolen);
+  EXPECT_NE(stolen.out.find("matched 0"), std::string::npos) << Describe(stolen);
+  // With the new list on its own host, it is refused before it starts.
+  const Result local = Exec(Bin(Peer(), {"command"}, revoked), {As(rig_ + "/optimizer")});
+  EXPECT_EQ(local.rc, 2) << Describe(local);
+  EXPECT_NE(local.err.find(rig_ + ".optimizer/identity.pem was revoked on"), std::string::npos) << local.err;
+  const Result after = Exec(Bin(Peer(), {"state"}, revoked), {As("observer")});
+  ASSERT_EQ(after.rc, 0) << Describe(after);
+  EXPECT_EQ(after.out, before.out);
+
+  // An identity that is not revoked, from the same old copy, still moves it
+  // (so the refusal above is the list's doing, and the test could fail).
+  const Result collector = Exec(Bin(Peer(), {"command", "--dx", "0.02", "--command-id", "900003"}, pki_),
+                                {As("collector")});
+  EXPECT_EQ(collector.rc, 0) << Describe(collector);
+  EXPECT_NE(collector.out.find("completed 900003"), std::string::npos) << Describe(collector);
   arm.Signal(SIGINT);
   EXPECT_EQ(arm.Wait(15s), 0);
 }

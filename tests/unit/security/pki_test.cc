@@ -111,5 +111,42 @@ TEST_F(Pki, RotatingARigReissuesOnlyItsIdentities) {
   EXPECT_THROW(Reissue(d, "rig9", 30), std::runtime_error);
 }
 
+// `revoke` lists the identity's current certificate in the CA-signed
+// revocation list: that identity is then refused with one line naming the
+// list and the fix, the others still check, revoking again adds nothing,
+// and a rotation (a new certificate) checks again. A list that is not the
+// identity CA's is refused as well.
+TEST_F(Pki, ARevokedCertificateIsNamedUntilRotated) {
+  const fs::path d = Copy("revoke");
+  ASSERT_TRUE(fs::is_regular_file(FilesOf(d, "rig1/optimizer").crl));  // init makes an empty list
+  EXPECT_EQ(Check(d, "rig1/optimizer"), "");
+  EXPECT_EQ(Revoke(d, "rig1/optimizer"), std::vector<std::string>{"rig1/optimizer"});
+  const std::string why = Check(d, "rig1/optimizer");
+  EXPECT_NE(why.find("rig1.optimizer/identity.pem was revoked on "), std::string::npos) << why;
+  EXPECT_NE(why.find("identity_ca.crl.pem"), std::string::npos) << why;
+  EXPECT_NE(why.find("fix: `rockex security rotate --out " + d.string() + " --identity rig1/optimizer`"),
+            std::string::npos)
+      << why;
+  EXPECT_EQ(why.find('\n'), std::string::npos) << why;
+  for (const std::string id : {"rig1/arm_driver", "rig2/optimizer", "operator"}) EXPECT_EQ(Check(d, id), "") << id;
+  EXPECT_TRUE(Revoke(d, "rig1/optimizer").empty());
+  EXPECT_THROW(Revoke(d, "rig9"), std::runtime_error);
+  Reissue(d, "rig1/optimizer", 30);
+  EXPECT_EQ(Check(d, "rig1/optimizer"), "");
+  // Another PKI's list (signed by another identity CA).
+  const fs::path other = root_ / "other";
+  fs::remove_all(other);
+  PkiOptions o;
+  o.out = other;
+  o.rigs = {"rig1"};
+  o.domains = {4, 4};
+  InitPki(o);
+  fs::copy_file(other / "identity_ca.crl.pem", d / "identity_ca.crl.pem", fs::copy_options::overwrite_existing);
+  const std::string foreign = Check(d, "rig1/arm_driver");
+  EXPECT_NE(foreign.find("is not signed by the identity CA"), std::string::npos) << foreign;
+  std::ofstream(d / "identity_ca.crl.pem") << "not a list\n";
+  EXPECT_NE(Check(d, "rig1/arm_driver").find("is not a PEM certificate revocation list"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace rockex::security
