@@ -7,8 +7,13 @@
 //   topics and its BucketCommand never reaches the arm; a valid identity of
 //   another rig cannot create rig1's BucketCommand writer; an expired
 //   certificate and a permissions document edited after signing are refused
-//   with one line naming the file; the arm stays where it was; and rig1's
-//   own optimizer identity does move it (so the test could fail);
+//   with one line naming the file; the operator identity cannot create a
+//   BucketCommand writer; the arm stays where it was; and rig1's own
+//   optimizer identity, and the collector's, do move it (so the test could
+//   fail);
+// - a revoked certificate (`rockex security revoke`) no longer reaches the
+//   arm of a host that has the new list, even from a host that still holds
+//   the old one, while an identity not revoked still does;
 // - the recorder's identity records a stream completely, and neither it nor
 //   the observer may create a single writer;
 // - a secure rig, every service its own identity, runs a campaign trial to
@@ -169,6 +174,13 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
   EXPECT_NE(wrong_rig.err.find("BucketCommand in partition 'rig/" + rig_ + "'"), std::string::npos) << wrong_rig.err;
   EXPECT_NE(wrong_rig.err.find(other_ + ".optimizer/permissions.xml"), std::string::npos) << wrong_rig.err;
 
+  // The operator identity (campaigns, the console) may not command an arm.
+  const Result op = Exec(Bin(Peer(), {"command"}, pki_), {As("operator")});
+  EXPECT_EQ(op.rc, 2) << Describe(op);
+  EXPECT_NE(op.err.find("BucketCommand in partition 'rig/" + rig_ + "': not allowed by DDS Security"),
+            std::string::npos)
+      << op.err;
+
   // An expired certificate: one line naming the file and the fix.
   const Result expired = Exec(Bin(Peer(), {"command"}, dir_ / "expired"), {As(rig_ + "/optimizer")});
   EXPECT_EQ(expired.rc, 2) << Describe(expired);
@@ -198,6 +210,50 @@ TEST_F(SecuritySystem, IntrudersCannotMoveTheArm) {
   ASSERT_EQ(std::sscanf(before.out.c_str(), "state %lf", &x0), 1) << before.out;
   ASSERT_EQ(std::sscanf(moved.out.c_str(), "state %lf", &x1), 1) << moved.out;
   EXPECT_NEAR(x1 - x0, 0.03, 1e-3) << before.out << moved.out;
+  // So does `rockex collect`'s identity.
+  const Result collector = Exec(Bin(Peer(), {"command", "--dx", "0.02", "--command-id", "900002"}, pki_),
+                                {As("collector")});
+  EXPECT_EQ(collector.rc, 0) << Describe(collector);
+  EXPECT_NE(collector.out.find("completed 900002"), std::string::npos) << Describe(collector);
+  arm.Signal(SIGINT);
+  EXPECT_EQ(arm.Wait(15s), 0);
+}
+
+TEST_F(SecuritySystem, ARevokedIdentityNoLongerReachesTheArm) {
+  // The PKI host revokes rig_/optimizer (a stolen laptop) and the arm's host
+  // gets the new list; the laptop still holds the old PKI copy, whose list
+  // says nothing about it, so only the arm driver's side can refuse it.
+  const fs::path revoked = dir_ / "revoked";
+  fs::copy(pki_, revoked, fs::copy_options::recursive);
+  const Result rev = Exec({test::BinPath("rockex"), "security", "revoke", "--out", revoked.string(), "--identity",
+                           rig_ + "/optimizer"});
+  ASSERT_EQ(rev.rc, 0) << Describe(rev);
+  Process arm(Bin("rockex-arm_driver", {"--backend", "loopback", "--idle-state-period-s", "0.2"}, revoked), {},
+              (dir_ / "arm_driver_revoked.err").string());
+  ASSERT_TRUE(arm.WaitFor("ready", 30s)) << test::ReadFile((dir_ / "arm_driver_revoked.err").string());
+  const Result before = Exec(Bin(Peer(), {"state"}, revoked), {As("observer")});
+  ASSERT_EQ(before.rc, 0) << Describe(before);
+
+  // The revoked certificate from the old copy: the handshake fails, its
+  // writer never matches the arm's reader.
+  const Result stolen = Exec(Bin(Peer(), {"command", "--dx", "0.03", "--match-timeout-s", "6"}, pki_),
+                             {As(rig_ + "/optimizer")});
+  EXPECT_EQ(stolen.rc, 0) << Describe(stolen);
+  EXPECT_NE(stolen.out.find("matched 0"), std::string::npos) << Describe(stolen);
+  // With the new list on its own host, it is refused before it starts.
+  const Result local = Exec(Bin(Peer(), {"command"}, revoked), {As(rig_ + "/optimizer")});
+  EXPECT_EQ(local.rc, 2) << Describe(local);
+  EXPECT_NE(local.err.find(rig_ + ".optimizer/identity.pem was revoked on"), std::string::npos) << local.err;
+  const Result after = Exec(Bin(Peer(), {"state"}, revoked), {As("observer")});
+  ASSERT_EQ(after.rc, 0) << Describe(after);
+  EXPECT_EQ(after.out, before.out);
+
+  // An identity that is not revoked, from the same old copy, still moves it
+  // (so the refusal above is the list's doing, and the test could fail).
+  const Result collector = Exec(Bin(Peer(), {"command", "--dx", "0.02", "--command-id", "900003"}, pki_),
+                                {As("collector")});
+  EXPECT_EQ(collector.rc, 0) << Describe(collector);
+  EXPECT_NE(collector.out.find("completed 900003"), std::string::npos) << Describe(collector);
   arm.Signal(SIGINT);
   EXPECT_EQ(arm.Wait(15s), 0);
 }
