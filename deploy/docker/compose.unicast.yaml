@@ -12,15 +12,16 @@
 # identities it runs, deploy/README.md "Security"):
 #   ROCKEX_SECURITY_DIR   the PKI directory on this host (required)
 # Plain DDS between hosts, where every machine on the network may command an
-# arm, has to be asked for: ROCKEX_SECURITY= (empty) and any directory as
-# ROCKEX_SECURITY_DIR.
+# arm, has to be asked for: ROCKEX_COMPOSE_SECURITY= (empty) and any
+# directory as ROCKEX_SECURITY_DIR. (Its own name: a ROCKEX_SECURITY
+# exported on the host for the CLI never reaches the containers.)
 x-unicast: &unicast
   network_mode: host
   environment: &unicast-env
     CYCLONEDDS_URI: ${ROCKEX_DDS_CONFIG:-file:///etc/rockex/cyclonedds-unicast.xml}
-    ROCKEX_SECURITY: ${ROCKEX_SECURITY-/etc/rockex/security}
+    ROCKEX_SECURITY: ${ROCKEX_COMPOSE_SECURITY-/etc/rockex/security}
   volumes:
-    - ${ROCKEX_SECURITY_DIR:?set ROCKEX_SECURITY_DIR to this host's PKI directory (rockex security init; plain DDS between hosts - ROCKEX_SECURITY= and any directory)}:/etc/rockex/security:ro
+    - ${ROCKEX_SECURITY_DIR:?set ROCKEX_SECURITY_DIR to this host's PKI directory (rockex security init; plain DDS between hosts - ROCKEX_COMPOSE_SECURITY= and any directory)}:/etc/rockex/security:ro
 
 services:
   compute: *unicast

@@ -29,7 +29,8 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 if (cd "$dir" && env -u ROCKEX_SECURITY_DIR docker-compose -f compose.yaml -f compose.unicast.yaml config) \
   >/dev/null 2>"$tmp/nopki.err"; then fail "compose.unicast.yaml rendered without ROCKEX_SECURITY_DIR"; fi
 grep -q "ROCKEX_SECURITY_DIR" "$tmp/nopki.err" || { cat "$tmp/nopki.err" >&2; fail "no ROCKEX_SECURITY_DIR in the refusal"; }
-(cd "$dir" && ROCKEX_SECURITY_DIR=/srv/rockex-pki docker-compose -f compose.yaml -f compose.unicast.yaml config) \
+# A ROCKEX_SECURITY exported on the host (for its CLI) must not reach the containers.
+(cd "$dir" && ROCKEX_SECURITY=/home/op/cli-pki ROCKEX_SECURITY_DIR=/srv/rockex-pki docker-compose -f compose.yaml -f compose.unicast.yaml config) \
   >"$tmp/unicast.yaml" 2>"$tmp/unicast.err" ||
   { cat "$tmp/unicast.err" >&2; fail "docker-compose config (compose.yaml + compose.unicast.yaml) failed"; }
 echo "ok: docker-compose config, both variants"
