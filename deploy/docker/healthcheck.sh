@@ -15,9 +15,15 @@ service=${1:?usage: rockex-healthcheck SERVICE}
 rig=${ROCKEX_RIG:-rig1}
 rockex=${ROCKEX_CLI:-rockex}
 
+# How long `rockex topics` listens: under DDS Security it must also finish
+# the authentication handshake with every participant first (1 s was seen to
+# miss one on a loaded 2-core machine).
+wait_s=${ROCKEX_HEALTH_WAIT_S:-2}
+[ -z "${ROCKEX_SECURITY:-}" ] || wait_s=${ROCKEX_HEALTH_WAIT_S:-5}
+
 # endpoints TOPIC PARTITION writers|readers: the count `rockex topics` reports.
 endpoints() {
-  "$rockex" --log-level error topics --json --wait "${ROCKEX_HEALTH_WAIT_S:-2}" 2>/dev/null |
+  "$rockex" --log-level error topics --json --wait "$wait_s" 2>/dev/null |
     tr -d '[]' | sed 's/},{/}\n{/g' |
     grep -F "\"partition\":\"$2\"" | grep -F "\"topic\":\"$1\"" |
     sed -n "s/.*\"$3\":\([0-9]*\).*/\1/p" | head -n 1

@@ -147,7 +147,7 @@ if up:
     health = os.path.join(os.path.dirname(runner), "..", "docker", "healthcheck.sh")
     def healthy(node, service, rig="rig1"):
         env = [f"ROCKEX_CLI={bin_dir}/rockex", f"ROCKEX_RIG={rig}", "ROCKEX_SERVER_ID=compute",
-               f"ROCKEX_RECORD_DIR={out}/rig1/recordings", "ROCKEX_HEALTH_WAIT_S=1"]
+               f"ROCKEX_RECORD_DIR={out}/rig1/recordings", "ROCKEX_HEALTH_WAIT_S=3"]  # secure: the handshake first
         return subprocess.run([runner, "exec", rid, node, "env", *env, "sh", health, service],
                               capture_output=True, timeout=30).returncode == 0
     results = {sv: healthy("compute" if sv == "model_server" else "rig1", sv) for sv in

@@ -136,7 +136,8 @@ TEST(Learn, ARoundAddsItsEngageStepsAndTheNextTrialsUseTheSwappedModel) {
   EXPECT_EQ(after[0].at("model_version"), "2") << "the next trial's predictions come from the swapped model";
   const std::string server = ReadFile(dir / "learn" / "logs" / "model_server.log");
   EXPECT_NE(server.find("hot swap: model"), std::string::npos) << server;
-  EXPECT_NE(server.find("(N=" + std::to_string(rows0 + added) + ")"), std::string::npos) << server;
+  // "hot swap: model H version 2 from P (exact, N=..., M=0)"
+  EXPECT_NE(server.find("(exact, N=" + std::to_string(rows0 + added) + ", M=0)"), std::string::npos) << server;
   // No rig service was restarted: each started once on each rig.
   for (const char* r : {"-1", "-2"}) {
     for (const char* service : {"rig_sim", "arm_driver", "estimator", "optimizer"}) {
