@@ -46,11 +46,12 @@ std::string NormaliseConfig(const std::string& config) {
 }
 
 // A domain can be created once per process; later participants reuse it,
-// and the last one to go deletes it (DomainRef). An explicit domain is not
-// deleted with its participants: left to the end of the process, its threads
-// still run when OpenSSL's exit handler frees its locks, and under DDS
-// Security the next handshake or decryption then crashes the process at
-// exit (seen across network namespaces, where the config is always given).
+// and the last one to go deletes it (Participant::domain_). An explicit
+// domain is not deleted with its participants: left to the end of the
+// process, its threads still run when OpenSSL's exit handler frees its
+// locks, and under DDS Security the next handshake or decryption then
+// crashes the process at exit (seen across network namespaces, where the
+// config is always given).
 std::mutex domains_mutex;
 std::map<int, std::weak_ptr<const dds_entity_t>> domains;
 
@@ -76,7 +77,9 @@ void SetSecurityProperties(dds_qos_t* qos, const security::IdentityFiles& f) {
   // The revocation list (`rockex security revoke`): Cyclone checks this
   // participant's own certificate and every peer's against it.
   std::error_code ec;
-  if (std::filesystem::is_regular_file(f.crl, ec)) dds_qset_prop(qos, "org.eclipse.cyclonedds.sec.auth.crl", file(f.crl).c_str());
+  if (std::filesystem::is_regular_file(f.crl, ec)) {
+    dds_qset_prop(qos, "org.eclipse.cyclonedds.sec.auth.crl", file(f.crl).c_str());
+  }
 }
 
 }  // namespace
