@@ -180,7 +180,24 @@ chmod 0644 "$tmp/models/model.pb"
 
 # --- up, health ------------------------------------------------------------------
 t0=$SECONDS
-"${compose[@]}" up -d --no-build >"$tmp/up.log" 2>&1 || { cat "$tmp/up.log"; fail "docker-compose up failed"; }
+if ! "${compose[@]}" up -d --no-build >"$tmp/up.log" 2>&1; then
+  # A podman API service left running from an earlier session can refuse to
+  # start any container ("Cannot start service ...: exit status 1" or "write
+  # child: broken pipe") while a fresh one starts them all: restart the
+  # engine once (the fix an operator would make, said here) and try again.
+  # A second refusal fails the test.
+  grep -q "Cannot start service" "$tmp/up.log" || { cat "$tmp/up.log"; fail "docker-compose up failed"; }
+  echo "engine: containers refused to start; restarting the local engine once:"
+  grep "Cannot start service" "$tmp/up.log" | head -3
+  "${compose[@]}" down -v --remove-orphans -t 5 >>"$tmp/down-before-retry.log" 2>&1 || true
+  "$dir/local-engine.sh" stop >>"$tmp/engine.log" 2>&1 || true
+  "$dir/local-engine.sh" setup >"$tmp/engine.env" 2>>"$tmp/engine.log" ||
+    { cat "$tmp/engine.log"; fail "local-engine.sh setup failed on the restart"; }
+  # shellcheck disable=SC1091
+  . "$tmp/engine.env"
+  "${compose[@]}" up -d --no-build >"$tmp/up.log" 2>&1 ||
+    { cat "$tmp/up.log"; fail "docker-compose up failed (also after restarting the engine)"; }
+fi
 lap "docker-compose up -d" "$t0"
 "$py" - "$project" 180 <<'EOF' || fail "not every container became healthy"
 import docker, sys, time
