@@ -17,6 +17,21 @@
 
 namespace rockex::security {
 namespace fs = std::filesystem;
+namespace {
+// DIR/pki.json as written by init (and revoke); one line naming it when it
+// cannot be read or parsed.
+nlohmann::json ReadPkiJson(const fs::path& dir) {
+  std::ifstream f(dir / "pki.json");
+  if (!f) throw std::runtime_error("cannot read " + (dir / "pki.json").string() + ": not a PKI made by rockex security init");
+  try {
+    nlohmann::json j;
+    f >> j;
+    return j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error((dir / "pki.json").string() + " is malformed (" + e.what() + ")");
+  }
+}
+}  // namespace
 #if ROCKEX_HAVE_LIBCRYPTO
 namespace {
 
@@ -161,13 +176,6 @@ std::string SerialHex(X509* cert) {
   return out;
 }
 
-nlohmann::json ReadPkiJson(const fs::path& dir) {
-  std::ifstream f(dir / "pki.json");
-  nlohmann::json j;
-  if (!(f >> j)) throw std::runtime_error("cannot read " + (dir / "pki.json").string());
-  return j;
-}
-
 // DIR/identity_ca.crl.pem: every serial in pki.json's "revoked", signed by
 // the identity CA, valid until the CA expires (a CRL past its nextUpdate
 // would make OpenSSL refuse every certificate).
@@ -204,6 +212,20 @@ void WriteCrl(const fs::path& dir, const Authority& a, const nlohmann::json& rev
   Bio b(BIO_new(BIO_s_mem()));
   if (!PEM_write_bio_X509_CRL(b.get(), crl.get())) Fail("writing the certificate revocation list");
   WriteFile(dir / "identity_ca.crl.pem", BioText(b.get()), 0644);
+}
+
+// The roles of `o` that `which` names: one identity (rig1/optimizer) or
+// every identity of a rig (rig1); throws when it names none.
+std::vector<Role> RolesNamed(const PkiOptions& o, const std::string& which) {
+  std::vector<Role> out;
+  for (const auto& r : Roles(o.rigs)) {
+    if (r.identity == which || r.identity.rfind(which + "/", 0) == 0) out.push_back(r);
+  }
+  if (out.empty()) {
+    throw std::runtime_error("no identity or rig '" + which + "' in " + (o.out / "pki.json").string() +
+                             " (an identity like rig1/optimizer, or a rig id)");
+  }
+  return out;
 }
 
 Authority LoadAuthority(const fs::path& dir) {
@@ -285,14 +307,9 @@ std::vector<std::string> Reissue(const fs::path& dir, const std::string& which, 
   const PkiOptions o = LoadPkiOptions(dir);
   const Authority a = LoadAuthority(dir);
   std::vector<std::string> done;
-  for (const auto& r : Roles(o.rigs)) {
-    if (r.identity != which && r.identity.rfind(which + "/", 0) != 0) continue;
+  for (const auto& r : RolesNamed(o, which)) {
     Issue(dir, a, r, o.domains, valid_from_days, valid_days);
     done.push_back(r.identity);
-  }
-  if (done.empty()) {
-    throw std::runtime_error("no identity or rig '" + which + "' in " + (dir / "pki.json").string() +
-                             " (an identity like rig1/optimizer, or a rig id)");
   }
   return done;
 }
@@ -302,29 +319,22 @@ std::vector<std::string> Revoke(const fs::path& dir, const std::string& which) {
   const Authority a = LoadAuthority(dir);
   nlohmann::json j = ReadPkiJson(dir);
   nlohmann::json revoked = j.value("revoked", nlohmann::json::array());
+  const std::time_t now = std::time(nullptr);
+  char when[32];
+  std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
   std::vector<std::string> done;
-  bool matched = false;
-  for (const auto& r : Roles(o.rigs)) {
-    if (r.identity != which && r.identity.rfind(which + "/", 0) != 0) continue;
-    matched = true;
+  for (const auto& r : RolesNamed(o, which)) {
     const IdentityFiles f = FilesOf(dir, r.identity);
     if (!fs::exists(f.certificate)) continue;
     const std::string serial = SerialHex(ReadCert(f.certificate).get());
     bool listed = false;
     for (const auto& e : revoked) listed = listed || e.value("serial", "") == serial;
     if (listed) continue;
-    const std::time_t now = std::time(nullptr);
-    char when[32];
-    std::strftime(when, sizeof when, "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
     revoked.push_back({{"identity", r.identity},
                        {"serial", serial},
                        {"revoked_at", when},
                        {"revoked_at_s", static_cast<std::int64_t>(now)}});
     done.push_back(r.identity);
-  }
-  if (!matched) {
-    throw std::runtime_error("no identity or rig '" + which + "' in " + (dir / "pki.json").string() +
-                             " (an identity like rig1/optimizer, or a rig id)");
   }
   j["revoked"] = revoked;
   WriteFile(dir / "pki.json", j.dump(2) + "\n", 0644);
@@ -346,11 +356,8 @@ std::vector<std::string> Revoke(const fs::path&, const std::string&) { NoOpenSsl
 #endif
 
 PkiOptions LoadPkiOptions(const fs::path& dir) {
-  std::ifstream f(dir / "pki.json");
-  if (!f) throw std::runtime_error("cannot read " + (dir / "pki.json").string() + ": not a PKI made by rockex security init");
-  nlohmann::json j;
+  const nlohmann::json j = ReadPkiJson(dir);
   try {
-    f >> j;
     PkiOptions o;
     o.out = dir;
     o.rigs = j.at("rigs").get<std::vector<std::string>>();
