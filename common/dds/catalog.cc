@@ -39,6 +39,7 @@ const std::vector<TopicEntry>& Catalog() {
       Entry<rockex_ArmSetpoint>(false, "rig", P::kCommand),
       Entry<rockex_ArmFeedback>(false, "rig", P::kSensor),
       Entry<rockex_GroundTruth>(false, "rig", P::kSensor),
+      Entry<rockex_SoilProfile>(false, "rig", P::kStatus),
       Entry<rockex_EpisodeEvent>(false, "rig", P::kStatus),
       Entry<rockex_RockEstimate>(false, "estimation", P::kStatus),
       Entry<rockex_ControllerState>(false, "estimation", P::kStatus),

@@ -28,7 +28,7 @@ class JsonReader {
 enum class WriterProfile {
   kSensor,      // reliable, volatile (RockPose, BucketState, ArmFeedback, GroundTruth)
   kCommand,     // reliable, volatile (BucketCommand, ArmSetpoint)
-  kStatus,      // reliable, transient-local (EpisodeEvent, RockEstimate, ControllerState, ModelStatus)
+  kStatus,      // reliable, transient-local (EpisodeEvent, SoilProfile, RockEstimate, ControllerState, ModelStatus)
   kRpcRequest,  // reliable, volatile (rq/...)
   kRpcReply,    // reliable, volatile (rr/...)
 };

@@ -145,6 +145,11 @@ json ToJson(const rockex_GroundTruth& s) {
   F(bucket_z_m); F(bucket_theta_rad); F(rock_in_bucket); F(rock_clearance_m); F(at_rest);
   return j;
 }
+json ToJson(const rockex_SoilProfile& s) {
+  json j;
+  F(stamp_ns); F(episode); F(x0_m); F(dx_m); A(height_m);
+  return j;
+}
 json ToJson(const rockex_EpisodeEvent& s) {
   json j;
   F(episode); E(kind); F(stamp_ns); S(scenario); S(rock_id); F(rock_length_m); F(seed); S(outcome);

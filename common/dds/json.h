@@ -15,6 +15,7 @@ nlohmann::json ToJson(const rockex_BucketCommand& s);
 nlohmann::json ToJson(const rockex_ArmSetpoint& s);
 nlohmann::json ToJson(const rockex_ArmFeedback& s);
 nlohmann::json ToJson(const rockex_GroundTruth& s);
+nlohmann::json ToJson(const rockex_SoilProfile& s);
 nlohmann::json ToJson(const rockex_EpisodeEvent& s);
 nlohmann::json ToJson(const rockex_SimResetRequest& s);
 nlohmann::json ToJson(const rockex_SimResetReply& s);

@@ -56,11 +56,15 @@ json Entity(const std::string& id, const std::string& frame, int64_t stamp_ns, b
           {"models", json::array()}};
 }
 
-json LineLoop(const sim::Polygon2& polygon, const json& color, double thickness_px = 2.0) {
+// foxglove.LinePrimitive: type 0 line strip, 1 line loop.
+json Line(int type, const sim::Polygon2& points, const json& color, double thickness_px = 2.0) {
   json pts = json::array();
-  for (const auto& p : polygon) pts.push_back(Point(p[0], p[1]));
-  return {{"type", 1},          {"pose", Identity()},   {"thickness", thickness_px}, {"scale_invariant", true},
+  for (const auto& p : points) pts.push_back(Point(p[0], p[1]));
+  return {{"type", type},       {"pose", Identity()},   {"thickness", thickness_px}, {"scale_invariant", true},
           {"points", pts},      {"color", color},       {"colors", json::array()},   {"indices", json::array()}};
+}
+json LineLoop(const sim::Polygon2& polygon, const json& color, double thickness_px = 2.0) {
+  return Line(1, polygon, color, thickness_px);
 }
 
 json Transform(const std::string& child, int64_t stamp_ns, double x, double z, double theta) {
@@ -156,8 +160,22 @@ RigScene::FeedResult RigScene::Feed(std::string_view topic, std::span<const uint
       controller_.reset();
       rock_pose_.reset();
       soil_z_m_.reset();
+      // The new scene's profile, stamped like its BEGIN, may have come first.
+      if (soil_profile_ && !episodes_.InEpisode(soil_profile_->stamp_ns)) soil_profile_.reset();
     }
     r.scene_changed = true;
+  } else if (topic == "SoilProfile") {
+    rockex_SoilProfile v{};
+    if (!Decode(cdr, v)) return bad();
+    r.stamp_ns = v.stamp_ns;
+    const bool current = !episodes_.has_episode() || episodes_.InEpisode(v.stamp_ns);
+    const bool newer = !soil_profile_ || v.stamp_ns >= soil_profile_->stamp_ns;
+    const bool sane = Finite({v.x0_m, v.dx_m}) && v.dx_m > 0 &&
+                      std::all_of(std::begin(v.height_m), std::end(v.height_m), [](double h) { return std::isfinite(h); });
+    if (current && newer && sane) {
+      soil_profile_ = v;
+      r.scene_changed = true;
+    }
   } else if (topic == "rr/SimReset") {
     rockex_SimResetReply v{};
     if (!Decode(cdr, v)) return bad();
@@ -209,18 +227,20 @@ std::string RigScene::SceneUpdateJson(int64_t stamp_ns) const {
     e["metadata"].push_back({{"key", "rock_id"}, {"value", rock_id_}});
     entities.push_back(e);
   }
-  if (soil_z_m_ && std::isfinite(*soil_z_m_)) {
+  const json soil_color = Color(0.55, 0.4, 0.25);
+  if (soil_profile_) {
+    const auto& p = *soil_profile_;
+    sim::Polygon2 pts;
+    for (std::size_t i = 0; i < std::size(p.height_m); ++i) pts.push_back({p.x0_m + static_cast<double>(i) * p.dx_m, p.height_m[i]});
+    json e = Entity("soil", kWorldFrame, p.stamp_ns, false);
+    e["lines"].push_back(Line(0, pts, soil_color));
+    e["metadata"].push_back({{"key", "soil_profile_stamp_ns"}, {"value", std::to_string(p.stamp_ns)}});
+    entities.push_back(e);
+  } else if (soil_z_m_ && std::isfinite(*soil_z_m_)) {
     double x0 = -0.5, x1 = 1.5;
     if (bucket_) x0 = std::min(x0, bucket_->x_m - 0.5), x1 = std::max(x1, bucket_->x_m + 0.5);
     json e = Entity("soil", kWorldFrame, stamp_ns, false);
-    e["lines"].push_back({{"type", 0},
-                          {"pose", Identity()},
-                          {"thickness", 2.0},
-                          {"scale_invariant", true},
-                          {"points", json::array({Point(x0, *soil_z_m_), Point(x1, *soil_z_m_)})},
-                          {"color", Color(0.55, 0.4, 0.25)},
-                          {"colors", json::array()},
-                          {"indices", json::array()}});
+    e["lines"].push_back(Line(0, {{x0, *soil_z_m_}, {x1, *soil_z_m_}}, soil_color));
     entities.push_back(e);
   }
   const bool engaged = controller_ && controller_->note == rockex_DECISION_CONTROLLER;

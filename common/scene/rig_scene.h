@@ -17,9 +17,12 @@
 //   "bucket"      the plates of sim::DefaultBucket() as line loops, frame <rig>/bucket
 //   "rock"        the rock polygon (sim::ResolveRock of the episode's
 //                 EpisodeEvent BEGIN: rock id, seed, length), frame <rig>/rock
-//   "soil"        the soil surface at the rock (SimResetReply, else from
-//                 GroundTruth: the rock's lowest point minus its clearance),
-//                 a line along x, frame world
+//   "soil"        the soil surface: the newest SoilProfile of the current
+//                 episode as a line strip (rig_sim's 128 heights across the
+//                 pit); without one (a real rig measures no soil), the
+//                 surface at the rock (SimResetReply, else from GroundTruth:
+//                 the rock's lowest point minus its clearance) as a flat line
+//                 along x; frame world
 //   "prediction"  the GP's predicted next rock position
 //                 bucket + u + (x_rb, z_rb) + E[dx_rb, dz_rb] (RockEstimate
 //                 mean, ControllerState u and predicted_mean) as a sphere, and
@@ -91,6 +94,7 @@ class RigScene {
   std::optional<rockex_RockEstimate> estimate_;
   std::optional<rockex_ControllerState> controller_;
   std::optional<double> soil_z_m_;
+  std::optional<rockex_SoilProfile> soil_profile_;  // the newest, of the current episode (by stamp)
   rig::EpisodeTracker episodes_;  // which BEGIN starts a new scene
   sim::Polygon2 rock_polygon_m_;
   std::string rock_id_;

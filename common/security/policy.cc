@@ -58,8 +58,9 @@ std::vector<Role> Roles(const std::vector<std::string>& rigs) {
   std::vector<Role> roles;
   for (const auto& r : rigs) {
     const std::vector<std::string> part = {"rig/" + r};
-    roles.push_back({r + "/rig_sim", "simulates rig " + r + ": arm feedback, ground truth, episodes, answers resets",
-                     {{part, {"ArmFeedback", "GroundTruth", "EpisodeEvent", "rr/SimReset"}, {"ArmSetpoint", "rq/SimReset"}}}});
+    roles.push_back({r + "/rig_sim", "simulates rig " + r + ": arm feedback, ground truth, soil profile, episodes, answers resets",
+                     {{part, {"ArmFeedback", "GroundTruth", "SoilProfile", "EpisodeEvent", "rr/SimReset"},
+                       {"ArmSetpoint", "rq/SimReset"}}}});
     roles.push_back({r + "/arm_driver", "executes rig " + r + "'s BucketCommand, reports BucketState",
                      {{part, {"BucketState", "ArmSetpoint"}, {"BucketCommand", "ArmFeedback"}}}});
     roles.push_back({r + "/mocap_bridge", "publishes rig " + r + "'s RockPose", {{part, {"RockPose"}, {}}}});

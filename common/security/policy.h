@@ -10,7 +10,8 @@
 //                    the bucket, episodes; a Predict client
 //   R/arm_driver     reads BucketCommand, writes BucketState; ArmSetpoint
 //                    to and ArmFeedback from rig_sim
-//   R/rig_sim        ArmFeedback, GroundTruth, EpisodeEvent, answers SimReset
+//   R/rig_sim        ArmFeedback, GroundTruth, SoilProfile, EpisodeEvent,
+//                    answers SimReset
 //   R/mocap_bridge   writes RockPose
 //   R/estimator      reads poses, bucket, commands, episodes; writes
 //                    RockEstimate; a Predict client

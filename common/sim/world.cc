@@ -502,6 +502,37 @@ double World::SurfaceHeightAt(double x_m, double half_width_m) const {
   return impl_->SurfaceHeight(x_m, half_width_m);
 }
 
+std::vector<double> World::SurfaceProfile(double x0_m, double dx_m, std::size_t n, double half_width_m) const {
+  if (!impl_->world) throw std::logic_error("World::SurfaceProfile before Reset");
+  if (!std::isfinite(x0_m) || !std::isfinite(dx_m) || !(dx_m > 0.0) || !std::isfinite(half_width_m) ||
+      !(half_width_m >= 0.0)) {
+    throw std::invalid_argument("World::SurfaceProfile: x0, dx and the half width must be finite, dx > 0, half width >= 0");
+  }
+  std::vector<double> top(n, 0.0);
+  if (n == 0) return top;
+  const Polygon2 interior = impl_->BucketInteriorWorld();
+  const double last = static_cast<double>(n - 1);
+  for (const b2Body* g : impl_->grains) {
+    const b2Vec2 p = g->GetPosition();
+    const Point2 c{M(p.x), M(p.y)};
+    // The samples i with |x0 + i dx - c_x| <= half width (SurfaceHeightAt's
+    // test, applied exactly), searched one sample wider either side.
+    const double lo = std::floor((c[0] - half_width_m - x0_m) / dx_m) - 1;
+    const double hi = std::ceil((c[0] + half_width_m - x0_m) / dx_m) + 1;
+    if (hi < 0 || lo > last) continue;
+    bool checked = false;
+    for (auto i = static_cast<std::size_t>(std::max(0.0, lo)); i <= static_cast<std::size_t>(std::min(last, hi)); ++i) {
+      if (std::abs(c[0] - (x0_m + static_cast<double>(i) * dx_m)) > half_width_m) continue;
+      if (!checked) {
+        if (InsideConvex(interior, c)) break;
+        checked = true;
+      }
+      top[i] = std::max(top[i], c[1] + M(g->GetFixtureList()->GetShape()->m_radius));
+    }
+  }
+  return top;
+}
+
 std::vector<GrainView> World::Grains() const {
   std::vector<GrainView> out;
   out.reserve(impl_->grains.size());

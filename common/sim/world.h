@@ -125,6 +125,12 @@ class World {
   // centre is within half_width_m of x_m, excluding grains inside the bucket
   // interior; 0 (the floor) when there are none.
   double SurfaceHeightAt(double x_m, double half_width_m = 0.01) const;
+  // SurfaceHeightAt(x0_m + i dx_m, half_width_m) for i = 0 .. n - 1, in one
+  // pass over the grains. (A window narrower than a grain can fall between
+  // the centres of a whole column: 1 cm either side never does.) Throws
+  // std::invalid_argument unless dx_m > 0, half_width_m >= 0 and all are
+  // finite; std::logic_error before Reset.
+  std::vector<double> SurfaceProfile(double x0_m, double dx_m, std::size_t n, double half_width_m = 0.01) const;
 
   // Views for tests and rendering (world frame, SI).
   std::vector<GrainView> Grains() const;

@@ -1,10 +1,11 @@
 // rockex-rig_sim: the physical rig as a simulation, at the real interfaces:
 // ArmSetpoint in / ArmFeedback out (lock-step), NatNet frame-of-data over
-// UDP (the rock, as Motive would stream it), GroundTruth, EpisodeEvent and
-// the SimReset rpc, all on partition rig/<rig>. The logic is RigCore; this
+// UDP (the rock, as Motive would stream it), GroundTruth, SoilProfile,
+// EpisodeEvent and the SimReset rpc, all on partition rig/<rig>. The logic is RigCore; this
 // file wires DDS, the UDP sender, the renderer and the logs to it.
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -133,6 +134,15 @@ class Rig {
         feedback_(p, partition_, dds::profile::Sensor(64)),
         truth_(p, partition_, dds::profile::Sensor(1024)),
         events_(p, partition_, dds::profile::Status(8)) {
+    // Live view only: a rig whose permissions predate SoilProfile (an older
+    // `rockex security init`) still runs, and the scene draws flat soil.
+    try {
+      soil_.emplace(p, partition_, dds::profile::Status(1));
+    } catch (const std::exception& e) {
+      spdlog::warn("no SoilProfile writer ({}); the live view draws flat soil. Under DDS Security, permissions "
+                   "from before SoilProfile existed refuse it: `rockex security rotate` reissues them",
+                   e.what());
+    }
     if (!o.no_mocap) {
       natnet::UdpSenderOptions so;
       const auto colon = o.natnet_dest.rfind(':');
@@ -181,6 +191,7 @@ class Rig {
     dds::ToDds(out.begin, *ev);
     Write(events_, *ev, "EpisodeEvent");
     PublishTruth(out.truth);
+    PublishSoil(out.soil);
     PublishFeedback(out.pose_report);
     if (out.mocap) SendMocap(*out.mocap);
     Render("begin");
@@ -199,6 +210,7 @@ class Rig {
     if (out.feedback.fault) spdlog::warn("fault: {}", out.feedback.reason);
     PublishFeedback(out.feedback);
     if (out.truth) PublishTruth(*out.truth);
+    if (out.soil) PublishSoil(*out.soil);
     if (out.mocap) SendMocap(*out.mocap);
   }
 
@@ -246,6 +258,17 @@ class Rig {
     ToDds(t, d);
     Write(truth_, d, "GroundTruth");
   }
+  void PublishSoil(const SoilProfileOut& s) {
+    if (!soil_) return;
+    static_assert(sizeof(rockex_SoilProfile::height_m) / sizeof(double) == kSoilProfilePoints);
+    rockex_SoilProfile d{};
+    d.stamp_ns = s.stamp_ns;
+    d.episode = s.episode;
+    d.x0_m = s.x0_m;
+    d.dx_m = s.dx_m;
+    std::copy_n(s.height_m.begin(), std::min(s.height_m.size(), kSoilProfilePoints), d.height_m);
+    Write(*soil_, d, "SoilProfile");
+  }
   void SendMocap(const natnet::Frame& f) {
     if (!sender_) return;
     natnet::EncodeFrameOfDataInto(f, version_, datagram_);
@@ -262,6 +285,7 @@ class Rig {
   std::string partition_;
   dds::Writer<rockex_ArmFeedback> feedback_;
   dds::Writer<rockex_GroundTruth> truth_;
+  std::optional<dds::Writer<rockex_SoilProfile>> soil_;
   dds::Writer<rockex_EpisodeEvent> events_;
   natnet::NatNetVersion version_;
   std::optional<natnet::UdpSender> sender_;

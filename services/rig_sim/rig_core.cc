@@ -72,6 +72,7 @@ ResetOutcome RigCore::Reset(const ResetRequest& request) {
                              out.result.rock.id, out.result.rock.length_m, scenario.seed, ""};
   out.begin = begin_;
   out.truth = Truth();
+  out.soil = Soil();
   out.pose_report = PoseReport();
   mocap_.Restart(clock_ns_, scenario.seed);  // the scene's noise, whatever the episode's number
   out.mocap = mocap_.Force(clock_ns_, out.truth.rock);
@@ -156,6 +157,7 @@ StepOutcome RigCore::OnSetpoint(const ArmSetpoint& s) {
     out.truth = Truth();
     out.truth->at_rest = true;
   }
+  if (s.last) out.soil = Soil();
   out.mocap = mocap_.AfterStep(clock_ns_, world_.RockPose());
   if (!out.mocap && s.last) out.mocap = mocap_.Flush(clock_ns_, world_.RockPose());
   return out;
@@ -167,6 +169,16 @@ StepOutcome RigCore::Idle() {
   out.feedback = PoseReport();
   out.mocap = mocap_.Force(clock_ns_, world_.RockPose());
   return out;
+}
+
+SoilProfileOut RigCore::Soil() const {
+  SoilProfileOut p;
+  p.stamp_ns = clock_ns_;
+  p.episode = episode_;
+  p.dx_m = config_.world.pit.length_m / static_cast<double>(kSoilProfilePoints);
+  p.x0_m = p.dx_m / 2;
+  p.height_m = world_.SurfaceProfile(p.x0_m, p.dx_m, kSoilProfilePoints);
+  return p;
 }
 
 TruthOut RigCore::Truth() {

@@ -40,6 +40,12 @@
 // Ground truth: after every truth_every_steps-th step of an episode, right
 // after each reset and at the end of every command (a setpoint marked last),
 // at most once per rig time (TruthOut::stamp_ns = rig clock).
+//
+// Soil profile (for the live view and recordings, never the controller):
+// right after each reset and at the end of every command, the surface at
+// kSoilProfilePoints sample points spread evenly over the pit (the centres of
+// equal bins from the rear wall to the front), sim::World::SurfaceProfile.
+// Reading it moves nothing: the physics is the same with or without it.
 #pragma once
 
 #include <cstdint>
@@ -89,6 +95,16 @@ struct TruthOut {
   bool at_rest = false;  // from Idle(), not the periodic sample
 };
 
+// SoilProfile.
+inline constexpr std::size_t kSoilProfilePoints = 128;  // = the IDL's SoilProfile.height_m bound
+struct SoilProfileOut {
+  int64_t stamp_ns = 0;
+  uint32_t episode = 0;
+  double x0_m = 0.0;
+  double dx_m = 0.0;
+  std::vector<double> height_m;  // kSoilProfilePoints
+};
+
 // SimResetRequest (NaN placement = default).
 struct ResetRequest {
   uint32_t episode = 0;
@@ -112,6 +128,7 @@ struct ResetOutcome {
   sim::ResetResult result;        // valid unless kResetBadRequest
   rig::EpisodeEvent begin;        // BEGIN; publish these (unless kResetBadRequest)
   TruthOut truth;
+  SoilProfileOut soil;
   ArmFeedback pose_report;        // seq 0: the bucket's new pose
   std::optional<natnet::Frame> mocap;  // always set unless kResetBadRequest
 };
@@ -119,6 +136,7 @@ struct ResetOutcome {
 struct StepOutcome {
   ArmFeedback feedback;
   std::optional<TruthOut> truth;
+  std::optional<SoilProfileOut> soil;  // at the end of a command (setpoint marked last)
   std::optional<natnet::Frame> mocap;
 };
 
@@ -182,6 +200,7 @@ class RigCore {
 
  private:
   TruthOut Truth();
+  SoilProfileOut Soil() const;
   ArmFeedback Refuse(const ArmSetpoint& s, std::string reason);
 
   RigConfig config_;

@@ -20,7 +20,8 @@
 //                 docs/foxglove_render.py draws)
 // The first decoding client also sends malformed text and binary frames and
 // expects an error status for each, and checks that every
-// FrameTransform of the bucket equals the BucketState of the same rig time.
+// FrameTransform of the bucket equals the BucketState of the same rig time,
+// and every soil line drawn from a SoilProfile equals that profile.
 // stdout: one JSON summary line; exit 1 when a check failed (see "errors").
 import pkg from "@foxglove/ws-protocol";
 import { parseIDL } from "@foxglove/omgidl-parser";
@@ -91,6 +92,7 @@ function startClient(index, opts, role) {
     role, index, serverInfo: null, channels: 0, messages: 0, perTopic: {}, statuses: [],
     decodeErrors: 0, schemaErrors: 0, closed: false, stalled: false, receivedBeforeStall: 0,
     bucketStates: new Map(), bucketTransforms: [], firstBucketStamp: null, logTimeMismatches: 0,
+    soilProfiles: new Map(), soilScenes: [],
     bucketArrivals: [], timeFrames: 0, lastTime: null, sceneEntities: new Set(), stallAt: null, dumped: [],
     t0: performance.now(),
   };
@@ -176,8 +178,13 @@ function startClient(index, opts, role) {
       st.bucketArrivals.push(performance.now());
     } else if (topicTail === "/tf" && msg.child_frame_id === `${opts.rig}/bucket`) {
       st.bucketTransforms.push(msg);
+    } else if (topicTail === "/SoilProfile") {
+      st.soilProfiles.set(BigInt(msg.stamp_ns).toString(), msg);
     } else if (topicTail === "/scene") {
-      for (const e of msg.entities) st.sceneEntities.add(e.id);
+      for (const e of msg.entities) {
+        st.sceneEntities.add(e.id);
+        if (e.id === "soil") st.soilScenes.push(e);
+      }
     }
     if (opts.dump && (topicTail === "/scene" || topicTail === "/tf")) {
       st.dumped.push(JSON.stringify({ topic: sub.topic, log_time_ns: timestamp.toString(), fields: msg }));
@@ -226,6 +233,31 @@ async function main() {
     }
   }
   if (matched === 0) fail("no bucket FrameTransform matched a BucketState");
+  // Soil lines drawn from a SoilProfile against that profile (its stamp in
+  // the entity's metadata): one point per height, exactly, at x0 + i dx
+  // (computed on both sides: to 1e-12 m, the bridge's compiler may fuse the
+  // multiply-add) and y = 0.
+  const onProfile = (p, i, prof, heights) =>
+    Math.abs(p.x - (prof.x0_m + i * prof.dx_m)) <= 1e-12 && p.z === heights[i] && p.y === 0;
+  let soilMatched = 0;
+  for (const e of first.soilScenes) {
+    const meta = e.metadata.find((m) => m.key === "soil_profile_stamp_ns");
+    if (!meta) continue;  // the flat line of a rig without a profile
+    const prof = first.soilProfiles.get(meta.value);
+    if (!prof) continue;  // a profile this client's queue dropped
+    const pts = e.lines[0]?.points ?? [];
+    const heights = Array.from(prof.height_m);
+    const same = pts.length === heights.length && heights.length === 128 &&
+      pts.every((p, i) => onProfile(p, i, prof, heights));
+    if (same) {
+      soilMatched++;
+    } else {
+      const i = pts.findIndex((p, i) => !onProfile(p, i, prof, heights));
+      fail(`soil line at ${meta.value} differs from its SoilProfile (${pts.length} points, ${heights.length} heights; ` +
+           `first at ${i}: ${JSON.stringify(pts[i])} vs x ${prof.x0_m + i * prof.dx_m} z ${heights[i]})`);
+    }
+  }
+  if (first.soilProfiles.size > 0 && soilMatched === 0) fail("no soil line matched a SoilProfile");
   if (first.logTimeMismatches > 0) fail(`${first.logTimeMismatches} BucketState messages with a log time other than stamp_ns`);
   // Gaps in the first client's BucketState stream while the stalled clients stall.
   let maxGapMs = 0, afterStall = 0;
@@ -242,6 +274,7 @@ async function main() {
     errors,
     duration_s: (performance.now() - t0) / 1000,
     matched_bucket_transforms: matched,
+    matched_soil_profiles: soilMatched,
     checked_bucket_transforms: checked,
     bucket_transforms_without_their_state: unreceived,
     bucket_states_after_stall: afterStall,

@@ -195,8 +195,8 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
 
   // What the first (checking) client saw.
   const json& first = summary["clients"][0];
-  for (const char* t : {"BucketState", "RockPose", "GroundTruth", "ArmSetpoint", "ArmFeedback", "BucketCommand",
-                        "RockEstimate", "ControllerState", "scene", "tf"}) {
+  for (const char* t : {"BucketState", "RockPose", "GroundTruth", "SoilProfile", "ArmSetpoint", "ArmFeedback",
+                        "BucketCommand", "RockEstimate", "ControllerState", "scene", "tf"}) {
     const std::string topic = "/" + rig + "/" + t;
     EXPECT_GT(first["per_topic"].value(topic, 0), 0) << topic << " never arrived: " << first["per_topic"].dump();
   }
@@ -206,6 +206,7 @@ TEST(FoxgloveBridge, OfficialClientsDecodeALiveRigAndStalledClientsStallNobody) 
         << "no scene entity " << e << ": " << summary["scene_entities"].dump();
   }
   EXPECT_GT(summary["matched_bucket_transforms"].get<int>(), 0);
+  EXPECT_GT(summary["matched_soil_profiles"].get<int>(), 0) << "the scene's soil is not rig_sim's profile";
   EXPECT_GE(summary["error_statuses"].get<int>(), 4);
   EXPECT_EQ(summary["oversize_statuses"].get<int>(), 1);  // and the client stayed (closed false below)
   EXPECT_GT(summary["time_frames"].get<int>(), 0);

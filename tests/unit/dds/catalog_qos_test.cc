@@ -30,6 +30,7 @@ Qos WriterQosOf(const std::string& topic) {
       {"BucketCommand", profile::Command()},           // optimizer, collect, campaign
       {"ArmSetpoint", profile::Command()},             // arm_driver
       {"EpisodeEvent", profile::Status(8)},            // rig_sim, collect
+      {"SoilProfile", profile::Status(1)},             // rig_sim
       {"RockEstimate", profile::Status(4)},            // estimator
       {"ControllerState", profile::Status(16)},        // optimizer
       {"ModelStatus", profile::Status(1)},             // model_server

@@ -308,6 +308,35 @@ TEST(RigCore, IdleRepeatsTheFrameAndACommandsLastStepEndsWithFrameAndTruth) {
   }
 }
 
+TEST(RigCore, SoilProfileAfterEachResetAndAtTheEndOfEveryCommandOnly) {
+  const RigConfig c = SmallRig();
+  RigCore rig(c);
+  const ResetOutcome r = rig.Reset(SmallRequest(4, 2));
+  ASSERT_EQ(r.status, kResetOk);
+  const double dx = c.world.pit.length_m / kSoilProfilePoints;
+  auto expect_profile = [&](const SoilProfileOut& p, const char* when) {
+    EXPECT_EQ(p.stamp_ns, rig.clock_ns()) << when;
+    EXPECT_EQ(p.episode, 2u) << when;
+    EXPECT_DOUBLE_EQ(p.dx_m, dx) << when;
+    EXPECT_DOUBLE_EQ(p.x0_m, dx / 2) << when;
+    EXPECT_EQ(p.height_m, rig.world().SurfaceProfile(p.x0_m, p.dx_m, kSoilProfilePoints)) << when;
+  };
+  expect_profile(r.soil, "reset");
+  // Under the rock the soil is lower than the rock's top: the rock is not soil.
+  const std::size_t under_rock = static_cast<std::size_t>(r.truth.rock.x_m / dx);
+  EXPECT_LT(r.soil.height_m.at(under_rock), r.truth.rock.z_m + 0.05);
+  sim::Pose2 target = r.result.bucket_start;
+  int profiles = 0;
+  for (uint64_t k = 1; k <= 21; ++k) {
+    target.x_m += 0.05 * kDt;
+    const bool last = k % 7 == 0;
+    const StepOutcome out = rig.OnSetpoint(Sp(k, target, kDt, last));
+    EXPECT_EQ(out.soil.has_value(), last) << "step " << k;
+    if (out.soil) expect_profile(*out.soil, "end of command"), ++profiles;
+  }
+  EXPECT_EQ(profiles, 3);
+}
+
 TEST(RigCore, RejectsBadConfig) {
   RigConfig c = SmallRig();
   c.max_step_m = 0.0;

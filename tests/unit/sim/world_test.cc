@@ -295,6 +295,38 @@ TEST(World, SoilCarriedInTheBucketIsNotSoilBeneathTheRock) {
   EXPECT_GE(captured, 4);
 }
 
+TEST(World, SurfaceProfileIsSurfaceHeightAtEverySample) {
+  // Disturbed soil and a bucket pushed into it, so the profile has mounds,
+  // the void and grains inside the bucket (which it must leave out).
+  Scenario sc = SmallScenario(2, SoilCondition::kDisturbed);
+  World w(SmallTestConfig());
+  EXPECT_THROW(w.SurfaceProfile(0.0, 0.01, 4), std::logic_error);
+  const ResetResult r = w.Reset(sc);
+  Push(w, r.bucket_start, 0.08, 0.05);
+  const double dx = SmallTestConfig().pit.length_m / 128, x0 = dx / 2;
+  const std::vector<double> p = w.SurfaceProfile(x0, dx, 128);
+  ASSERT_EQ(p.size(), 128u);
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    ASSERT_EQ(p[i], w.SurfaceHeightAt(x0 + static_cast<double>(i) * dx, 0.01)) << "sample " << i;
+    lo = std::min(lo, p[i]);
+    hi = std::max(hi, p[i]);
+  }
+  EXPECT_GT(lo, 0.0) << "soil over the whole floor";
+  // Another window: still SurfaceHeightAt's.
+  const std::vector<double> narrow = w.SurfaceProfile(x0, dx, 128, dx / 2);
+  for (std::size_t i = 0; i < narrow.size(); ++i) {
+    ASSERT_EQ(narrow[i], w.SurfaceHeightAt(x0 + static_cast<double>(i) * dx, dx / 2)) << "sample " << i;
+  }
+  EXPECT_GT(hi - lo, 0.01) << "disturbed soil is not flat";
+  // Off the pit: nothing there, the floor.
+  EXPECT_EQ(w.SurfaceProfile(-1.0, 0.01, 3), std::vector<double>(3, 0.0));
+  EXPECT_TRUE(w.SurfaceProfile(x0, dx, 0).empty());
+  EXPECT_THROW(w.SurfaceProfile(x0, 0.0, 4), std::invalid_argument);
+  EXPECT_THROW(w.SurfaceProfile(NAN, dx, 4), std::invalid_argument);
+  EXPECT_THROW(w.SurfaceProfile(x0, dx, 4, -0.01), std::invalid_argument);
+}
+
 TEST(World, BadInputThrows) {
   WorldConfig tiny;
   tiny.pit.length_m = 0.1;
