@@ -17,6 +17,11 @@
 // states three times: without the bridge, with rockex-foxglove_bridge and N
 // decoding Foxglove clients (node) attached to that rig, and without again;
 // it prints p50 / p99 of both ways and their ratios, and the load average.
+// `--rig-cpus 0 --client-cpus 1` pins the benchmark, the rig and the bridge
+// (which inherit it) to the first set and the clients to the second: the
+// viewers' machines are not the rig host, and on one host the node clients'
+// decoding would otherwise be charged to the bridge.
+#include <sched.h>
 #include <signal.h>
 #include <stdlib.h>
 
@@ -24,7 +29,9 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -55,6 +62,8 @@ struct Options {
   int bridge_clients = 0;        // > 0: the live-view overhead instead (see above)
   std::string bridge_client_js;  // tests/js/foxglove_client.mjs
   std::string node = "/usr/bin/node";
+  std::vector<int> rig_cpus;     // --bridge-clients: the benchmark, rig and bridge on these CPUs (empty: any)
+  std::vector<int> client_cpus;  // ... and the clients on these (empty: any)
   std::string log_dir = "bench-control-logs";
 };
 
@@ -259,6 +268,22 @@ std::array<double, 3> LoadAverage() {
   return l;
 }
 
+std::string CpuList(const std::vector<int>& cpus) {
+  std::string s;
+  for (int c : cpus) s += (s.empty() ? "" : ",") + std::to_string(c);
+  return s;
+}
+
+// Pins this process (and so every child it starts from now on) to `cpus`.
+void PinSelf(const std::vector<int>& cpus) {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  for (int c : cpus) CPU_SET(c, &set);
+  if (sched_setaffinity(0, sizeof set, &set) != 0) {
+    throw std::runtime_error("cannot pin to CPUs " + CpuList(cpus) + ": " + std::strerror(errno));
+  }
+}
+
 std::optional<nlohmann::json> BenchBridge(const std::string& model, const Options& o,
                                           const util::CommonOptions& common, int& failures) {
   const gp::LoadedModel loaded = gp::LoadModelFile(model);
@@ -266,6 +291,7 @@ std::optional<nlohmann::json> BenchBridge(const std::string& model, const Option
   const control::StateDomain& domain = drawn.domain;
   const std::vector<ukf::RockState>& states = drawn.states;
   std::filesystem::create_directories(o.log_dir);
+  if (!o.rig_cpus.empty()) PinSelf(o.rig_cpus);  // before the rig and the bridge start: they inherit it
   StreamingRig rig(common, o.log_dir);
   Planners planners(*loaded.model, domain, o.horizons);
   std::vector<Side> warm, before, with, after;
@@ -285,9 +311,10 @@ std::optional<nlohmann::json> BenchBridge(const std::string& model, const Option
       return std::nullopt;
     }
     const std::string port = listening->substr(listening->rfind(':') + 1);
-    util::Process clients({o.node, o.bridge_client_js, "--url", "ws://127.0.0.1:" + port, "--rig", common.rig,
-                           "--duration-s", "0", "--clients", std::to_string(o.bridge_clients)},
-                          {}, o.log_dir + "/foxglove_clients.log");
+    std::vector<std::string> argv{o.node, o.bridge_client_js, "--url", "ws://127.0.0.1:" + port, "--rig", common.rig,
+                                  "--duration-s", "0", "--clients", std::to_string(o.bridge_clients)};
+    if (!o.client_cpus.empty()) argv.insert(argv.begin(), {"/usr/bin/taskset", "-c", CpuList(o.client_cpus)});
+    util::Process clients(argv, {}, o.log_dir + "/foxglove_clients.log");
     std::this_thread::sleep_for(3s);  // connected and subscribed (a benchmark, not a test: no handshake to wait on)
     Measure(planners, states, with);
     clients.Signal(SIGINT);
@@ -328,6 +355,8 @@ std::optional<nlohmann::json> BenchBridge(const std::string& model, const Option
   return nlohmann::json{{"model", model},
                         {"training_size", loaded.model->training_size()},
                         {"clients", o.bridge_clients},
+                        {"rig_cpus", o.rig_cpus.empty() ? "any" : CpuList(o.rig_cpus)},
+                        {"client_cpus", o.client_cpus.empty() ? "any" : CpuList(o.client_cpus)},
                         {"client_messages", received},
                         {"clients_ok", clients_ok},
                         {"rig_commands", rig.commands()},
@@ -367,6 +396,8 @@ int RunBridge(const Options& o, const util::CommonOptions& common) {
   for (const auto& m : all) {
     const auto& l0 = m["load_average_start"];
     const auto& l1 = m["load_average_end"];
+    std::printf("CPUs: benchmark, rig and bridge %s; clients %s\n", m["rig_cpus"].get<std::string>().c_str(),
+                m["client_cpus"].get<std::string>().c_str());
     std::printf("N=%lld (%s), %d clients (%ld messages received, %s), %ld rig commands (%ld failed)\n"
                 "load average %.2f %.2f %.2f at the start, %.2f %.2f %.2f at the end\n",
                 m["training_size"].get<long long>(), m["model"].get<std::string>().c_str(), m["clients"].get<int>(),
@@ -443,6 +474,14 @@ const cli::Registrar kBenchControl{
       app.add_option("--bridge-client-js", o->bridge_client_js, "the Foxglove clients (tests/js/foxglove_client.mjs)")
           ->check(CLI::ExistingFile);
       app.add_option("--node", o->node, "node, for the clients")->capture_default_str();
+      app.add_option("--rig-cpus", o->rig_cpus,
+                     "--bridge-clients: pin the benchmark, the rig and the bridge to these CPUs (e.g. 0)")
+          ->delimiter(',')
+          ->check(CLI::Range(0, 1023));
+      app.add_option("--client-cpus", o->client_cpus,
+                     "--bridge-clients: run the clients on these CPUs (e.g. 1: the viewers are not on the rig host)")
+          ->delimiter(',')
+          ->check(CLI::Range(0, 1023));
       app.add_option("--log-dir", o->log_dir, "logs of the rig, the bridge and the clients (--bridge-clients)")
           ->capture_default_str();
       return [o, &common] { return Run(*o, common); };
