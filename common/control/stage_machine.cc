@@ -36,9 +36,11 @@ StageMachine::StageMachine(StageMachineConfig config, std::unique_ptr<EngagePoli
   }
   if (std::isnan(config_.scoop_lift_above_m) || !std::isfinite(config_.scoop_lift_to_m) ||
       !(config_.scoop_lift_duration_s > 0.0) || !std::isfinite(config_.scoop_lift_duration_s) ||
-      (std::isfinite(config_.scoop_lift_above_m) && config_.scoop_lift_to_m > config_.scoop_lift_above_m)) {
+      (std::isfinite(config_.scoop_lift_above_m) && config_.scoop_lift_to_m > config_.scoop_lift_above_m) ||
+      std::isinf(config_.scoop_lift_advance_m) || std::abs(config_.scoop_lift_advance_m) > 0.1) {
     throw std::invalid_argument(
-        "StageMachine: scoop lift: threshold not NaN, target finite and at most the threshold, duration > 0");
+        "StageMachine: scoop lift: threshold not NaN, target finite and at most the threshold, duration > 0, "
+        "advance NaN or within +-0.1 m");
   }
   if (config_.scoop_moves.empty()) throw std::invalid_argument("StageMachine: empty scoop sequence");
   for (const BucketMove& m : config_.scoop_moves) {
@@ -53,6 +55,7 @@ void StageMachine::Reset() {
   steps_ = approach_moves_ = engage_steps_ = lost_steps_ = stale_steps_ = 0;
   scoop_index_ = 0;
   scoop_lift_m_ = 0.0;
+  scoop_lifted_ = false;
 }
 
 Decision StageMachine::Make(Stage stage, BucketMove move, std::string reason, double r_r_m) {
@@ -146,6 +149,7 @@ Decision StageMachine::Next(const ControllerInputs& in) {
         stage_ = Stage::kScoop;
         scoop_index_ = 0;
         scoop_lift_m_ = 0.0;
+        scoop_lifted_ = false;
         if (in.estimate(ukf::kZrb) > config_.scoop_lift_above_m) {
           scoop_lift_m_ = std::min(in.estimate(ukf::kZrb) - config_.scoop_lift_to_m, config_.scoop_align_z_max_m);
         }
@@ -157,6 +161,7 @@ Decision StageMachine::Next(const ControllerInputs& in) {
   if (scoop_lift_m_ > 0.0) {
     const double dz = scoop_lift_m_;
     scoop_lift_m_ = 0.0;
+    scoop_lifted_ = true;
     return Make(Stage::kScoop, {MoveKind::kRelative, 0.0, dz, 0.0, config_.scoop_lift_duration_s},
                 "scoop: lift to the rock's height", r_r);
   }
@@ -164,6 +169,9 @@ Decision StageMachine::Next(const ControllerInputs& in) {
   BucketMove move = config_.scoop_moves[scoop_index_];
   if (scoop_index_ == 0 && config_.scoop_from_approach_attitude) {
     move.dtheta_rad += config_.approach.theta_b_rad - in.bucket.theta_rad;
+  }
+  if (scoop_index_ == 0 && scoop_lifted_ && std::isfinite(config_.scoop_lift_advance_m)) {
+    move.dx_m = config_.scoop_lift_advance_m;
   }
   if (scoop_index_ == 0 && config_.scoop_align_z_gain > 0.0 && in.has_estimate && !in.estimate_stale) {
     const double m = config_.scoop_align_z_max_m;

@@ -67,6 +67,12 @@ struct StageMachineConfig {
   double scoop_lift_above_m = std::numeric_limits<double>::infinity();
   double scoop_lift_to_m = 0.02;
   double scoop_lift_duration_s = 1.0;
+  // After such a lift, lifted scoops that still failed pushed the rock 10 cm
+  // forward off the lip: the first scoop move advances dx (2 cm) while it
+  // turns the bucket 0.68 rad. When finite, the first scoop move after a lift
+  // advances scoop_lift_advance_m instead (0: curl in place); NaN (the
+  // default): as written. Scoops without a lift are never changed.
+  double scoop_lift_advance_m = std::numeric_limits<double>::quiet_NaN();
   int max_steps = 80;        // all stages together, before FAILED
   int max_lost_steps = 5;    // consecutive steps on a predict-only estimate
   int max_stale_steps = 3;   // consecutive STOPs for stale inputs / failed optimisation
@@ -115,6 +121,7 @@ class StageMachine final : public CaptureController {
   int engage_steps_ = 0;
   size_t scoop_index_ = 0;
   double scoop_lift_m_ = 0.0;  // > 0: the lift to send before the scoop's moves
+  bool scoop_lifted_ = false;  // this scoop began with a lift
   int lost_steps_ = 0;
   int stale_steps_ = 0;
 };

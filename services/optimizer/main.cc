@@ -266,6 +266,9 @@ int main(int argc, char** argv) {
                  "--scoop-lift-to (default: never, the paper's scoop)");
   app.add_option("--scoop-lift-to", o.stages.scoop_lift_to_m, "z_rb the --scoop-lift-above lift leaves (m)")
       ->capture_default_str();
+  app.add_option("--scoop-lift-advance", o.stages.scoop_lift_advance_m,
+                 "after a --scoop-lift-above lift, the first scoop move advances this much (m; 0: curl in place; "
+                 "default: as written)");
   app.add_option("--max-estimate-age-s", o.core.max_estimate_age_s, "older estimates (rig clock) are stale")
       ->check(util::Positive())
       ->capture_default_str();

@@ -315,12 +315,48 @@ TEST_F(StageMachineTest, ScoopLiftsToTheRockOnlyWhenItIsHigh) {
   }
   config_.scoop_lift_above_m = std::nan("");
   EXPECT_THROW(Make(), std::invalid_argument);
+  config_.scoop_lift_above_m = 0.04;
+  config_.scoop_lift_advance_m = std::numeric_limits<double>::infinity();
+  EXPECT_THROW(Make(), std::invalid_argument);
+  config_.scoop_lift_advance_m = 0.2;
+  EXPECT_THROW(Make(), std::invalid_argument);
+  config_.scoop_lift_advance_m = std::nan("");
   config_.scoop_lift_above_m = 0.01;
   config_.scoop_lift_to_m = 0.02;  // a target above the threshold
   EXPECT_THROW(Make(), std::invalid_argument);
   config_.scoop_lift_to_m = 0.0;
   config_.scoop_lift_duration_s = 0.0;
   EXPECT_THROW(Make(), std::invalid_argument);
+}
+
+// scoop_lift_advance_m replaces the first scoop move's advance after a lift,
+// and only then: a scoop without a lift is the scoop as written.
+TEST_F(StageMachineTest, ScoopLiftAdvanceChangesOnlyTheFirstMoveAfterALift) {
+  config_.approach.offset_x_m = 0.02;
+  config_.approach.tolerance_m = 0.1;
+  config_.scoop_lift_above_m = 0.04;
+  config_.scoop_lift_advance_m = 0.0;
+  ModelEngageConfig engage;
+  engage.capture_radius_m = 0.12;
+  for (const double z_rb : {0.07, 0.02}) {
+    auto sm = MakeModelController(optimizer_, config_, engage);
+    sm->Next(Inputs(0.02, 0.0));
+    const ControllerInputs in = Inputs(0.02, z_rb);
+    Decision d = sm->Next(in);
+    ASSERT_EQ(d.stage, Stage::kScoop) << d.reason;
+    const bool lifted = z_rb > config_.scoop_lift_above_m;
+    if (lifted) {
+      EXPECT_EQ(d.reason, "scoop: lift to the rock's height");
+      d = sm->Next(in);
+    }
+    EXPECT_EQ(d.command.dx_m, lifted ? 0.0 : config_.scoop_moves[0].dx_m) << z_rb;
+    EXPECT_EQ(d.command.dz_m, config_.scoop_moves[0].dz_m);
+    for (size_t i = 1; i < config_.scoop_moves.size(); ++i) {
+      d = sm->Next(in);
+      EXPECT_EQ(d.command.dx_m, config_.scoop_moves[i].dx_m) << "move " << i;
+    }
+    EXPECT_EQ(sm->Next(in).stage, Stage::kDone);
+  }
 }
 
 // A bucket state with a NaN pose is never acted on.
