@@ -64,7 +64,9 @@ struct Options {
   std::string node = "/usr/bin/node";
   std::vector<int> rig_cpus;     // --bridge-clients: the benchmark, rig and bridge on these CPUs (empty: any)
   std::vector<int> client_cpus;  // ... and the clients on these (empty: any)
-  std::string log_dir = "bench-control-logs";
+  // Not the working directory (a benchmark run from the source tree would
+  // litter it): the system temp directory unless given.
+  std::string log_dir = (std::filesystem::temp_directory_path() / "rockex-bench-control").string();
 };
 
 using util::Percentile;

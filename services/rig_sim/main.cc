@@ -1,8 +1,9 @@
 // rockex-rig_sim: the physical rig as a simulation, at the real interfaces:
 // ArmSetpoint in / ArmFeedback out (lock-step), NatNet frame-of-data over
 // UDP (the rock, as Motive would stream it), GroundTruth, SoilProfile,
-// EpisodeEvent and the SimReset rpc, all on partition rig/<rig>. The logic is RigCore; this
-// file wires DDS, the UDP sender, the renderer and the logs to it.
+// EpisodeEvent and the SimReset rpc, all on partition rig/<rig>. The logic
+// is RigCore; this file wires DDS, the UDP sender, the renderer and the logs
+// to it.
 #include <sys/resource.h>
 
 #include <algorithm>
