@@ -2,11 +2,16 @@
 // as a DDS service. RockEstimate, BucketState and EpisodeEvent of one rig
 // in; BucketCommand and ControllerState out, one command in flight at a
 // time. The logic is OptimizerCore; this file only wires DDS and the clock.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <optional>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -288,7 +293,32 @@ int main(int argc, char** argv) {
   app.add_flag("--exit-after-episode", o.exit_after_episode, "exit when the episode ends");
   app.add_flag("!--ignore-model-domain", o.use_model_domain,
                "query the model at the raw estimate, not clamped to its training range (ModelStatus)");
+  std::vector<std::string> scoop_then;
+  app.add_option("--scoop-then", scoop_then,
+                 "DX,DZ,DTHETA,SECONDS (or DX:DZ:DTHETA:SECONDS): one more relative move after the scoop's "
+                 "(repeat for several), e.g. 0,0,0.3,2 curls the bucket 0.3 rad further");
   if (auto code = util::Parse(app, argc, argv)) return *code;
+  for (const auto& spec : scoop_then) {
+    std::vector<double> v;
+    std::string list = spec;
+    std::replace(list.begin(), list.end(), ':', ',');  // ':' too: a --variant definition splits on ','
+    std::stringstream ss(list);
+    for (std::string item; std::getline(ss, item, ',');) {
+      try {
+        std::size_t used = 0;
+        v.push_back(std::stod(item, &used));
+        if (used != item.size()) v.push_back(NAN);
+      } catch (const std::exception&) {
+        v.push_back(NAN);
+      }
+    }
+    if (v.size() != 4 || !std::all_of(v.begin(), v.end(), [](double d) { return std::isfinite(d); }) || !(v[3] > 0)) {
+      std::fprintf(stderr, "rockex-optimizer: error: --scoop-then '%s': four finite numbers DX,DZ,DTHETA,SECONDS "
+                   "(SECONDS > 0)\n", spec.c_str());
+      return util::kUsageError;
+    }
+    o.stages.scoop_moves.push_back({control::MoveKind::kRelative, v[0], v[1], v[2], v[3]});
+  }
   o.baseline.push_step_m = b.dl_max_m;
   o.baseline.step_duration_s = o.engage.step_duration_s;
   util::SetupLogging("optimizer", common.rig, common.log_level);
