@@ -17,7 +17,9 @@ extern char** environ;
 
 namespace rockex::util {
 
-Process::Process(std::vector<std::string> argv, std::vector<std::string> env, const std::string& stderr_path) {
+Process::Process(std::vector<std::string> argv, std::vector<std::string> env, const std::string& stderr_path,
+                 const std::string& executable) {
+  if (argv.empty()) throw std::invalid_argument("Process: empty argv");
   int pipefd[2];
   if (pipe(pipefd) != 0) throw std::runtime_error("pipe failed");
   posix_spawn_file_actions_t fa;
@@ -35,7 +37,8 @@ Process::Process(std::vector<std::string> argv, std::vector<std::string> env, co
   cargv.push_back(nullptr);
   for (auto& e : envs) cenv.push_back(e.data());
   cenv.push_back(nullptr);
-  const int rc = posix_spawn(&pid_, cargv[0], &fa, nullptr, cargv.data(), cenv.data());
+  const std::string& path = executable.empty() ? argv[0] : executable;
+  const int rc = posix_spawn(&pid_, path.c_str(), &fa, nullptr, cargv.data(), cenv.data());
   posix_spawn_file_actions_destroy(&fa);
   close(pipefd[1]);
   if (rc != 0) {

@@ -16,8 +16,10 @@ class Process {
  public:
   // argv[0] is a path; stdout is captured, stderr goes to `stderr_path` (or
   // is inherited when empty). Extra environment entries "K=V" are added.
+  // `executable`, when given, is the file executed instead of argv[0] (which
+  // the child still sees as its name): "/proc/self/exe" runs this build.
   explicit Process(std::vector<std::string> argv, std::vector<std::string> env = {},
-                   const std::string& stderr_path = "");
+                   const std::string& stderr_path = "", const std::string& executable = "");
   ~Process();
   Process(const Process&) = delete;
   Process& operator=(const Process&) = delete;

@@ -17,7 +17,12 @@ int RunSelf(const std::vector<std::string>& args, const util::CommonOptions* com
     if (!common->dds_config.empty()) argv.insert(argv.end(), {"--dds-config", common->dds_config});
   }
   argv.insert(argv.end(), args.begin(), args.end());
-  util::Process p(argv, {}, stderr_path.string());
+  // This build, not whatever the path holds now: a rebuild during a long
+  // `reproduce` must not start the next step from another binary, or fail
+  // to start it while the linker writes the file (seen: "cannot start
+  // rockex: No such file or directory"). The services a step starts are
+  // still found by path (ServiceBinary).
+  util::Process p(argv, {}, stderr_path.string(), SelfExecutable().string());
   while (auto line = p.ReadLine(24h)) {
     std::printf("%s%s\n", prefix.c_str(), line->c_str());
     std::fflush(stdout);

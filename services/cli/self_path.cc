@@ -6,8 +6,18 @@ namespace fs = std::filesystem;
 
 fs::path SelfPath() {
   std::error_code ec;
-  fs::path p = fs::canonical("/proc/self/exe", ec);
-  return ec ? fs::path("rockex") : p;
+  std::string p = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec || p.empty()) return "rockex";
+  const std::string deleted = " (deleted)";
+  if (p.size() > deleted.size() && p.compare(p.size() - deleted.size(), deleted.size(), deleted) == 0) {
+    p.resize(p.size() - deleted.size());
+  }
+  return p;
+}
+
+fs::path SelfExecutable() {
+  std::error_code ec;
+  return fs::exists("/proc/self/exe", ec) ? fs::path("/proc/self/exe") : SelfPath();
 }
 
 fs::path ServiceBinary(const std::string& service, const std::string& bin_dir) {
