@@ -288,17 +288,6 @@ struct World::Impl {
 
   Polygon2 BucketInteriorWorld() const { return TransformPolygon(BodyPose(bucket), config.bucket.interior_m); }
 
-  double SurfaceHeight(double x_m, double half_width_m) const {
-    const Polygon2 interior = BucketInteriorWorld();
-    double top = 0.0;
-    for (const b2Body* g : grains) {
-      const b2Vec2 p = g->GetPosition();
-      const Point2 c{M(p.x), M(p.y)};
-      if (std::abs(c[0] - x_m) > half_width_m || InsideConvex(interior, c)) continue;
-      top = std::max(top, c[1] + M(g->GetFixtureList()->GetShape()->m_radius));
-    }
-    return top;
-  }
 };
 
 namespace {
@@ -499,7 +488,7 @@ Pose2 World::RockPose() const {
 
 double World::SurfaceHeightAt(double x_m, double half_width_m) const {
   if (!impl_->world) throw std::logic_error("World::SurfaceHeightAt before Reset");
-  return impl_->SurfaceHeight(x_m, half_width_m);
+  return SurfaceProfile(x_m, 1.0, 1, half_width_m).at(0);
 }
 
 std::vector<double> World::SurfaceProfile(double x0_m, double dx_m, std::size_t n, double half_width_m) const {
@@ -515,8 +504,8 @@ std::vector<double> World::SurfaceProfile(double x0_m, double dx_m, std::size_t 
   for (const b2Body* g : impl_->grains) {
     const b2Vec2 p = g->GetPosition();
     const Point2 c{M(p.x), M(p.y)};
-    // The samples i with |x0 + i dx - c_x| <= half width (SurfaceHeightAt's
-    // test, applied exactly), searched one sample wider either side.
+    // The samples i with |x0 + i dx - c_x| <= half width, searched one
+    // sample wider either side (the test itself is exact).
     const double lo = std::floor((c[0] - half_width_m - x0_m) / dx_m) - 1;
     const double hi = std::ceil((c[0] + half_width_m - x0_m) / dx_m) + 1;
     if (hi < 0 || lo > last) continue;

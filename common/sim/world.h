@@ -123,7 +123,8 @@ class World {
 
   // Soil surface height (m) at x_m: the highest grain top among grains whose
   // centre is within half_width_m of x_m, excluding grains inside the bucket
-  // interior; 0 (the floor) when there are none.
+  // interior; 0 (the floor) when there are none. SurfaceProfile of one
+  // sample (its exceptions).
   double SurfaceHeightAt(double x_m, double half_width_m = 0.01) const;
   // SurfaceHeightAt(x0_m + i dx_m, half_width_m) for i = 0 .. n - 1, in one
   // pass over the grains. (A window narrower than a grain can fall between

@@ -66,6 +66,9 @@ const std::vector<Variant>& KnownVariants() {
       {"align-z", "gp", {"--optimizer-arg=--scoop-align-z=1"},
        "the paper's controller, the scoop's first move also bringing the capture point to the rock's estimated "
        "height (the capture test looks at r_R only)", {}, {}},
+      {"dth02", "gp", {"--optimizer-arg=--dtheta-min=-0.02"},
+       "the paper's controller with the lip's downward tilt limited to 0.02 rad per step (dtheta_b >= -0.02 rad, "
+       "against -0.05): ENGAGE dives less under a rock on a mound, so the scoop takes in less soil", {}, {}},
       {"lift4", "gp", {"--optimizer-arg=--scoop-lift-above=0.04"},
        "the paper's controller, the scoop beginning with a straight lift to z_rb = 0.02 m when the capture-time "
        "rock is more than 0.04 m above the capture point", {}, {}},
