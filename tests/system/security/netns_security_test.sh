@@ -70,9 +70,20 @@ peer_in() {
 }
 
 # rig_sim's start-up scene begins episode 0, which rig1's optimizer runs at
-# once: wait until that episode is over and the arm idle (mode 0) and still
-# (the same state 3 s apart), so "unchanged" below means the intruder moved
-# nothing.
+# once: wait until that episode is over (rig1's last ControllerState is DONE
+# or FAILED; a still arm alone is not enough: the optimizer may be waiting
+# for its first estimate, seen in CI as 3 s at rest after the approach's
+# first move) and the arm idle (mode 0) and still (the same state 3 s
+# apart), so "unchanged" below means the intruder moved nothing.
+deadline=$((SECONDS + 150))
+while :; do
+  stage=$(nexec rig1 env ROCKEX_IDENTITY=observer "$bin/rockex" --rig rig1 --log-level warn echo ControllerState \
+    --timeout 8 2>/dev/null | tail -n 1 | grep -o '"stage":"[A-Z_]*"' || true)
+  [[ "$stage" != *DONE* && "$stage" != *FAILED* ]] || break
+  [ $SECONDS -lt $deadline ] || fail "rig1's start-up episode did not end within 150 s (last stage: ${stage:-none})"
+  sleep 2
+done
+echo "rig1's start-up episode is over ($stage)"
 before="" deadline=$((SECONDS + 120))
 while :; do
   peer_in rig1 observer state --timeout-s 20
