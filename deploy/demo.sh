@@ -24,16 +24,18 @@ mkdir -p models "$out"
 export ROCKEX_DOMAIN=${ROCKEX_DOMAIN:-$(( 100 + $$ % 100 ))}
 cache="$out/soil-cache"
 if [ "$quick" -eq 1 ]; then
-  episodes=6; trials=3; collect_small=(--sim-small); small=(--small)
+  episodes=6; steps=20; trials=3; collect_small=(--sim-small); small=(--small)
 else
-  episodes=25; trials=10; collect_small=(); small=()
+  # 1000 rows: with 500 (25 x 20) the GP stalled at the step limit in 3 of
+  # 10 flat trials (session 13), where the data near the rock is thin.
+  episodes=40; steps=25; trials=10; collect_small=(); small=()
 fi
 
-echo "== 1/4 collecting $episodes training episodes of 20 random bucket motions (two training rocks)"
+echo "== 1/4 collecting $episodes training episodes of $steps random bucket motions (two training rocks)"
 # The dataset is every recording in the directory: drop an earlier demo's
 # (another pit size, the same seed) so the model is trained on this run's only.
 rm -rf "$out/recordings"
-"$bin/rockex" collect --episodes "$episodes" --steps 20 --rocks train_small,train_large \
+"$bin/rockex" collect --episodes "$episodes" --steps "$steps" --rocks train_small,train_large \
   --out "$out/recordings" --spawn-rig --sim-arg="--cache-dir=$cache" "${collect_small[@]}"
 echo "== 2/4 extracting the dataset"
 "$bin/rockex" dataset --in "$out/recordings" --out "$out/dataset.csv"
